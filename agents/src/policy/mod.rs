@@ -1,0 +1,128 @@
+//! Where a UAV flies next. The policies, one file each:
+//! - [`target`]: target-based, fly to the cell of highest value
+//!   `max(T_j + w0·d_ij, 0)` (paper §2);
+//!
+//! Adding a policy is one new file, one variant of [`PolicySpec`] and one
+//! arm of [`PolicySpec::build`].
+
+pub mod target;
+
+use crate::distance::DistanceSpec;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use surveil_world::messages::UavId;
+use surveil_world::{AgeMap, Grid, Point, Pose, Tick};
+
+/// What a policy knows when it decides: the agent's own map copy, its own
+/// pose, and the peers' poses as last heard (one tick old), sorted by id.
+pub struct Context<'a> {
+    pub grid: &'a Grid,
+    pub map: &'a AgeMap,
+    pub now: Tick,
+    pub me: UavId,
+    pub pose: Pose,
+    pub peers: &'a [(UavId, Pose)],
+    /// Speed, length units per tick.
+    pub speed: f64,
+    pub r_sensor: f64,
+}
+
+/// A decision rule, called once per tick.
+pub trait Policy: Send {
+    /// The point to fly toward during this tick.
+    fn decide(&mut self, ctx: &Context) -> Point;
+    /// Hash of the current plan, for replicated planners; 0 otherwise.
+    fn plan_hash(&self) -> u64 {
+        0
+    }
+}
+
+/// What a policy needs to be built for one UAV.
+pub struct BuildArgs {
+    pub uav: UavId,
+    pub speed: f64,
+    /// The agent's own seeded stream (purpose `Policy`).
+    pub rng: ChaCha8Rng,
+}
+
+/// A policy and its parameters, as a scenario names it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "policy", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum PolicySpec {
+    /// Target-based: `V_j = max(T_j + w0·d_ij, 0)`, fly to the maximum.
+    Target {
+        /// Ticks per unit distance; `None` means the paper's `-1/V`.
+        #[serde(default)]
+        w0: Option<f64>,
+        #[serde(default)]
+        distance: DistanceSpec,
+    },
+}
+
+impl PolicySpec {
+    /// The short name results use for this policy (`target`, ...).
+    pub fn name(&self) -> String {
+        match self {
+            PolicySpec::Target { .. } => "target".into(),
+        }
+    }
+
+    pub fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
+        match self {
+            PolicySpec::Target { w0, distance } => Box::new(target::TargetPolicy::new(
+                w0.unwrap_or(-1.0 / args.speed),
+                distance.build(),
+            )),
+        }
+    }
+}
+
+/// Least heading change first, then lower cell id: the paper's tie-break
+/// among equally valued cells. A cell under the UAV (no bearing) ranks
+/// last, so a UAV with nothing better to do keeps flying.
+pub fn heading_change(pose: &Pose, to: Point) -> f64 {
+    if pose.pos.dist2(to) < 1e-18 {
+        return std::f64::consts::PI + 1.0;
+    }
+    surveil_world::geometry::wrap_angle(pose.pos.bearing_to(to) - pose.heading).abs()
+}
+
+/// Values closer than this (relative) are ties.
+pub const TIE_EPS: f64 = 1e-9;
+
+/// Keeps the running best `(value, heading change, cell)`.
+#[derive(Clone, Copy, Debug)]
+pub struct Best {
+    pub value: f64,
+    pub turn: f64,
+    pub cell: u32,
+}
+
+impl Best {
+    pub const NONE: Best = Best {
+        value: f64::NEG_INFINITY,
+        turn: f64::INFINITY,
+        cell: u32::MAX,
+    };
+
+    /// Offers a candidate; `turn` is computed only when the value ties.
+    pub fn offer(&mut self, value: f64, cell: u32, turn: impl FnOnce() -> f64) {
+        let tol = TIE_EPS * value.abs().max(1.0);
+        if value > self.value + tol {
+            *self = Best {
+                value,
+                turn: turn(),
+                cell,
+            };
+        } else if value >= self.value - tol {
+            let t = turn();
+            if t < self.turn - 1e-12 || (t <= self.turn + 1e-12 && cell < self.cell) {
+                *self = Best {
+                    value: self.value.max(value),
+                    turn: t,
+                    cell,
+                };
+            }
+        }
+    }
+}

@@ -1,0 +1,5 @@
+//! `surveil-coordinator`: the runtime around the sans-IO world and agents.
+//! Scenario files, run modes, experiments, outputs and plots live here;
+//! the `surveil` binary is a thin CLI over this library.
+
+pub mod run;

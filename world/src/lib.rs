@@ -1,0 +1,20 @@
+//! `surveil-world`: the shared vocabulary and the ground truth of a
+//! persistent-surveillance run (after Nigam & Kroo, IEEE Aerospace 2008).
+//!
+//! Everything here is a sans-IO state machine or plain data: no threads,
+//! no files, no clock. The runtime in `surveil-coordinator` drives it.
+
+pub mod age_map;
+pub mod geometry;
+pub mod grid;
+pub mod messages;
+pub mod metrics;
+pub mod motion;
+pub mod rng;
+pub mod sensor;
+pub mod world;
+
+pub use age_map::{AgeMap, Tick};
+pub use geometry::{Point, Pose};
+pub use grid::{CellId, Grid};
+pub use world::{World, WorldConfig};

@@ -1,0 +1,68 @@
+//! The one encode/decode pair for every message that crosses a transport.
+//! bincode 2 (serde mode, standard config) today; swapping the codec means
+//! changing this file only.
+
+use serde::{Serialize, de::DeserializeOwned};
+
+/// Why bytes could not be decoded into a message.
+#[derive(Debug, thiserror::Error)]
+pub enum DecodeError {
+    /// The bytes are not a valid encoding of the expected type.
+    #[error("malformed message: {0}")]
+    Malformed(String),
+    /// A valid message was followed by bytes that belong to nothing.
+    #[error("{extra} trailing bytes after a {used}-byte message")]
+    TrailingBytes { used: usize, extra: usize },
+}
+
+fn config() -> bincode::config::Configuration {
+    bincode::config::standard()
+}
+
+/// Encodes a message.
+pub fn encode<T: Serialize>(msg: &T) -> Vec<u8> {
+    bincode::serde::encode_to_vec(msg, config()).expect("messages always encode")
+}
+
+/// Decodes a message, rejecting trailing bytes.
+pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, DecodeError> {
+    let (msg, used) = bincode::serde::decode_from_slice(bytes, config())
+        .map_err(|e| DecodeError::Malformed(e.to_string()))?;
+    if used != bytes.len() {
+        return Err(DecodeError::TrailingBytes {
+            used,
+            extra: bytes.len() - used,
+        });
+    }
+    Ok(msg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Point, Pose};
+    use crate::messages::{Command, PeerUpdate};
+
+    #[test]
+    fn round_trip_and_trailing_bytes() {
+        let p = PeerUpdate {
+            t: 12,
+            from: 3,
+            pose: Pose {
+                pos: Point::new(0.5, 0.25),
+                heading: 1.0,
+            },
+            seen: vec![1, 2, 99],
+            passed: vec![7],
+            plan_hash: 0xDEAD_BEEF,
+        };
+        let mut bytes = encode(&p);
+        assert_eq!(decode::<PeerUpdate>(&bytes).unwrap(), p);
+        bytes.push(0);
+        assert!(matches!(
+            decode::<PeerUpdate>(&bytes),
+            Err(DecodeError::TrailingBytes { extra: 1, .. })
+        ));
+        assert!(decode::<Command>(&bytes[..3]).is_err());
+    }
+}

@@ -1,0 +1,18 @@
+//! The message vocabulary of a run, split by direction:
+//! - [`world_to_agent`]: `Tick`, the world's word to one UAV each tick;
+//! - [`agent_to_world`]: `Command`, where the UAV will fly;
+//! - [`agent_to_agent`]: `PeerUpdate`, what a UAV tells its peers.
+//!
+//! [`codec`] holds the one encode/decode pair every transport uses.
+
+pub mod agent_to_agent;
+pub mod agent_to_world;
+pub mod codec;
+pub mod world_to_agent;
+
+pub use agent_to_agent::PeerUpdate;
+pub use agent_to_world::Command;
+pub use world_to_agent::Tick as TickMsg;
+
+/// Identity of a UAV within a run: `0..uav_count`.
+pub type UavId = u32;

@@ -1,0 +1,24 @@
+//! World → agent.
+
+use super::UavId;
+use crate::age_map::Tick as TickNo;
+use crate::geometry::Pose;
+use crate::grid::CellId;
+use serde::{Deserialize, Serialize};
+
+/// Tick `t` for one UAV: its true pose after the last integration and the
+/// cells its footprint swept during it (at `t = 0`: the cells under its
+/// start position), split as [`crate::sensor::Sweep`] credits them. The
+/// agent decides its `Command(t)` from this.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Tick {
+    pub t: TickNo,
+    pub uav: UavId,
+    pub pose: Pose,
+    /// Seen at `t` (under the UAV now).
+    pub seen: Vec<CellId>,
+    /// Seen at `t - 1` (passed over during the last integration).
+    pub passed: Vec<CellId>,
+    /// Last tick of the run; the agent may exit after answering it.
+    pub last: bool,
+}
