@@ -5,6 +5,7 @@
 //! no files, no clock. The runtime in `surveil-coordinator` drives it.
 
 pub mod age_map;
+pub mod failure;
 pub mod geometry;
 pub mod grid;
 pub mod messages;

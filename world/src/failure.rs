@@ -1,0 +1,260 @@
+//! Failure plans and the referee that records what happened to them.
+//!
+//! A scenario may plan failures ([`FailureSpec`]): a UAV *crashes* (the
+//! aircraft and its computer are gone) or goes *silent* (it keeps flying
+//! toward its last commanded target, but its radio sends nothing). The
+//! plan is pure data; every run mode applies it through the same sans-IO
+//! [`Referee`], so that the ticks recorded are identical in all modes:
+//!
+//! - a crash planned for tick `T` is injected by the world at the *start*
+//!   of tick `T`, before `Tick(T)` is published: the vehicle stops flying
+//!   and seeing, and the runtime stops its agent (kills the process, ends
+//!   the thread). Its `PeerUpdate(T-1)` was already delivered;
+//! - a UAV silent from tick `T` answers nothing from `Tick(T)` on: no
+//!   `PeerUpdate(T)`, no `Command(T)`;
+//! - the world never peeks at the plan to *detect* a failure: any UAV it
+//!   still expects whose `Command(t)` is missing when the deadline of
+//!   tick `t` passes is declared failed at `t`, and is not waited for
+//!   again. Both planned kinds are therefore detected at their planned
+//!   tick, in every mode; a healthy agent that is merely late is declared
+//!   too and recorded as an *unplanned* failure (a missed deadline is an
+//!   event, never silently absorbed).
+//!
+//! A declared UAV that still flies (silent, or unplanned) keeps its last
+//! target: the world holds it, as it does for any missing command.
+
+use crate::age_map::Tick;
+use crate::messages::{Command, UavId};
+use crate::world::World;
+use serde::{Deserialize, Serialize};
+
+/// How a UAV fails.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FailureKind {
+    /// Vehicle and agent are gone: it stops flying, seeing and talking.
+    Crash,
+    /// The radio is dead: the vehicle flies on toward its last target,
+    /// the agent sends nothing.
+    Silent,
+}
+
+/// One planned failure, as a scenario's `[[failures]]` entry names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct FailureSpec {
+    pub uav: UavId,
+    /// The first tick at which the UAV is failed.
+    pub tick: Tick,
+    pub kind: FailureKind,
+}
+
+/// Why a failure plan cannot be used.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FailurePlanError {
+    /// The plan names a UAV the run does not have.
+    #[error("failure for uav {uav}, but the run has only {count} UAVs")]
+    NoSuchUav { uav: UavId, count: usize },
+    /// The plan fails one UAV twice.
+    #[error("uav {uav} is planned to fail twice")]
+    Twice { uav: UavId },
+    /// Tick 0 has no previous tick to hold a target from; failures start
+    /// at tick 1 or later.
+    #[error("failure of uav {uav} at tick {tick}: failures start at tick 1")]
+    TooEarly { uav: UavId, tick: Tick },
+}
+
+/// A validated failure plan: at most one failure per UAV, sorted by
+/// `(tick, uav)`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FailurePlan {
+    specs: Vec<FailureSpec>,
+}
+
+impl FailurePlan {
+    pub fn new(specs: &[FailureSpec], uav_count: usize) -> Result<Self, FailurePlanError> {
+        let mut sorted = specs.to_vec();
+        sorted.sort_by_key(|s| (s.tick, s.uav));
+        for (i, s) in sorted.iter().enumerate() {
+            if s.uav as usize >= uav_count {
+                return Err(FailurePlanError::NoSuchUav {
+                    uav: s.uav,
+                    count: uav_count,
+                });
+            }
+            if s.tick < 1 {
+                return Err(FailurePlanError::TooEarly {
+                    uav: s.uav,
+                    tick: s.tick,
+                });
+            }
+            if sorted[..i].iter().any(|o| o.uav == s.uav) {
+                return Err(FailurePlanError::Twice { uav: s.uav });
+            }
+        }
+        Ok(Self { specs: sorted })
+    }
+
+    pub fn specs(&self) -> &[FailureSpec] {
+        &self.specs
+    }
+
+    /// The planned failure of one UAV, if any.
+    pub fn of(&self, uav: UavId) -> Option<FailureSpec> {
+        self.specs.iter().copied().find(|s| s.uav == uav)
+    }
+
+    /// UAVs whose crash is injected at the start of tick `t`, by id.
+    pub fn crashes_at(&self, t: Tick) -> impl Iterator<Item = UavId> + '_ {
+        self.specs
+            .iter()
+            .filter(move |s| s.tick == t && s.kind == FailureKind::Crash)
+            .map(|s| s.uav)
+    }
+
+    /// Whether `uav`'s agent must stay silent when it handles `Tick(t)`.
+    pub fn silent(&self, uav: UavId, t: Tick) -> bool {
+        self.of(uav)
+            .is_some_and(|s| s.kind == FailureKind::Silent && t >= s.tick)
+    }
+}
+
+/// One failure the world declared.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FailureRecord {
+    pub uav: UavId,
+    /// The planned kind; `None` for an agent that missed its deadline
+    /// without a plan.
+    pub kind: Option<FailureKind>,
+    /// The planned tick, if planned.
+    pub planned: Option<Tick>,
+    /// The tick whose `Command` was missing at the deadline.
+    pub detected: Tick,
+}
+
+/// Whether replicated planners agreed, over the whole run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PlanAgreement {
+    /// Ticks at which the accepted commands carried more than one
+    /// distinct `plan_hash`.
+    pub disagreeing_ticks: u64,
+    pub first_disagreement: Option<Tick>,
+}
+
+/// What the referee recorded: deterministic, mode-independent events.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RunEvents {
+    /// Declared failures, in order of detection (then id).
+    pub failures: Vec<FailureRecord>,
+    /// `(tick, uav)` pairs whose awaited `Command` was missing at the
+    /// deadline: one per declared failure, since a declared UAV is not
+    /// awaited again.
+    pub deadline_misses: u64,
+    pub plan_agreement: PlanAgreement,
+}
+
+/// The world side of the failure protocol, as a sans-IO state machine.
+/// Per tick: [`Referee::begin_tick`] (inject crashes), publish the ticks,
+/// collect commands until every [`Referee::awaited`] UAV answered or the
+/// deadline passed, then [`Referee::end_tick`].
+#[derive(Clone, Debug)]
+pub struct Referee {
+    plan: FailurePlan,
+    /// Tick at which each UAV was declared failed.
+    declared: Vec<Option<Tick>>,
+    events: RunEvents,
+}
+
+impl Referee {
+    pub fn new(plan: FailurePlan, uav_count: usize) -> Self {
+        Self {
+            plan,
+            declared: vec![None; uav_count],
+            events: RunEvents::default(),
+        }
+    }
+
+    pub fn plan(&self) -> &FailurePlan {
+        &self.plan
+    }
+
+    /// Injects the crashes planned for the world's current tick into the
+    /// world and returns them, so the runtime stops those agents before
+    /// publishing the tick.
+    pub fn begin_tick(&mut self, world: &mut World) -> Vec<UavId> {
+        let crashes: Vec<UavId> = self.plan.crashes_at(world.now()).collect();
+        for &u in &crashes {
+            world.fail(u);
+        }
+        crashes
+    }
+
+    /// UAVs whose `Command` the world waits for: every UAV not yet
+    /// declared failed, sorted. A crashed UAV stays here until its
+    /// missing command declares it.
+    pub fn awaited(&self) -> Vec<UavId> {
+        (0..self.declared.len() as UavId)
+            .filter(|&u| self.declared[u as usize].is_none())
+            .collect()
+    }
+
+    pub fn is_declared(&self, uav: UavId) -> bool {
+        self.declared[uav as usize].is_some()
+    }
+
+    /// Closes the world's current tick with the commands that arrived
+    /// before the deadline (any order, duplicates and strays allowed):
+    /// declares the awaited UAVs that did not answer, records plan
+    /// agreement among the accepted commands, and steps the world.
+    /// Returns the UAVs declared now.
+    pub fn end_tick(&mut self, world: &mut World, arrived: &[Command]) -> Vec<UavId> {
+        let now = world.now();
+        let mut accepted: Vec<Command> = vec![];
+        for c in arrived {
+            let known = (c.uav as usize) < self.declared.len();
+            if c.t == now
+                && known
+                && !self.is_declared(c.uav)
+                && !accepted.iter().any(|a| a.uav == c.uav)
+            {
+                accepted.push(c.clone());
+            }
+        }
+        accepted.sort_by_key(|c| c.uav);
+        let missing: Vec<UavId> = self
+            .awaited()
+            .into_iter()
+            .filter(|&u| !accepted.iter().any(|c| c.uav == u))
+            .collect();
+        for &u in &missing {
+            self.declared[u as usize] = Some(now);
+            let planned = self.plan.of(u).filter(|s| s.tick <= now);
+            self.events.failures.push(FailureRecord {
+                uav: u,
+                kind: planned.map(|s| s.kind),
+                planned: planned.map(|s| s.tick),
+                detected: now,
+            });
+            self.events.deadline_misses += 1;
+        }
+        if accepted.windows(2).any(|w| w[0].plan_hash != w[1].plan_hash) {
+            let pa = &mut self.events.plan_agreement;
+            pa.disagreeing_ticks += 1;
+            pa.first_disagreement.get_or_insert(now);
+        }
+        world.step(&accepted);
+        missing
+    }
+
+    pub fn events(&self) -> &RunEvents {
+        &self.events
+    }
+
+    pub fn into_events(self) -> RunEvents {
+        self.events
+    }
+}
+
+#[cfg(test)]
+#[path = "failure_tests.rs"]
+mod tests;

@@ -1,0 +1,138 @@
+//! Tests of the failure plan and the referee.
+
+use super::*;
+use crate::geometry::{Point, Pose};
+use crate::grid::Grid;
+use crate::motion::MotionSpec;
+use crate::world::WorldConfig;
+use crate::AgeMap;
+
+fn world(uavs: u32) -> World {
+    let grid = Grid::new(4, 4, 1.0);
+    let cfg = WorldConfig {
+        grid,
+        r_sensor: 0.5,
+        speed: 1.0,
+        motion: MotionSpec::Kinematic,
+        ticks: 50,
+    };
+    let starts: Vec<Pose> = (0..uavs)
+        .map(|i| Pose {
+            pos: grid.centre(i),
+            heading: 0.0,
+        })
+        .collect();
+    World::new(cfg, &starts, AgeMap::for_grid(&grid))
+}
+
+fn cmd(t: Tick, uav: UavId, hash: u64) -> Command {
+    Command {
+        t,
+        uav,
+        target: Point::new(3.5, 3.5),
+        plan_hash: hash,
+    }
+}
+
+fn spec(uav: UavId, tick: Tick, kind: FailureKind) -> FailureSpec {
+    FailureSpec { uav, tick, kind }
+}
+
+#[test]
+fn plan_rejects_unknown_uav_duplicates_and_tick_zero() {
+    let c = FailureKind::Crash;
+    assert!(matches!(
+        FailurePlan::new(&[spec(3, 5, c)], 3),
+        Err(FailurePlanError::NoSuchUav { uav: 3, count: 3 })
+    ));
+    assert!(matches!(
+        FailurePlan::new(&[spec(1, 5, c), spec(1, 9, FailureKind::Silent)], 3),
+        Err(FailurePlanError::Twice { uav: 1 })
+    ));
+    assert!(matches!(
+        FailurePlan::new(&[spec(0, 0, c)], 3),
+        Err(FailurePlanError::TooEarly { .. })
+    ));
+}
+
+#[test]
+fn spec_parses_kebab_case_and_rejects_unknown_fields() {
+    let s: FailureSpec = serde_json::from_str(r#"{"uav":1,"tick":200,"kind":"silent"}"#).unwrap();
+    assert_eq!(s, spec(1, 200, FailureKind::Silent));
+    let extra = r#"{"uav":1,"tick":2,"kind":"crash","x":0}"#;
+    assert!(serde_json::from_str::<FailureSpec>(extra).is_err());
+    let caps = r#"{"uav":1,"tick":2,"kind":"Crash"}"#;
+    assert!(serde_json::from_str::<FailureSpec>(caps).is_err());
+}
+
+#[test]
+fn crash_is_injected_at_its_tick_and_detected_by_the_missing_command() {
+    let plan = FailurePlan::new(&[spec(1, 3, FailureKind::Crash)], 2).unwrap();
+    let mut w = world(2);
+    let mut r = Referee::new(plan, 2);
+    for t in 0..3 {
+        assert!(r.begin_tick(&mut w).is_empty());
+        assert_eq!(r.awaited(), vec![0, 1]);
+        assert!(r.end_tick(&mut w, &[cmd(t, 0, 0), cmd(t, 1, 0)]).is_empty());
+    }
+    assert_eq!(r.begin_tick(&mut w), vec![1]);
+    assert!(!w.is_alive(1));
+    assert_eq!(w.tick_messages().len(), 1, "no Tick for the crashed UAV");
+    assert_eq!(r.awaited(), vec![0, 1], "still awaited until detected");
+    assert_eq!(r.end_tick(&mut w, &[cmd(3, 0, 0)]), vec![1]);
+    assert_eq!(r.awaited(), vec![0]);
+    let e = r.events();
+    assert_eq!(e.deadline_misses, 1);
+    assert_eq!(
+        e.failures,
+        vec![FailureRecord {
+            uav: 1,
+            kind: Some(FailureKind::Crash),
+            planned: Some(3),
+            detected: 3
+        }]
+    );
+}
+
+#[test]
+fn silent_uav_keeps_flying_and_unplanned_miss_is_recorded() {
+    let plan = FailurePlan::new(&[spec(0, 1, FailureKind::Silent)], 2).unwrap();
+    assert!(!plan.silent(0, 0) && plan.silent(0, 1) && plan.silent(0, 7));
+    assert!(!plan.silent(1, 7));
+    let mut w = world(2);
+    let mut r = Referee::new(plan, 2);
+    r.begin_tick(&mut w);
+    r.end_tick(&mut w, &[cmd(0, 0, 0), cmd(0, 1, 0)]);
+    let before = w.pose(0).pos;
+    r.begin_tick(&mut w);
+    // UAV 0 silent; UAV 1 late (its command is for the wrong tick).
+    assert_eq!(r.end_tick(&mut w, &[cmd(0, 1, 0)]), vec![0, 1]);
+    assert!(w.is_alive(0));
+    assert_ne!(w.pose(0).pos, before, "silent UAV flies on");
+    let f = &r.events().failures;
+    assert_eq!(f[0].kind, Some(FailureKind::Silent));
+    assert_eq!((f[1].uav, f[1].kind, f[1].detected), (1, None, 1));
+    // Declared UAVs are ignored from now on.
+    r.begin_tick(&mut w);
+    assert!(r.awaited().is_empty());
+    assert!(r.end_tick(&mut w, &[cmd(2, 1, 0)]).is_empty());
+    assert_eq!(r.events().deadline_misses, 2);
+}
+
+#[test]
+fn plan_hash_disagreement_is_counted_from_its_first_tick() {
+    let mut w = world(3);
+    let mut r = Referee::new(FailurePlan::default(), 3);
+    let hashes = [[5, 5, 5], [5, 6, 5], [1, 1, 1], [2, 2, 3]];
+    for (t, h) in hashes.iter().enumerate() {
+        let t = t as Tick;
+        r.begin_tick(&mut w);
+        // Duplicates of a UAV's command count once (the first).
+        let mut cs: Vec<Command> = (0..3).map(|u| cmd(t, u, h[u as usize])).collect();
+        cs.push(cmd(t, 0, 99));
+        r.end_tick(&mut w, &cs);
+    }
+    let pa = r.events().plan_agreement;
+    assert_eq!(pa.disagreeing_ticks, 2);
+    assert_eq!(pa.first_disagreement, Some(1));
+}
