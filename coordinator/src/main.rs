@@ -2,8 +2,22 @@ use surveil_agents::{AgentConfig, PolicySpec};
 use surveil_coordinator::run::{TrialSetup, inline::run_trial};
 use surveil_world::rng::{Purpose, stream, uniform};
 use surveil_world::*;
+#[derive(clap::Parser)]
+struct ChildCli {
+    #[command(flatten)]
+    args: surveil_coordinator::run::processes::ChildArgs,
+}
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if args.get(1).map(String::as_str) == Some("child") {
+        use clap::Parser;
+        let c = ChildCli::parse_from(&args[1..]);
+        if let Err(e) = surveil_coordinator::run::processes::child_main(&c.args) {
+            eprintln!("surveil child: {e:#}");
+            std::process::exit(1);
+        }
+        return;
+    }
     let n: u32 = args[1].parse().unwrap();
     let v: f64 = args[2].parse().unwrap();
     let centres = args[3] == "c";
@@ -47,6 +61,8 @@ fn main() {
             }],
             warmup: 2000,
             record_paths: false,
+            failures: vec![],
+            deadline_ms: 1000,
         };
         worst.push(run_trial(&setup).metrics.worst_age as f64);
     }

@@ -1,14 +1,26 @@
-//! Run modes. There is one so far:
-//! - [`inline`]: world and agents driven in one thread, message by message.
+//! Run modes. There are three, and for one setup they must produce the
+//! same [`TrialOutcome`] (metrics and events; only [`Timing`] differs):
+//! - [`inline`]: world and agents driven in one thread, message by message;
+//! - [`threads`]: the world and every agent on their own thread, talking
+//!   over crossbeam channels;
+//! - [`processes`]: one world process and one process per UAV, talking
+//!   over iceoryx2 shared memory.
+//!
+//! [`lockstep`] is the world-side loop the two concurrent modes share.
 
 pub mod inline;
+pub mod lockstep;
+pub mod processes;
+pub mod threads;
 
+use serde::{Deserialize, Serialize};
 use surveil_agents::AgentConfig;
+use surveil_world::failure::{FailureSpec, RunEvents};
 use surveil_world::{AgeMap, Pose, WorldConfig};
 
 /// Everything one trial needs, fully resolved from a scenario and a seed:
 /// the same value drives every run mode.
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct TrialSetup {
     pub trial: u64,
     pub world: WorldConfig,
@@ -19,12 +31,110 @@ pub struct TrialSetup {
     pub warmup: i64,
     /// Keep the UAV paths for pictures.
     pub record_paths: bool,
+    /// Planned failures (scenario `[[failures]]`).
+    #[serde(default)]
+    pub failures: Vec<FailureSpec>,
+    /// How long the world waits for each tick's commands, in ms
+    /// (scenario `[runtime] deadline_ms`).
+    #[serde(default = "default_deadline_ms")]
+    pub deadline_ms: u64,
 }
 
-/// What a trial produced.
-#[derive(Clone, Debug)]
+/// 1000 ms: a healthy agent answers in well under a millisecond, so a
+/// miss means a failure, not a slow tick, even on a loaded 2-core machine
+/// running 30 agent processes; the cost is one second of waiting per
+/// planned failure, paid once since a declared UAV is not awaited again.
+pub const DEFAULT_DEADLINE_MS: u64 = 1000;
+
+fn default_deadline_ms() -> u64 {
+    DEFAULT_DEADLINE_MS
+}
+
+/// What a trial produced. Everything except `timing` depends only on the
+/// setup: it is identical in every mode and every run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct TrialOutcome {
     pub series: surveil_world::metrics::Series,
     pub metrics: surveil_world::metrics::RunMetrics,
     pub paths: Option<Vec<Vec<surveil_world::Point>>>,
+    /// Failures, deadline misses and plan agreement.
+    pub events: RunEvents,
+    /// Wall-clock figures: never part of `summary.json`, which must be
+    /// byte-identical across modes and runs.
+    pub timing: Timing,
+}
+
+/// Wall-clock figures of one trial (all zero in inline mode, which has
+/// no messaging to measure except the whole run).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Timing {
+    /// The mode that measured them (`inline`, `threads`, `processes`).
+    pub mode: String,
+    /// Wall time of the lockstep loop, tick 0 to the end, in ms.
+    pub run_ms: f64,
+    /// Time from publishing `Tick(t)` to holding every awaited
+    /// `Command(t)`, per tick, in µs: mean, median, 99th percentile, max.
+    pub tick_latency_us: LatencyStats,
+    /// Per declared failure `(uav, ms)`: from the crash injection (or, for
+    /// a silent or late UAV, from publishing the tick it missed) to the
+    /// declaration.
+    pub detection_ms: Vec<(u32, f64)>,
+}
+
+/// Summary of a latency sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct LatencyStats {
+    pub mean: f64,
+    pub p50: f64,
+    pub p99: f64,
+    pub max: f64,
+}
+
+impl LatencyStats {
+    /// Summarises a sample (any order); all zero when empty.
+    pub fn of(sample: &mut [f64]) -> Self {
+        if sample.is_empty() {
+            return Self::default();
+        }
+        sample.sort_by(f64::total_cmp);
+        let at = |q: f64| sample[((sample.len() - 1) as f64 * q).round() as usize];
+        Self {
+            mean: sample.iter().sum::<f64>() / sample.len() as f64,
+            p50: at(0.5),
+            p99: at(0.99),
+            max: sample[sample.len() - 1],
+        }
+    }
+}
+
+/// Why a threads or processes trial could not run to its end.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The setup's failure plan is invalid.
+    #[error("invalid failure plan: {0}")]
+    Plan(#[from] surveil_world::failure::FailurePlanError),
+    /// A transport could not be set up or used.
+    #[error("transport: {0}")]
+    Transport(#[from] crate::transport::TransportError),
+    /// A message could not be decoded.
+    #[error("undecodable {what}: {source}")]
+    Decode {
+        what: &'static str,
+        source: surveil_world::messages::codec::DecodeError,
+    },
+    /// A file of the run directory could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        path: std::path::PathBuf,
+        source: std::io::Error,
+    },
+    /// A child process could not be started, or ended badly.
+    #[error("{role} process: {detail}")]
+    Child { role: String, detail: String },
+    /// An agent thread panicked.
+    #[error("agent thread {uav} panicked")]
+    AgentPanic { uav: u32 },
+    /// Something did not happen within its bound.
+    #[error("timed out after {ms} ms waiting for {what}")]
+    Timeout { what: String, ms: u64 },
 }

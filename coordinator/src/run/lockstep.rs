@@ -1,0 +1,171 @@
+//! The lockstep loops of the concurrent run modes, written once over the
+//! transport traits: [`drive_world`] runs the world's side (ticks out,
+//! commands in up to the deadline, failures injected and declared by the
+//! sans-IO [`Referee`]), [`drive_agent`] one agent's side. Threads and
+//! processes mode differ only in where these run and which transport they
+//! are given; inline mode follows the same protocol without a transport.
+
+use super::{LatencyStats, RunError, Timing, TrialOutcome, TrialSetup};
+use crate::transport::{AgentLink, TransportError, WorldLink};
+use std::time::{Duration, Instant};
+use surveil_agents::{Agent, AgentConfig};
+use surveil_world::World;
+use surveil_world::failure::{FailurePlan, Referee};
+use surveil_world::messages::codec::{decode, encode};
+use surveil_world::messages::{Command, PeerUpdate, TickMsg, UavId};
+
+/// How long the world waits for every agent to connect before tick 0.
+/// 30 s: starting 30 agent processes on a loaded 2-core machine takes a
+/// few seconds; more than this means something is broken.
+pub const READY_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// While commands are missing, how often the world asks whether the
+/// missing agents are gone (crashed), to stop waiting early. It changes
+/// only the wall time of a detection, never its tick.
+const GONE_POLL: Duration = Duration::from_millis(2);
+
+/// How long an agent waits for its next tick before giving up: the
+/// world's start-up bound plus two deadlines (a tick can take at most one
+/// deadline plus the world's own step).
+pub fn agent_idle_bound(setup: &TrialSetup) -> Duration {
+    READY_TIMEOUT + Duration::from_millis(2 * setup.deadline_ms.max(1))
+}
+
+fn decode_as<T: serde::de::DeserializeOwned>(what: &'static str, b: &[u8]) -> Result<T, RunError> {
+    decode(b).map_err(|source| RunError::Decode { what, source })
+}
+
+/// Runs the world's side of a trial over `link` and returns the outcome.
+pub fn drive_world<L: WorldLink>(
+    setup: &TrialSetup,
+    link: &mut L,
+    mode: &str,
+) -> Result<TrialOutcome, RunError> {
+    let n = setup.agents.len();
+    let plan = FailurePlan::new(&setup.failures, n)?;
+    let mut world = World::new(setup.world.clone(), &setup.starts, setup.initial.clone());
+    if setup.record_paths {
+        world.record_paths();
+    }
+    let mut referee = Referee::new(plan, n);
+    link.wait_ready(READY_TIMEOUT)?;
+    let deadline = Duration::from_millis(setup.deadline_ms);
+    let mut latency = Vec::with_capacity(setup.world.ticks.max(0) as usize);
+    let mut detection = vec![];
+    let mut injected: Vec<Option<Instant>> = vec![None; n];
+    let mut commands: Vec<Command> = Vec::with_capacity(n);
+    let start = Instant::now();
+    while !world.finished() {
+        let t = world.now();
+        for u in referee.begin_tick(&mut world) {
+            link.crash(u)?;
+            injected[u as usize] = Some(Instant::now());
+        }
+        let sent = Instant::now();
+        for tick in world.tick_messages() {
+            link.send_tick(tick.uav, &encode(&tick))?;
+        }
+        link.wake_agents()?;
+        commands.clear();
+        let complete = collect(link, t, referee.awaited(), sent + deadline, &mut commands)?;
+        if complete {
+            latency.push(sent.elapsed().as_secs_f64() * 1e6);
+        }
+        for u in referee.end_tick(&mut world, &commands) {
+            let from = injected[u as usize].unwrap_or(sent);
+            detection.push((u, from.elapsed().as_secs_f64() * 1e3));
+        }
+    }
+    let run_ms = start.elapsed().as_secs_f64() * 1e3;
+    Ok(TrialOutcome {
+        metrics: world.series().summarise(setup.warmup),
+        series: world.series().clone(),
+        paths: world.paths().map(|p| p.to_vec()),
+        events: referee.into_events(),
+        timing: Timing {
+            mode: mode.to_string(),
+            run_ms,
+            tick_latency_us: LatencyStats::of(&mut latency),
+            detection_ms: detection,
+        },
+    })
+}
+
+/// Collects `Command(t)`s into `out` until every UAV of `pending` answered,
+/// the deadline passed, or every UAV still missing is known gone. Returns
+/// whether all answered.
+fn collect<L: WorldLink>(
+    link: &mut L,
+    t: surveil_world::Tick,
+    mut pending: Vec<UavId>,
+    until: Instant,
+    out: &mut Vec<Command>,
+) -> Result<bool, RunError> {
+    while !pending.is_empty() {
+        let slice = until.min(Instant::now() + GONE_POLL);
+        match link.recv_command(slice)? {
+            Some(bytes) => {
+                let c: Command = decode_as("command", &bytes)?;
+                if c.t == t {
+                    pending.retain(|&u| u != c.uav);
+                    out.push(c);
+                }
+            }
+            None => {
+                if Instant::now() >= until || pending.iter().all(|&u| link.agent_gone(u)) {
+                    return Ok(false);
+                }
+            }
+        }
+    }
+    Ok(true)
+}
+
+/// Runs one agent over `link` until the world is gone (after the last
+/// tick, or a crash closing the link), or (an error) until no tick came
+/// for `idle`. A silent agent (per
+/// `plan`) keeps receiving but sends nothing.
+pub fn drive_agent<L: AgentLink>(
+    cfg: AgentConfig,
+    plan: &FailurePlan,
+    link: &mut L,
+    idle: Duration,
+) -> Result<(), RunError> {
+    let uav = cfg.uav;
+    let mut agent = Agent::new(cfg);
+    let mut raw = vec![];
+    let mut updates: Vec<PeerUpdate> = vec![];
+    loop {
+        let bytes = match link.recv_tick(Instant::now() + idle) {
+            Ok(Some(b)) => b,
+            Ok(None) => {
+                return Err(RunError::Timeout {
+                    what: format!("a tick for agent {uav}"),
+                    ms: idle.as_millis() as u64,
+                });
+            }
+            Err(TransportError::Closed) => return Ok(()),
+            Err(e) => return Err(e.into()),
+        };
+        let tick: TickMsg = decode_as("tick", &bytes)?;
+        raw.clear();
+        link.drain_peers(&mut raw)?;
+        updates.clear();
+        for b in &raw {
+            updates.push(decode_as("peer update", b)?);
+        }
+        // Arrival order differs between runs; hearing order must not.
+        updates.sort_by_key(|u| (u.t, u.from));
+        if !plan.silent(uav, tick.t) {
+            for u in &updates {
+                agent.hear(u);
+            }
+            let (update, command) = agent.on_tick(&tick);
+            link.broadcast(&encode(&update))?;
+            link.send_command(&encode(&command))?;
+        }
+        // After the last tick the agent stays until the world is gone:
+        // its command must outlive nothing, and leaving first could drop
+        // a sample the world has not read yet.
+    }
+}

@@ -1,0 +1,50 @@
+//! Threads mode: the world on the calling thread and every agent on a
+//! thread of its own, talking over the crossbeam-channel transport. A
+//! crash ends the agent's thread (its tick channel is closed under it);
+//! a silent agent's thread keeps receiving and sends nothing.
+
+use super::lockstep::{agent_idle_bound, drive_agent, drive_world};
+use super::{RunError, TrialOutcome, TrialSetup};
+use crate::transport::channel;
+use surveil_world::failure::FailurePlan;
+
+/// Runs one trial in threads mode.
+pub fn run_trial(setup: &TrialSetup) -> Result<TrialOutcome, RunError> {
+    let plan = FailurePlan::new(&setup.failures, setup.agents.len())?;
+    let (mut world_link, agent_links) = channel::link(setup.agents.len());
+    let idle = agent_idle_bound(setup);
+    std::thread::scope(|s| {
+        let handles: Vec<_> = agent_links
+            .into_iter()
+            .zip(&setup.agents)
+            .map(|(mut link, cfg)| {
+                let plan = &plan;
+                std::thread::Builder::new()
+                    .name(format!("agent-{}", cfg.uav))
+                    .spawn_scoped(s, move || drive_agent(cfg.clone(), plan, &mut link, idle))
+                    .expect("spawning an agent thread")
+            })
+            .collect();
+        let outcome = drive_world(setup, &mut world_link, "threads");
+        // Closing the world's end lets agents that never saw their last
+        // tick (silent, declared, or after an error) end.
+        drop(world_link);
+        let mut first_err = None;
+        for (uav, h) in handles.into_iter().enumerate() {
+            match h.join() {
+                Ok(Ok(())) => {}
+                Ok(Err(e)) => {
+                    first_err.get_or_insert(e);
+                }
+                Err(_) => {
+                    first_err.get_or_insert(RunError::AgentPanic { uav: uav as u32 });
+                }
+            }
+        }
+        let outcome = outcome?;
+        match first_err {
+            Some(e) => Err(e),
+            None => Ok(outcome),
+        }
+    })
+}

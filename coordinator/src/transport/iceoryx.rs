@@ -1,0 +1,272 @@
+//! The inter-process transport: iceoryx2 0.10 shared-memory services.
+//!
+//! Services of one run, every name under `surveil/<run id>/` so that two
+//! runs on one machine never see each other:
+//! - `tick/<k>`: world → agent `k`, one publisher, one subscriber;
+//! - `cmd/<k>`: agent `k` → world (one service per agent, so the world
+//!   can tell *which* agent died from its publisher count);
+//! - `peer`: every agent publishes, every agent subscribes;
+//! - events `tick-ready` (world wakes all agents once per step) and
+//!   `cmd-ready` (each agent wakes the world after its command). Peer
+//!   updates need no event: see the lockstep argument in the module
+//!   above.
+//!
+//! Payloads are `[u8]` slices holding codec bytes, with a dynamic
+//! (power-of-two) allocation so a large tick never fails to loan. Every
+//! service is sized for the swarm and has safe overflow *off*: in
+//! lockstep a reader never falls behind, and overwriting would silently
+//! lose a message. A full queue can then only belong to a dead reader, so
+//! publishers discard rather than block (`DiscardData`).
+//!
+//! Only [`IoxServices::create`] creates services (in the coordinator,
+//! before any child starts): QoS is fixed by the creator, so children
+//! only open. Ports are `!Send`: each endpoint is opened on the thread
+//! that uses it.
+
+use super::{AgentLink, TransportError, WorldLink};
+use iceoryx2::port::listener::Listener;
+use iceoryx2::port::notifier::Notifier;
+use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::prelude::*;
+use iceoryx2::service::port_factory::event::PortFactory as EventFactory;
+use iceoryx2::service::port_factory::publish_subscribe::PortFactory as TopicFactory;
+use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+use surveil_world::messages::UavId;
+
+type Svc = ipc::Service;
+type Topic = TopicFactory<Svc, [u8], ()>;
+
+/// Bytes first reserved per sample: a tick or peer update of a 5×5-cell
+/// footprint is ~100 bytes; larger ones grow the segment by powers of two.
+const INITIAL_SLICE: usize = 1024;
+
+/// The file prefix used unless a run asks for another: distinct from
+/// iceoryx2's default `iox2_`, so surveil's files are recognisable.
+pub const DEFAULT_PREFIX: &str = "surveil_";
+
+/// Identity and size of one run's services; passed to the children.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct IoxRun {
+    /// Unique per run: coordinator pid, a process-wide counter, and the
+    /// wall clock at creation.
+    pub run_id: String,
+    pub agents: usize,
+    /// iceoryx2 `global.prefix` of every file the run creates.
+    pub prefix: String,
+}
+
+fn iox<E: std::fmt::Debug>(op: impl Into<String>) -> impl FnOnce(E) -> TransportError {
+    let op = op.into();
+    move |e| TransportError::Iceoryx {
+        op,
+        detail: format!("{e:?}"),
+    }
+}
+
+/// Keeps iceoryx2 quiet unless `IOX2_LOG_LEVEL` asks otherwise (it warns
+/// "No config file was loaded" at every start, and we load none on
+/// purpose: the config is built in code).
+pub fn quiet_logs() {
+    set_log_level_from_env_or(LogLevel::Error);
+}
+
+impl IoxRun {
+    pub fn new(agents: usize, prefix: &str) -> Self {
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos() as u64)
+            .unwrap_or(0);
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        Self {
+            run_id: format!("{}-{n}-{nanos:x}", std::process::id()),
+            agents,
+            prefix: prefix.to_string(),
+        }
+    }
+
+    /// The iceoryx2 config of this run: defaults plus the prefix.
+    pub fn config(&self) -> Result<Config, TransportError> {
+        config_for(&self.prefix)
+    }
+
+    fn name(&self, what: &str) -> Result<ServiceName, TransportError> {
+        let s = format!("surveil/{}/{what}", self.run_id);
+        ServiceName::new(&s).map_err(iox(format!("service name {s}")))
+    }
+
+    /// A node of this run; `role` names it (`world`, `agent-3`, ...).
+    pub fn node(&self, role: &str) -> Result<Node<Svc>, TransportError> {
+        node_with(&self.config()?, &format!("surveil-{}-{role}", self.run_id))
+    }
+}
+
+/// The iceoryx2 config for a file prefix.
+pub fn config_for(prefix: &str) -> Result<Config, TransportError> {
+    let mut cfg = Config::default();
+    cfg.global.prefix =
+        FileName::new(prefix.as_bytes()).map_err(iox(format!("file prefix {prefix:?}")))?;
+    Ok(cfg)
+}
+
+fn node_with(cfg: &Config, name: &str) -> Result<Node<Svc>, TransportError> {
+    let name = NodeName::new(name).map_err(iox("node name"))?;
+    NodeBuilder::new()
+        .name(&name)
+        .config(cfg)
+        // The coordinator owns signals; iceoryx2 must not swallow SIGTERM.
+        .signal_handling_mode(SignalHandlingMode::Disabled)
+        .create::<Svc>()
+        .map_err(iox("create node"))
+}
+
+/// Removes what dead nodes (of crashed runs, killed agents) left behind
+/// under `prefix`. Returns how many were cleaned.
+pub fn cleanup_dead_nodes(prefix: &str) -> Result<u64, TransportError> {
+    let cfg = config_for(prefix)?;
+    let mut cleaned = 0;
+    Node::<Svc>::list(&cfg, |state| {
+        if let NodeState::Dead(view) = state
+            && view.try_remove_stale_resources().is_ok()
+        {
+            cleaned += 1;
+        }
+        CallbackProgression::Continue
+    })
+    .map_err(iox("list nodes"))?;
+    Ok(cleaned)
+}
+
+/// The coordinator's ownership of a run's services: they live until
+/// this is dropped (and every child has let go of them).
+pub struct IoxServices {
+    _topics: Vec<Topic>,
+    _events: Vec<EventFactory<Svc>>,
+    node: Node<Svc>,
+}
+
+impl IoxServices {
+    /// Creates every service of the run, sized for its swarm.
+    pub fn create(run: &IoxRun) -> Result<Self, TransportError> {
+        let node = run.node("coordinator")?;
+        let n = run.agents;
+        let mut topics = vec![];
+        for k in 0..n {
+            // One outstanding message in lockstep; 4 leaves slack for a
+            // late reader without ever overflowing.
+            topics.push(create_topic(&node, run.name(&format!("tick/{k}"))?, 1, 1, 4)?);
+            topics.push(create_topic(&node, run.name(&format!("cmd/{k}"))?, 1, 1, 4)?);
+        }
+        // A reader holds at most n - 1 updates of one tick; 2n + 2 covers
+        // a late peer's update of the previous tick on top.
+        topics.push(create_topic(&node, run.name("peer")?, n, n, 2 * n + 2)?);
+        let events = vec![
+            create_event(&node, run.name("tick-ready")?, 1, n)?,
+            create_event(&node, run.name("cmd-ready")?, n, 1)?,
+        ];
+        Ok(Self {
+            _topics: topics,
+            _events: events,
+            node,
+        })
+    }
+
+    /// Cleans the stale resources of this run's dead children.
+    pub fn cleanup_dead_nodes(&self) -> u64 {
+        self.node.try_cleanup_dead_nodes().cleanups
+    }
+}
+
+fn create_topic(
+    node: &Node<Svc>,
+    name: ServiceName,
+    publishers: usize,
+    subscribers: usize,
+    buffer: usize,
+) -> Result<Topic, TransportError> {
+    node.service_builder(&name)
+        .publish_subscribe::<[u8]>()
+        .max_publishers(publishers)
+        .max_subscribers(subscribers)
+        // The coordinator, the world and every agent may hold it.
+        .max_nodes(publishers + subscribers + 2)
+        .subscriber_max_buffer_size(buffer)
+        .subscriber_max_borrowed_samples(1)
+        .history_size(0)
+        .enable_safe_overflow(false)
+        .create()
+        .map_err(iox(format!("create {name}")))
+}
+
+fn create_event(
+    node: &Node<Svc>,
+    name: ServiceName,
+    notifiers: usize,
+    listeners: usize,
+) -> Result<EventFactory<Svc>, TransportError> {
+    node.service_builder(&name)
+        .event()
+        .max_notifiers(notifiers)
+        .max_listeners(listeners)
+        .max_nodes(notifiers + listeners + 2)
+        .create()
+        .map_err(iox(format!("create {name}")))
+}
+
+fn open_topic(node: &Node<Svc>, name: ServiceName) -> Result<Topic, TransportError> {
+    node.service_builder(&name)
+        .publish_subscribe::<[u8]>()
+        .open()
+        .map_err(iox(format!("open {name}")))
+}
+
+fn open_event(node: &Node<Svc>, name: ServiceName) -> Result<EventFactory<Svc>, TransportError> {
+    node.service_builder(&name)
+        .event()
+        .open()
+        .map_err(iox(format!("open {name}")))
+}
+
+fn publisher(t: &Topic) -> Result<Publisher<Svc, [u8], ()>, TransportError> {
+    t.publisher_builder()
+        .initial_max_slice_len(INITIAL_SLICE)
+        .allocation_strategy(AllocationStrategy::PowerOfTwo)
+        .backpressure_strategy(BackpressureStrategy::DiscardData)
+        .create()
+        .map_err(iox("create publisher"))
+}
+
+fn subscriber(t: &Topic) -> Result<Subscriber<Svc, [u8], ()>, TransportError> {
+    t.subscriber_builder()
+        .create()
+        .map_err(iox("create subscriber"))
+}
+
+fn send(p: &Publisher<Svc, [u8], ()>, msg: &[u8]) -> Result<(), TransportError> {
+    let sample = p.loan_slice_uninit(msg.len()).map_err(iox("loan"))?;
+    sample.write_from_slice(msg).send().map_err(iox("send"))?;
+    Ok(())
+}
+
+fn drain(s: &Subscriber<Svc, [u8], ()>, out: &mut impl Extend<Vec<u8>>) -> Result<(), TransportError> {
+    while let Some(sample) = s.receive().map_err(iox("receive"))? {
+        out.extend(Some(sample.payload().to_vec()));
+    }
+    Ok(())
+}
+
+fn wait(l: &Listener<Svc>, until: Instant) -> Result<(), TransportError> {
+    let left = until.saturating_duration_since(Instant::now());
+    if !left.is_zero() {
+        l.timed_wait(|_| {}, left).map_err(iox("wait"))?;
+    }
+    Ok(())
+}
+
+#[path = "iceoryx_ends.rs"]
+mod ends;
+pub use ends::{IoxAgent, IoxWorld};

@@ -1,0 +1,288 @@
+//! Transport conformance tests: written once, generic over the backend,
+//! instantiated for every backend at the bottom. Agents run on threads
+//! (each opening its own endpoint there, as iceoryx2 ports are `!Send`);
+//! the world runs on the test thread. Every wait is bounded.
+
+use super::channel::{self, ChannelAgent, ChannelWorld};
+use super::iceoryx::{IoxAgent, IoxRun, IoxServices, IoxWorld};
+use super::{AgentLink, TransportError, WorldLink};
+use std::collections::BTreeSet;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+use surveil_world::messages::UavId;
+
+/// Generous bound for anything that should happen at once.
+const BOUND: Duration = Duration::from_secs(10);
+
+type AgentMaker<A> = Box<dyn FnOnce() -> A + Send>;
+
+/// A backend under test: the world's end plus one opener per agent.
+trait Backend {
+    type W: WorldLink;
+    type A: AgentLink;
+    fn make(n: usize) -> (Self::W, Vec<AgentMaker<Self::A>>, Box<dyn std::any::Any>);
+}
+
+struct Channels;
+impl Backend for Channels {
+    type W = ChannelWorld;
+    type A = ChannelAgent;
+    fn make(n: usize) -> (ChannelWorld, Vec<AgentMaker<ChannelAgent>>, Box<dyn std::any::Any>) {
+        let (w, agents) = channel::link(n);
+        let makers = agents
+            .into_iter()
+            .map(|a| Box::new(move || a) as AgentMaker<ChannelAgent>)
+            .collect();
+        (w, makers, Box::new(()))
+    }
+}
+
+struct Iceoryx;
+impl Backend for Iceoryx {
+    type W = IoxWorld;
+    type A = IoxAgent;
+    fn make(n: usize) -> (IoxWorld, Vec<AgentMaker<IoxAgent>>, Box<dyn std::any::Any>) {
+        super::iceoryx::quiet_logs();
+        let run = IoxRun::new(n, "surveil_conf_");
+        let services = IoxServices::create(&run).expect("services");
+        let world = IoxWorld::open(&run, vec![None; n]).expect("world end");
+        let makers = (0..n)
+            .map(|k| {
+                let run = run.clone();
+                Box::new(move || IoxAgent::open(&run, k as UavId).expect("agent end"))
+                    as AgentMaker<IoxAgent>
+            })
+            .collect();
+        (world, makers, Box::new(services))
+    }
+}
+
+/// Runs `agent(uav, link)` on one thread per agent and `world(link)` here.
+fn run<B: Backend>(
+    n: usize,
+    agent: impl Fn(UavId, &mut B::A) + Sync,
+    world: impl FnOnce(&mut B::W),
+) {
+    let (mut w, makers, _keep) = B::make(n);
+    std::thread::scope(|s| {
+        let agent = &agent;
+        let handles: Vec<_> = makers
+            .into_iter()
+            .enumerate()
+            .map(|(k, make)| {
+                s.spawn(move || {
+                    let mut link = make();
+                    agent(k as UavId, &mut link);
+                })
+            })
+            .collect();
+        w.wait_ready(BOUND).expect("all endpoints connect");
+        world(&mut w);
+        drop(w);
+        for h in handles {
+            h.join().expect("agent thread");
+        }
+    });
+}
+
+/// Stays until the world closes the link (bounded): with iceoryx2, what
+/// an endpoint sent may be lost once it is dropped.
+fn linger<A: AgentLink>(a: &mut A) {
+    let until = Instant::now() + BOUND;
+    loop {
+        match a.recv_tick(until) {
+            Err(TransportError::Closed) => return,
+            Ok(None) => panic!("world did not close within the bound"),
+            other => {
+                other.unwrap();
+            }
+        }
+    }
+}
+
+fn recv_tick<A: AgentLink>(a: &mut A) -> Vec<u8> {
+    a.recv_tick(Instant::now() + BOUND)
+        .expect("recv")
+        .expect("a tick within the bound")
+}
+
+/// Collects `n` commands (bounded) as a set.
+fn commands<W: WorldLink>(w: &mut W, n: usize) -> BTreeSet<Vec<u8>> {
+    let until = Instant::now() + BOUND;
+    let mut got = BTreeSet::new();
+    while got.len() < n {
+        match w.recv_command(until).expect("recv") {
+            Some(m) => {
+                got.insert(m);
+            }
+            None => panic!("only {} of {n} commands arrived", got.len()),
+        }
+    }
+    got
+}
+
+fn tick_reaches_its_agent_and_command_returns<B: Backend>() {
+    let n = 3;
+    run::<B>(
+        n,
+        |k, a| {
+            let tick = recv_tick(a);
+            assert_eq!(tick, vec![k as u8, 7], "agent {k} got another's tick");
+            a.send_command(&[100 + k as u8]).unwrap();
+            linger(a);
+        },
+        |w| {
+            for k in 0..n as UavId {
+                w.send_tick(k, &[k as u8, 7]).unwrap();
+            }
+            w.wake_agents().unwrap();
+            let want: BTreeSet<Vec<u8>> = (0..n as u8).map(|k| vec![100 + k]).collect();
+            assert_eq!(commands(w, n), want);
+        },
+    );
+}
+
+/// The lockstep argument: updates sent before a command are all there
+/// when the next tick arrives.
+fn peer_updates_precede_the_next_tick<B: Backend>() {
+    let n = 4;
+    let seen = Mutex::new(vec![]);
+    run::<B>(
+        n,
+        |k, a| {
+            recv_tick(a);
+            a.broadcast(&[k as u8; 3]).unwrap();
+            a.send_command(&[k as u8]).unwrap();
+            recv_tick(a);
+            let mut got = vec![];
+            a.drain_peers(&mut got).unwrap();
+            let others: BTreeSet<u8> = got.iter().map(|m| m[0]).filter(|&j| j != k as u8).collect();
+            seen.lock().unwrap().push((k, others));
+            a.send_command(&[k as u8]).unwrap();
+            linger(a);
+        },
+        |w| {
+            for round in 0..2 {
+                for k in 0..n as UavId {
+                    w.send_tick(k, &[round]).unwrap();
+                }
+                w.wake_agents().unwrap();
+                assert_eq!(commands(w, n).len(), n);
+            }
+        },
+    );
+    let seen = seen.into_inner().unwrap();
+    assert_eq!(seen.len(), n);
+    for (k, others) in seen {
+        let want: BTreeSet<u8> = (0..n as u8).filter(|&j| j != k as u8).collect();
+        assert_eq!(others, want, "agent {k} missed peer updates");
+    }
+}
+
+fn receive_returns_none_at_the_deadline<B: Backend>() {
+    run::<B>(
+        1,
+        |_, a| {
+            let until = Instant::now() + Duration::from_millis(30);
+            assert_eq!(a.recv_tick(until).unwrap(), None);
+            assert!(Instant::now() >= until);
+            a.send_command(&[1]).unwrap();
+            // Never got a tick, so iceoryx2 cannot tell a closed world
+            // from one not started: stay a moment for the command to be
+            // read, then go.
+            std::thread::sleep(Duration::from_millis(200));
+        },
+        |w| {
+            let until = Instant::now() + Duration::from_millis(10);
+            // The agent answers only after its own 30 ms wait.
+            assert_eq!(w.recv_command(until).unwrap(), None);
+            assert!(Instant::now() >= until);
+            assert_eq!(commands(w, 1).len(), 1);
+        },
+    );
+}
+
+fn an_agent_that_leaves_is_gone_and_others_are_not<B: Backend>() {
+    run::<B>(
+        2,
+        |k, a| {
+            recv_tick(a);
+            a.send_command(&[k as u8]).unwrap();
+            if k == 0 {
+                linger(a);
+            } else {
+                // Agent 1 leaves (drops its endpoint) on its second tick.
+                recv_tick(a);
+            }
+        },
+        |w| {
+            for k in 0..2 {
+                w.send_tick(k, &[0]).unwrap();
+            }
+            w.wake_agents().unwrap();
+            commands(w, 2);
+            w.send_tick(1, &[1]).unwrap();
+            w.wake_agents().unwrap();
+            let until = Instant::now() + BOUND;
+            while !w.agent_gone(1) {
+                assert!(Instant::now() < until, "agent 1 never seen gone");
+                std::thread::sleep(Duration::from_millis(2));
+            }
+            assert!(!w.agent_gone(0));
+        },
+    );
+}
+
+fn large_messages_pass_whole<B: Backend>() {
+    let big: Vec<u8> = (0..200_000u32).map(|i| (i % 251) as u8).collect();
+    run::<B>(
+        2,
+        |k, a| {
+            let mut t = recv_tick(a);
+            t.push(k as u8);
+            a.send_command(&t).unwrap();
+            linger(a);
+        },
+        |w| {
+            for k in 0..2 {
+                w.send_tick(k, &big).unwrap();
+            }
+            w.wake_agents().unwrap();
+            let want: BTreeSet<Vec<u8>> = (0..2u8)
+                .map(|k| big.iter().copied().chain([k]).collect())
+                .collect();
+            assert!(commands(w, 2) == want, "a large message was cut or mixed up");
+        },
+    );
+}
+
+macro_rules! conformance {
+    ($modname:ident, $backend:ty) => {
+        mod $modname {
+            use super::*;
+            #[test]
+            fn tick_reaches_its_agent_and_command_returns() {
+                super::tick_reaches_its_agent_and_command_returns::<$backend>();
+            }
+            #[test]
+            fn peer_updates_precede_the_next_tick() {
+                super::peer_updates_precede_the_next_tick::<$backend>();
+            }
+            #[test]
+            fn receive_returns_none_at_the_deadline() {
+                super::receive_returns_none_at_the_deadline::<$backend>();
+            }
+            #[test]
+            fn an_agent_that_leaves_is_gone_and_others_are_not() {
+                super::an_agent_that_leaves_is_gone_and_others_are_not::<$backend>();
+            }
+            #[test]
+            fn large_messages_pass_whole() {
+                super::large_messages_pass_whole::<$backend>();
+            }
+        }
+    };
+}
+
+conformance!(channels, Channels);
+conformance!(iceoryx, Iceoryx);

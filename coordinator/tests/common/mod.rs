@@ -1,0 +1,125 @@
+//! Shared fixtures of the run-mode tests: a small deterministic setup,
+//! the outcome fields every mode must reproduce, and the iceoryx2 files a
+//! prefix owns.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use surveil_agents::{AgentConfig, PolicySpec};
+use surveil_coordinator::run::processes::ProcessOptions;
+use surveil_coordinator::run::{TrialOutcome, TrialSetup};
+use surveil_world::failure::FailureSpec;
+use surveil_world::rng::{Purpose, stream, uniform};
+use surveil_world::{AgeMap, Grid, Point, Pose, WorldConfig};
+
+/// `uavs` target-policy UAVs at seeded random starts on a 12×12 grid.
+pub fn setup(uavs: u32, ticks: i64, failures: Vec<FailureSpec>) -> TrialSetup {
+    let grid = Grid::new(12, 12, 1.0 / 12.0);
+    let speed = grid.cell;
+    let r_sensor = grid.cell / 2.0;
+    let mut rng = stream(42, 0, 0, Purpose::Starts);
+    let starts: Vec<Pose> = (0..uavs)
+        .map(|_| Pose {
+            pos: Point::new(uniform(&mut rng, 0.0, 1.0), uniform(&mut rng, 0.0, 1.0)),
+            heading: uniform(&mut rng, -3.0, 3.0),
+        })
+        .collect();
+    let initial = AgeMap::for_grid(&grid);
+    TrialSetup {
+        trial: 0,
+        world: WorldConfig {
+            grid,
+            r_sensor,
+            speed,
+            motion: Default::default(),
+            ticks,
+        },
+        starts,
+        initial: initial.clone(),
+        agents: (0..uavs)
+            .map(|uav| AgentConfig {
+                uav,
+                grid,
+                r_sensor,
+                speed,
+                policy: PolicySpec::Target {
+                    w0: None,
+                    distance: Default::default(),
+                },
+                initial: initial.clone(),
+                seed: 42,
+                trial: 0,
+            })
+            .collect(),
+        warmup: ticks / 4,
+        record_paths: true,
+        failures,
+        deadline_ms: 1000,
+    }
+}
+
+/// Everything of an outcome that must not depend on the mode, as JSON.
+pub fn deterministic(o: &TrialOutcome) -> String {
+    serde_json::to_string(&(&o.series, &o.metrics, &o.paths, &o.events)).unwrap()
+}
+
+/// Process options with the test binary and a prefix of our own.
+pub fn options(prefix: &str) -> ProcessOptions {
+    ProcessOptions {
+        exe: Some(PathBuf::from(env!("CARGO_BIN_EXE_surveil"))),
+        prefix: prefix.to_string(),
+        ..ProcessOptions::default()
+    }
+}
+
+/// A prefix no other test (or test run) uses.
+pub fn unique_prefix(tag: &str) -> String {
+    format!("svt{}{tag}_", std::process::id())
+}
+
+/// Files whose name starts with `prefix` in the shared-memory folder and
+/// anywhere under iceoryx2's root folder.
+pub fn files_with_prefix(prefix: &str) -> Vec<PathBuf> {
+    let mut found = vec![];
+    for root in ["/dev/shm", "/tmp/iceoryx2"] {
+        walk(Path::new(root), prefix, &mut found);
+    }
+    found
+}
+
+fn walk(dir: &Path, prefix: &str, found: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        if e.file_name().to_string_lossy().starts_with(prefix) {
+            found.push(p.clone());
+        }
+        if e.file_type().is_ok_and(|t| t.is_dir()) {
+            walk(&p, prefix, found);
+        }
+    }
+}
+
+/// Child pids of every thread of this process.
+pub fn children_of(pid: u32) -> Vec<u32> {
+    let mut kids = vec![];
+    let Ok(tasks) = std::fs::read_dir(format!("/proc/{pid}/task")) else {
+        return kids;
+    };
+    for t in tasks.flatten() {
+        if let Ok(s) = std::fs::read_to_string(t.path().join("children")) {
+            kids.extend(s.split_whitespace().filter_map(|p| p.parse::<u32>().ok()));
+        }
+    }
+    kids.sort();
+    kids
+}
+
+/// The command line of a process, arguments joined by spaces.
+pub fn cmdline(pid: u32) -> String {
+    std::fs::read(format!("/proc/{pid}/cmdline"))
+        .map(|b| String::from_utf8_lossy(&b).replace('\0', " "))
+        .unwrap_or_default()
+}

@@ -1,0 +1,97 @@
+//! Every run mode gives the same outcome for the same setup, with and
+//! without failures, and processes mode leaves nothing behind.
+
+mod common;
+
+use common::*;
+use surveil_coordinator::run::{inline, processes, threads};
+use surveil_world::failure::{FailureKind, FailureRecord, FailureSpec};
+
+#[test]
+fn inline_threads_and_processes_agree_on_three_uavs() {
+    let s = setup(3, 400, vec![]);
+    let reference = deterministic(&inline::run_trial(&s));
+    let t = threads::run_trial(&s).unwrap();
+    assert_eq!(deterministic(&t), reference, "threads differs from inline");
+    let prefix = unique_prefix("agree");
+    let p = processes::run_trial(&s, &options(&prefix)).unwrap();
+    assert_eq!(deterministic(&p), reference, "processes differs from inline");
+    assert!(p.events.failures.is_empty());
+    assert_eq!(p.events.deadline_misses, 0);
+    assert_eq!(p.timing.mode, "processes");
+    assert!(files_with_prefix(&prefix).is_empty());
+}
+
+#[test]
+fn agent_killed_at_200_of_1000_is_detected_and_nothing_remains() {
+    let crash = FailureSpec {
+        uav: 1,
+        tick: 200,
+        kind: FailureKind::Crash,
+    };
+    let s = setup(3, 1000, vec![crash]);
+    let prefix = unique_prefix("crash");
+    let p = processes::run_trial(&s, &options(&prefix)).unwrap();
+    assert_eq!(p.series.max_age.len(), 1000, "the run completes");
+    assert_eq!(
+        p.events.failures,
+        vec![FailureRecord {
+            uav: 1,
+            kind: Some(FailureKind::Crash),
+            planned: Some(200),
+            detected: 200,
+        }]
+    );
+    assert_eq!(p.events.deadline_misses, 1);
+    assert_eq!(p.timing.detection_ms.len(), 1);
+    let leftovers = files_with_prefix(&prefix);
+    assert!(leftovers.is_empty(), "left behind: {leftovers:?}");
+    // The crashed UAV's path stops at the crash; the others fly on.
+    let paths = p.paths.as_ref().unwrap();
+    assert_eq!(paths[1].len(), 201);
+    assert_eq!(paths[0].len(), 1001);
+    let reference = deterministic(&inline::run_trial(&s));
+    assert_eq!(deterministic(&p), reference);
+    assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);
+    // And the failure mattered: without it the run is different.
+    assert_ne!(deterministic(&inline::run_trial(&setup(3, 1000, vec![]))), reference);
+}
+
+#[test]
+fn silent_uav_flies_on_is_declared_and_modes_agree() {
+    let silent = FailureSpec {
+        uav: 0,
+        tick: 50,
+        kind: FailureKind::Silent,
+    };
+    let mut s = setup(2, 150, vec![silent]);
+    s.deadline_ms = 200;
+    let i = inline::run_trial(&s);
+    assert_eq!(i.events.failures.len(), 1);
+    assert_eq!(i.events.failures[0].detected, 50);
+    let paths = i.paths.as_ref().unwrap();
+    assert_eq!(paths[0].len(), 151, "a silent UAV keeps flying");
+    let reference = deterministic(&i);
+    assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);
+    let prefix = unique_prefix("silent");
+    let p = processes::run_trial(&s, &options(&prefix)).unwrap();
+    assert_eq!(deterministic(&p), reference);
+    assert!(files_with_prefix(&prefix).is_empty());
+}
+
+#[test]
+fn two_processes_runs_at_once_do_not_interfere() {
+    // Same prefix on purpose: only the run ids keep them apart.
+    let prefix = unique_prefix("pair");
+    let a = setup(2, 600, vec![]);
+    let mut b = setup(3, 500, vec![]);
+    b.agents.iter_mut().for_each(|c| c.seed = 7);
+    let (ra, rb) = std::thread::scope(|s| {
+        let ha = s.spawn(|| processes::run_trial(&a, &options(&prefix)).unwrap());
+        let hb = s.spawn(|| processes::run_trial(&b, &options(&prefix)).unwrap());
+        (ha.join().unwrap(), hb.join().unwrap())
+    });
+    assert_eq!(deterministic(&ra), deterministic(&inline::run_trial(&a)));
+    assert_eq!(deterministic(&rb), deterministic(&inline::run_trial(&b)));
+    assert!(files_with_prefix(&prefix).is_empty());
+}
