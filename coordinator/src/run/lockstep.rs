@@ -150,14 +150,18 @@ pub fn drive_agent<L: AgentLink>(
         let tick: TickMsg = decode_as("tick", &bytes)?;
         raw.clear();
         link.drain_peers(&mut raw)?;
-        updates.clear();
         for b in &raw {
             updates.push(decode_as("peer update", b)?);
         }
-        // Arrival order differs between runs; hearing order must not.
+        // A faster peer may already have answered this same tick: its
+        // `PeerUpdate(t)` is kept for `Tick(t+1)`, as inline mode (and a
+        // radio one tick behind) would deliver it. Arrival order differs
+        // between runs; hearing order must not.
         updates.sort_by_key(|u| (u.t, u.from));
+        let now = updates.partition_point(|u| u.t < tick.t);
+        let due: Vec<PeerUpdate> = updates.drain(..now).collect();
         if !plan.silent(uav, tick.t) {
-            for u in &updates {
+            for u in &due {
                 agent.hear(u);
             }
             let (update, command) = agent.on_tick(&tick);

@@ -5,9 +5,10 @@
 //! its peers only through `PeerUpdate`s.
 //!
 //! The run directory (one per trial, removed at the end) holds
-//! `setup.bin` (the [`TrialSetup`], codec-encoded, so floats travel
-//! exactly), `run.json` (the [`IoxRun`]) and, once the world is done,
-//! `outcome.bin`.
+//! `setup.json` (the [`TrialSetup`]), `run.json` (the [`IoxRun`]) and,
+//! once the world is done, `outcome.json`. JSON rather than the message
+//! codec because policy specs are internally tagged enums, which bincode
+//! cannot read back; serde_json's `float_roundtrip` keeps floats exact.
 //!
 //! A crash is a real `SIGKILL` sent by the world process at the start of
 //! the planned tick; the world sees the agent's node dead in iceoryx2 and
@@ -23,7 +24,6 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 use surveil_world::failure::FailurePlan;
-use surveil_world::messages::codec;
 
 /// Environment variable naming the iceoryx2 file prefix of runs started
 /// from this process (and inherited by its children), so that tests can
@@ -147,8 +147,9 @@ fn run_in(
     run: &IoxRun,
     dir: &Path,
 ) -> Result<TrialOutcome, RunError> {
-    let setup_path = dir.join("setup.bin");
-    std::fs::write(&setup_path, codec::encode(setup)).map_err(io(&setup_path))?;
+    let setup_path = dir.join("setup.json");
+    let setup_json = serde_json::to_vec(setup).expect("TrialSetup serialises");
+    std::fs::write(&setup_path, setup_json).map_err(io(&setup_path))?;
     let run_path = dir.join("run.json");
     let run_json = serde_json::to_vec(run).expect("IoxRun serialises");
     std::fs::write(&run_path, run_json).map_err(io(&run_path))?;
@@ -189,12 +190,9 @@ fn run_in(
         std::thread::sleep(Duration::from_millis(5));
     }
     drop(kids); // kills and reaps any agent still there
-    let out_path = dir.join("outcome.bin");
+    let out_path = dir.join("outcome.json");
     let bytes = std::fs::read(&out_path).map_err(io(&out_path))?;
-    codec::decode(&bytes).map_err(|source| RunError::Decode {
-        what: "outcome",
-        source,
-    })
+    serde_json::from_slice(&bytes).map_err(|e| child_err("world", format!("outcome.json: {e}")))
 }
 
 /// Waits for the world process to finish, reaping agents as they exit.
@@ -234,9 +232,9 @@ pub fn child_main(args: &ChildArgs) -> anyhow::Result<()> {
         anyhow::bail!("the coordinator (pid {}) is gone", args.parent);
     }
     iceoryx::quiet_logs();
-    let setup_path = args.run_dir.join("setup.bin");
+    let setup_path = args.run_dir.join("setup.json");
     let bytes = std::fs::read(&setup_path).with_context(|| setup_path.display().to_string())?;
-    let setup: TrialSetup = codec::decode(&bytes).context("setup.bin")?;
+    let setup: TrialSetup = serde_json::from_slice(&bytes).context("setup.json")?;
     let run_path = args.run_dir.join("run.json");
     let run_json = std::fs::read(&run_path).with_context(|| run_path.display().to_string())?;
     let run: IoxRun = serde_json::from_slice(&run_json).context("run.json")?;
@@ -245,9 +243,9 @@ pub fn child_main(args: &ChildArgs) -> anyhow::Result<()> {
             let pids = args.agent_pids.iter().map(|&p| Some(p)).collect();
             let mut link = IoxWorld::open(&run, pids)?;
             let outcome = drive_world(&setup, &mut link, "processes")?;
-            let tmp = args.run_dir.join("outcome.bin.tmp");
-            std::fs::write(&tmp, codec::encode(&outcome)).context("outcome.bin.tmp")?;
-            std::fs::rename(&tmp, args.run_dir.join("outcome.bin")).context("outcome.bin")?;
+            let tmp = args.run_dir.join("outcome.json.tmp");
+            std::fs::write(&tmp, serde_json::to_vec(&outcome)?).context("outcome.json.tmp")?;
+            std::fs::rename(&tmp, args.run_dir.join("outcome.json")).context("outcome.json")?;
         }
         ChildRole::Agent => {
             let uav = args.uav.context("--uav is required for an agent")?;

@@ -78,12 +78,17 @@ pub fn unique_prefix(tag: &str) -> String {
 }
 
 /// Files whose name starts with `prefix` in the shared-memory folder and
-/// anywhere under iceoryx2's root folder.
+/// anywhere under iceoryx2's root folder, except the one node-counter
+/// segment (`<prefix>…_node.<version>.global_mgmt`) that iceoryx2 keeps
+/// per prefix for good by design: it belongs to no run, every run with
+/// the prefix shares it, and only removing it while no process uses the
+/// prefix is safe.
 pub fn files_with_prefix(prefix: &str) -> Vec<PathBuf> {
     let mut found = vec![];
     for root in ["/dev/shm", "/tmp/iceoryx2"] {
         walk(Path::new(root), prefix, &mut found);
     }
+    found.retain(|p| !p.to_string_lossy().ends_with(".global_mgmt"));
     found
 }
 
