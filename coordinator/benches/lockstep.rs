@@ -21,10 +21,12 @@ fn run_ms(mode: &str, s: &TrialSetup) -> f64 {
     match mode {
         "inline" => inline::run_trial(s).timing.run_ms,
         "threads" => threads::run_trial(s).unwrap().timing.run_ms,
-        _ => processes::run_trial(s, &common::options("surveil_bench_"))
-            .unwrap()
-            .timing
-            .run_ms,
+        _ => {
+            processes::run_trial(s, &common::options("surveil_bench_"))
+                .unwrap()
+                .timing
+                .run_ms
+        }
     }
 }
 

@@ -15,7 +15,11 @@ fn inline_threads_and_processes_agree_on_three_uavs() {
     assert_eq!(deterministic(&t), reference, "threads differs from inline");
     let prefix = unique_prefix("agree");
     let p = processes::run_trial(&s, &options(&prefix)).unwrap();
-    assert_eq!(deterministic(&p), reference, "processes differs from inline");
+    assert_eq!(
+        deterministic(&p),
+        reference,
+        "processes differs from inline"
+    );
     assert!(p.events.failures.is_empty());
     assert_eq!(p.events.deadline_misses, 0);
     assert_eq!(p.timing.mode, "processes");
@@ -54,7 +58,10 @@ fn agent_killed_at_200_of_1000_is_detected_and_nothing_remains() {
     assert_eq!(deterministic(&p), reference);
     assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);
     // And the failure mattered: without it the run is different.
-    assert_ne!(deterministic(&inline::run_trial(&setup(3, 1000, vec![]))), reference);
+    assert_ne!(
+        deterministic(&inline::run_trial(&setup(3, 1000, vec![]))),
+        reference
+    );
 }
 
 #[test]

@@ -237,7 +237,10 @@ impl Referee {
             });
             self.events.deadline_misses += 1;
         }
-        if accepted.windows(2).any(|w| w[0].plan_hash != w[1].plan_hash) {
+        if accepted
+            .windows(2)
+            .any(|w| w[0].plan_hash != w[1].plan_hash)
+        {
             let pa = &mut self.events.plan_agreement;
             pa.disagreeing_ticks += 1;
             pa.first_disagreement.get_or_insert(now);

@@ -1,11 +1,11 @@
 //! Tests of the failure plan and the referee.
 
 use super::*;
+use crate::AgeMap;
 use crate::geometry::{Point, Pose};
 use crate::grid::Grid;
 use crate::motion::MotionSpec;
 use crate::world::WorldConfig;
-use crate::AgeMap;
 
 fn world(uavs: u32) -> World {
     let grid = Grid::new(4, 4, 1.0);

@@ -5,8 +5,9 @@
 //! its peers only through `PeerUpdate`s.
 //!
 //! The run directory (one per trial, removed at the end) holds
-//! `setup.json` (the [`TrialSetup`]), `run.json` (the [`IoxRun`]) and,
-//! once the world is done, `outcome.json`. JSON rather than the message
+//! `setup.json` (the [`TrialSetup`]), `run.json` (the [`IoxRun`]),
+//! [`READY_FILE`] once all are connected and, once the world is done,
+//! `outcome.json`. JSON rather than the message
 //! codec because policy specs are internally tagged enums, which bincode
 //! cannot read back; serde_json's `float_roundtrip` keeps floats exact.
 //!
@@ -17,8 +18,9 @@
 //! its files are removed by the next run, which cleans every dead node
 //! under the same prefix before it starts.
 
-use super::lockstep::{agent_idle_bound, drive_agent, drive_world};
+use super::lockstep::{READY_TIMEOUT, agent_idle_bound, drive_agent, drive_world};
 use super::{RunError, TrialOutcome, TrialSetup};
+use crate::transport::WorldLink;
 use crate::transport::iceoryx::{self, IoxAgent, IoxRun, IoxServices, IoxWorld};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -29,6 +31,10 @@ use surveil_world::failure::FailurePlan;
 /// from this process (and inherited by its children), so that tests can
 /// isolate runs and check that nothing of theirs is left behind.
 pub const PREFIX_ENV: &str = "SURVEIL_IOX_PREFIX";
+
+/// Written into the run directory by the world once every agent is
+/// connected, just before tick 0.
+pub const READY_FILE: &str = "ready";
 
 /// How a processes-mode trial is started.
 #[derive(Clone, Debug)]
@@ -116,7 +122,11 @@ impl Children {
 
 impl Drop for Children {
     fn drop(&mut self) {
-        for c in self.world.iter_mut().chain(self.agents.iter_mut().flatten()) {
+        for c in self
+            .world
+            .iter_mut()
+            .chain(self.agents.iter_mut().flatten())
+        {
             let _ = c.kill();
             let _ = c.wait();
         }
@@ -182,7 +192,10 @@ fn run_in(
         .flatten()
         .map(|c| c.id().to_string())
         .collect();
-    kids.world = Some(spawn("world", vec![format!("--agent-pids={}", pids.join(","))])?);
+    kids.world = Some(spawn(
+        "world",
+        vec![format!("--agent-pids={}", pids.join(","))],
+    )?);
     wait_world(setup, &mut kids)?;
     let grace = Instant::now() + opts.exit_grace;
     while kids.agents.iter().any(Option::is_some) && Instant::now() < grace {
@@ -200,7 +213,7 @@ fn run_in(
 /// tick at its full deadline, plus a margin.
 fn wait_world(setup: &TrialSetup, kids: &mut Children) -> Result<(), RunError> {
     let ticks = setup.world.ticks.max(0) as u64;
-    let bound = super::lockstep::READY_TIMEOUT
+    let bound = READY_TIMEOUT
         + Duration::from_millis(ticks.saturating_mul(setup.deadline_ms + 100))
         + Duration::from_secs(30);
     let until = Instant::now() + bound;
@@ -242,6 +255,10 @@ pub fn child_main(args: &ChildArgs) -> anyhow::Result<()> {
         ChildRole::World => {
             let pids = args.agent_pids.iter().map(|&p| Some(p)).collect();
             let mut link = IoxWorld::open(&run, pids)?;
+            link.wait_ready(READY_TIMEOUT)?;
+            // Every port of the run exists: tell watchers the run is on.
+            let ready = args.run_dir.join(READY_FILE);
+            std::fs::write(&ready, b"").with_context(|| ready.display().to_string())?;
             let outcome = drive_world(&setup, &mut link, "processes")?;
             let tmp = args.run_dir.join("outcome.json.tmp");
             std::fs::write(&tmp, serde_json::to_vec(&outcome)?).context("outcome.json.tmp")?;

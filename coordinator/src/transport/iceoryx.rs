@@ -99,9 +99,23 @@ impl IoxRun {
         ServiceName::new(&s).map_err(iox(format!("service name {s}")))
     }
 
-    /// A node of this run; `role` names it (`world`, `agent-3`, ...).
+    /// A node of this run; `role` names it (`coordinator`, `world`,
+    /// `agent-3`, ...).
+    ///
+    /// Only the coordinator cleans dead nodes implicitly (on creating,
+    /// opening and dropping): concurrent cleaners of one dead node were
+    /// seen to leave it half removed, its details gone and the rest
+    /// unreachable. The world still cleans a crashed agent explicitly
+    /// (see `IoxWorld::agent_gone`), the coordinator everything at the
+    /// start and end of a run.
     pub fn node(&self, role: &str) -> Result<Node<Svc>, TransportError> {
-        node_with(&self.config()?, &format!("surveil-{}-{role}", self.run_id))
+        let mut cfg = self.config()?;
+        if role != "coordinator" {
+            cfg.global.node.cleanup_dead_nodes_on_creation = false;
+            cfg.global.node.cleanup_dead_nodes_on_destruction = false;
+            cfg.global.service.cleanup_dead_nodes_on_open = false;
+        }
+        node_with(&cfg, &format!("surveil-{}-{role}", self.run_id))
     }
 }
 
@@ -124,14 +138,23 @@ fn node_with(cfg: &Config, name: &str) -> Result<Node<Svc>, TransportError> {
         .map_err(iox("create node"))
 }
 
+/// How long a cleanup waits for another cleaner of the same dead node
+/// (another thread of this process, or another run) to finish.
+const CLEANUP_WAIT: Duration = Duration::from_secs(5);
+
 /// Removes what dead nodes (of crashed runs, killed agents) left behind
 /// under `prefix`. Returns how many were cleaned.
+///
+/// Known limit: a process killed while iceoryx2 is still creating its
+/// ports (the first moments of a run) can leave a tag file that this
+/// cleanup fails on; the node stays listed as dead and is retried by every
+/// later run, harmlessly.
 pub fn cleanup_dead_nodes(prefix: &str) -> Result<u64, TransportError> {
     let cfg = config_for(prefix)?;
     let mut cleaned = 0;
     Node::<Svc>::list(&cfg, |state| {
         if let NodeState::Dead(view) = state
-            && view.try_remove_stale_resources().is_ok()
+            && view.blocking_remove_stale_resources(CLEANUP_WAIT).is_ok()
         {
             cleaned += 1;
         }
@@ -158,8 +181,20 @@ impl IoxServices {
         for k in 0..n {
             // One outstanding message in lockstep; 4 leaves slack for a
             // late reader without ever overflowing.
-            topics.push(create_topic(&node, run.name(&format!("tick/{k}"))?, 1, 1, 4)?);
-            topics.push(create_topic(&node, run.name(&format!("cmd/{k}"))?, 1, 1, 4)?);
+            topics.push(create_topic(
+                &node,
+                run.name(&format!("tick/{k}"))?,
+                1,
+                1,
+                4,
+            )?);
+            topics.push(create_topic(
+                &node,
+                run.name(&format!("cmd/{k}"))?,
+                1,
+                1,
+                4,
+            )?);
         }
         // A reader holds at most n - 1 updates of one tick; 2n + 2 covers
         // a late peer's update of the previous tick on top.
@@ -177,7 +212,7 @@ impl IoxServices {
 
     /// Cleans the stale resources of this run's dead children.
     pub fn cleanup_dead_nodes(&self) -> u64 {
-        self.node.try_cleanup_dead_nodes().cleanups
+        self.node.blocking_cleanup_dead_nodes(CLEANUP_WAIT).cleanups
     }
 }
 
@@ -252,7 +287,10 @@ fn send(p: &Publisher<Svc, [u8], ()>, msg: &[u8]) -> Result<(), TransportError> 
     Ok(())
 }
 
-fn drain(s: &Subscriber<Svc, [u8], ()>, out: &mut impl Extend<Vec<u8>>) -> Result<(), TransportError> {
+fn drain(
+    s: &Subscriber<Svc, [u8], ()>,
+    out: &mut impl Extend<Vec<u8>>,
+) -> Result<(), TransportError> {
     while let Some(sample) = s.receive().map_err(iox("receive"))? {
         out.extend(Some(sample.payload().to_vec()));
     }

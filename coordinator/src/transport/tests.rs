@@ -27,7 +27,13 @@ struct Channels;
 impl Backend for Channels {
     type W = ChannelWorld;
     type A = ChannelAgent;
-    fn make(n: usize) -> (ChannelWorld, Vec<AgentMaker<ChannelAgent>>, Box<dyn std::any::Any>) {
+    fn make(
+        n: usize,
+    ) -> (
+        ChannelWorld,
+        Vec<AgentMaker<ChannelAgent>>,
+        Box<dyn std::any::Any>,
+    ) {
         let (w, agents) = channel::link(n);
         let makers = agents
             .into_iter()
@@ -251,7 +257,10 @@ fn large_messages_pass_whole<B: Backend>() {
             let want: BTreeSet<Vec<u8>> = (0..2u8)
                 .map(|k| big.iter().copied().chain([k]).collect())
                 .collect();
-            assert!(commands(w, 2) == want, "a large message was cut or mixed up");
+            assert!(
+                commands(w, 2) == want,
+                "a large message was cut or mixed up"
+            );
         },
     );
 }

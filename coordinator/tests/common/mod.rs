@@ -72,9 +72,10 @@ pub fn options(prefix: &str) -> ProcessOptions {
     }
 }
 
-/// A prefix no other test (or test run) uses.
+/// The prefix of one test: fixed, so that repeated runs share the one
+/// node-counter file iceoryx2 keeps per prefix instead of piling them up.
 pub fn unique_prefix(tag: &str) -> String {
-    format!("svt{}{tag}_", std::process::id())
+    format!("svt_{tag}_")
 }
 
 /// Files whose name starts with `prefix` in the shared-memory folder and
