@@ -13,7 +13,7 @@ fn inline_threads_and_processes_agree_on_three_uavs() {
     let reference = deterministic(&inline::run_trial(&s));
     let t = threads::run_trial(&s).unwrap();
     assert_eq!(deterministic(&t), reference, "threads differs from inline");
-    let prefix = unique_prefix("agree");
+    let prefix = test_prefix("agree");
     let p = processes::run_trial(&s, &options(&prefix)).unwrap();
     assert_eq!(
         deterministic(&p),
@@ -34,7 +34,7 @@ fn agent_killed_at_200_of_1000_is_detected_and_nothing_remains() {
         kind: FailureKind::Crash,
     };
     let s = setup(3, 1000, vec![crash]);
-    let prefix = unique_prefix("crash");
+    let prefix = test_prefix("crash");
     let p = processes::run_trial(&s, &options(&prefix)).unwrap();
     assert_eq!(p.series.max_age.len(), 1000, "the run completes");
     assert_eq!(
@@ -80,7 +80,7 @@ fn silent_uav_flies_on_is_declared_and_modes_agree() {
     assert_eq!(paths[0].len(), 151, "a silent UAV keeps flying");
     let reference = deterministic(&i);
     assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);
-    let prefix = unique_prefix("silent");
+    let prefix = test_prefix("silent");
     let p = processes::run_trial(&s, &options(&prefix)).unwrap();
     assert_eq!(deterministic(&p), reference);
     assert!(files_with_prefix(&prefix).is_empty());
@@ -89,7 +89,7 @@ fn silent_uav_flies_on_is_declared_and_modes_agree() {
 #[test]
 fn two_processes_runs_at_once_do_not_interfere() {
     // Same prefix on purpose: only the run ids keep them apart.
-    let prefix = unique_prefix("pair");
+    let prefix = test_prefix("pair");
     let a = setup(2, 600, vec![]);
     let mut b = setup(3, 500, vec![]);
     b.agents.iter_mut().for_each(|c| c.seed = 7);

@@ -80,7 +80,7 @@ fn is_dead(pid: u32) -> bool {
 fn one_os_process_per_uav_plus_the_world() {
     let uavs = 4;
     let s = stalled_setup(uavs, 3000);
-    let prefix = unique_prefix("procs");
+    let prefix = test_prefix("procs");
     let root = run_root("procs");
     let marker = root.display().to_string();
     let opts = processes::ProcessOptions {
@@ -128,7 +128,7 @@ fn killed_coordinator_fixture() {
 
 #[test]
 fn a_killed_coordinator_leaves_nothing_the_next_run_cannot_clean() {
-    let prefix = unique_prefix("killed");
+    let prefix = test_prefix("killed");
     let root = run_root("killed");
     let mut fixture = Command::new(std::env::current_exe().unwrap())
         .args([

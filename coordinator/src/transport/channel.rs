@@ -38,7 +38,8 @@ pub struct ChannelAgent {
 /// Creates the links of a run with `n` agents.
 pub fn link(n: usize) -> (ChannelWorld, Vec<ChannelAgent>) {
     let (cmd_tx, cmd_rx) = unbounded();
-    let peers: Vec<(Sender<Vec<u8>>, Receiver<Vec<u8>>)> = (0..n).map(|_| unbounded()).collect();
+    type Pair = (Sender<Vec<u8>>, Receiver<Vec<u8>>);
+    let peers: Vec<Pair> = (0..n).map(|_| unbounded()).collect();
     let peer_txs: Vec<Sender<Vec<u8>>> = peers.iter().map(|(s, _)| s.clone()).collect();
     let mut tick_txs = vec![];
     let mut alive = vec![];

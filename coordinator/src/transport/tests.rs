@@ -16,11 +16,14 @@ const BOUND: Duration = Duration::from_secs(10);
 
 type AgentMaker<A> = Box<dyn FnOnce() -> A + Send>;
 
+/// The world's end, one opener per agent, and whatever must outlive both.
+type Made<W, A> = (W, Vec<AgentMaker<A>>, Box<dyn std::any::Any>);
+
 /// A backend under test: the world's end plus one opener per agent.
 trait Backend {
     type W: WorldLink;
     type A: AgentLink;
-    fn make(n: usize) -> (Self::W, Vec<AgentMaker<Self::A>>, Box<dyn std::any::Any>);
+    fn make(n: usize) -> Made<Self::W, Self::A>;
 }
 
 struct Channels;
@@ -47,7 +50,7 @@ struct Iceoryx;
 impl Backend for Iceoryx {
     type W = IoxWorld;
     type A = IoxAgent;
-    fn make(n: usize) -> (IoxWorld, Vec<AgentMaker<IoxAgent>>, Box<dyn std::any::Any>) {
+    fn make(n: usize) -> Made<IoxWorld, IoxAgent> {
         super::iceoryx::quiet_logs();
         let run = IoxRun::new(n, "surveil_conf_");
         let services = IoxServices::create(&run).expect("services");

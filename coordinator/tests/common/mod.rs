@@ -74,7 +74,7 @@ pub fn options(prefix: &str) -> ProcessOptions {
 
 /// The prefix of one test: fixed, so that repeated runs share the one
 /// node-counter file iceoryx2 keeps per prefix instead of piling them up.
-pub fn unique_prefix(tag: &str) -> String {
+pub fn test_prefix(tag: &str) -> String {
     format!("svt_{tag}_")
 }
 
