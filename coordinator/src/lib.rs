@@ -2,4 +2,9 @@
 //! Scenario files, run modes, experiments, outputs and plots live here;
 //! the `surveil` binary is a thin CLI over this library.
 
+pub mod catalog;
+pub mod experiment;
+pub mod output;
+pub mod plots;
 pub mod run;
+pub mod scenario;

@@ -1,59 +1,227 @@
-use surveil_agents::{AgentConfig, PolicySpec};
-use surveil_coordinator::run::{TrialSetup, inline::run_trial};
-use surveil_world::rng::{Purpose, stream, uniform};
-use surveil_world::*;
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let n: u32 = args[1].parse().unwrap();
-    let v: f64 = args[2].parse().unwrap();
-    let centres = args[3] == "c";
-    let w0: f64 = args.get(4).map(|s| s.parse().unwrap()).unwrap_or(-1.0 / v);
-    let grid = Grid::new(n, n, 1.0 / n as f64);
-    let mut worst = vec![];
-    for trial in 0..50 {
-        let mut r = stream(1, trial, 0, Purpose::Starts);
-        let p = Point::new(uniform(&mut r, 0.0, 1.0), uniform(&mut r, 0.0, 1.0));
-        let p = if centres {
-            grid.centre(grid.cell_at(p))
-        } else {
-            p
-        };
-        let setup = TrialSetup {
-            trial,
-            world: WorldConfig {
-                grid,
-                r_sensor: grid.cell / 2.0,
-                speed: v,
-                motion: Default::default(),
-                ticks: 6000,
-            },
-            starts: vec![Pose {
-                pos: p,
-                heading: 0.0,
-            }],
-            initial: AgeMap::for_grid(&grid),
-            agents: vec![AgentConfig {
-                uav: 0,
-                grid,
-                r_sensor: grid.cell / 2.0,
-                speed: v,
-                policy: PolicySpec::Target {
-                    w0: Some(w0),
-                    distance: Default::default(),
-                },
-                initial: AgeMap::for_grid(&grid),
-                seed: 1,
-                trial,
-            }],
-            warmup: 2000,
-            record_paths: false,
-        };
-        worst.push(run_trial(&setup).metrics.worst_age as f64);
+//! `surveil`: the command line. Parsing and exit codes only; the work is in
+//! the `surveil_coordinator` library.
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use surveil_coordinator::experiment::{RunOptions, run_scenario};
+use surveil_coordinator::scenario::{Scenario, ScenarioLoadError};
+use surveil_coordinator::{catalog, output};
+
+#[derive(Parser)]
+#[command(
+    name = "surveil",
+    version,
+    about = "Persistent surveillance by swarms of UAVs (after Nigam & Kroo, 2008)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scenario file (or the embedded default, the paper's Fig. 8 setting).
+    Run(RunArgs),
+    /// Regenerate the paper's experiments shipped in `experiments/`.
+    Reproduce(ReproduceArgs),
+    /// List the shipped experiments.
+    List,
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    /// Scenario TOML file; without one, the embedded default runs.
+    scenario: Option<PathBuf>,
+    /// Override the scenario's seed.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Override the scenario's number of trials.
+    #[arg(long)]
+    trials: Option<u32>,
+    /// Write summary.json, max_age.csv and plots into this folder.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the summary as one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(clap::Args)]
+struct ReproduceArgs {
+    /// Experiment name (see `surveil list`), or `all`.
+    #[arg(default_value = "all")]
+    name: String,
+    /// Folder for the results (one sub-folder per experiment).
+    #[arg(long, default_value = "experiments/results")]
+    out: PathBuf,
+    /// Override the number of trials (for a quick look; the committed
+    /// results use the scenario's own count).
+    #[arg(long)]
+    trials: Option<u32>,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(clap::Args)]
+struct Common {
+    /// Worker threads for parallel trials (default: one per core). The
+    /// results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+impl Common {
+    fn apply(&self) -> anyhow::Result<()> {
+        if let Some(n) = self.threads {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build_global()
+                .context("cannot size the thread pool")?;
+        }
+        Ok(())
     }
-    let m = worst.iter().sum::<f64>() / 50.0;
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match dispatch(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let input = e.downcast_ref::<ScenarioLoadError>().is_some()
+                || e.downcast_ref::<BadInput>().is_some();
+            eprintln!("surveil: error: {e:#}");
+            ExitCode::from(if input { 2 } else { 1 })
+        }
+    }
+}
+
+/// A command-line value that names nothing we have.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct BadInput(String);
+
+fn dispatch(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Run(args) => run(args),
+        Command::Reproduce(args) => reproduce(args),
+        Command::List => {
+            for (name, text) in catalog::EXPERIMENTS {
+                let sc = Scenario::parse(text, Path::new(name))?;
+                let first = sc
+                    .description
+                    .as_deref()
+                    .unwrap_or("")
+                    .lines()
+                    .next()
+                    .unwrap_or("");
+                println!("{name:10} {first}");
+            }
+            Ok(())
+        }
+    }
+}
+
+fn run(args: RunArgs) -> anyhow::Result<()> {
+    args.common.apply()?;
+    let (sc, name) = match &args.scenario {
+        Some(path) => {
+            let sc = Scenario::load(path)?;
+            let stem = path
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("scenario")
+                .to_owned();
+            let name = sc.name.clone().unwrap_or(stem);
+            (sc, name)
+        }
+        None => {
+            let (name, text) = catalog::DEFAULT;
+            (
+                Scenario::parse(text, Path::new("<embedded default>"))?,
+                name.to_owned(),
+            )
+        }
+    };
+    let opts = RunOptions {
+        seed: args.seed,
+        trials: args.trials,
+        progress: !args.common.quiet && !args.json,
+        record_paths: args.out.is_some(),
+    };
+    if opts.trials == Some(0) {
+        return Err(BadInput("--trials must be at least 1".into()).into());
+    }
+    let results = run_scenario(&sc, &name, &opts)?;
+    if let Some(dir) = &args.out {
+        output::write_all(&results, dir)?;
+    }
+    if args.json {
+        print!("{}", output::summary_json(&results));
+    } else {
+        print_table(&results);
+    }
+    Ok(())
+}
+
+fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
+    args.common.apply()?;
+    let names: Vec<&str> = if args.name == "all" {
+        catalog::EXPERIMENTS.iter().map(|(n, _)| *n).collect()
+    } else if catalog::find(&args.name).is_some() {
+        vec![args.name.as_str()]
+    } else {
+        let known: Vec<&str> = catalog::EXPERIMENTS.iter().map(|(n, _)| *n).collect();
+        return Err(BadInput(format!(
+            "no experiment named {:?}; known: {}, all",
+            args.name,
+            known.join(", ")
+        ))
+        .into());
+    };
+    for name in names {
+        let text = catalog::find(name).expect("listed");
+        let sc = Scenario::parse(text, Path::new(&format!("experiments/{name}.toml")))?;
+        let opts = RunOptions {
+            seed: None,
+            trials: args.trials,
+            progress: !args.common.quiet,
+            record_paths: true,
+        };
+        let started = std::time::Instant::now();
+        let results = run_scenario(&sc, name, &opts)?;
+        let dir = args.out.join(name);
+        output::write_all(&results, &dir)?;
+        eprintln!(
+            "{name}: {:.1} s, results in {}",
+            started.elapsed().as_secs_f64(),
+            dir.display()
+        );
+        print_table(&results);
+    }
+    Ok(())
+}
+
+fn print_table(results: &surveil_coordinator::experiment::RunResults) {
+    let s = &results.summary;
     println!(
-        "mean worst {m:.1} min {} max {}",
-        worst.iter().cloned().fold(f64::MAX, f64::min),
-        worst.iter().cloned().fold(0.0, f64::max)
+        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), lower bound {:.1}",
+        s.scenario, s.cells, s.uavs, s.trials, s.ticks, s.warmup, s.lower_bound
     );
+    println!(
+        "  {:18} {:>10} {:>8} {:>7} {:>7} {:>7}",
+        "variant", "worst age", "std", "min", "max", "ratio"
+    );
+    for v in &s.variants {
+        println!(
+            "  {:18} {:>10.1} {:>8.1} {:>7} {:>7} {:>7.3}",
+            v.name, v.worst_age_mean, v.worst_age_std, v.worst_age_min, v.worst_age_max, v.ratio
+        );
+    }
 }

@@ -109,7 +109,7 @@ mod tests {
     fn axis_range_selects_centres_inside() {
         let g = Grid::new(10, 10, 1.0);
         assert_eq!(g.cols_between(0.0, 1.6), 0..=1);
-        assert_eq!(g.cols_between(0.6, 1.4), 1..=0);
+        assert!(g.cols_between(0.6, 1.4).is_empty());
         assert_eq!(g.cols_between(-5.0, 100.0), 0..=9);
     }
 }

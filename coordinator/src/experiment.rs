@@ -1,0 +1,196 @@
+//! Running a scenario: every (variant, trial) pair as an independent trial,
+//! in parallel, and the statistics over trials.
+//!
+//! Trial `k` of every variant uses the same seeded starts and initial ages,
+//! so variants are compared on common random numbers. Results are gathered
+//! in (variant, trial) order whatever the thread count, and every figure is
+//! a function of the scenario and seed alone.
+
+use crate::run::{TrialOutcome, TrialSetup, inline};
+use crate::scenario::{ResolvedVariant, Scenario};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// How to run a scenario.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Overrides the scenario's seed.
+    pub seed: Option<u64>,
+    /// Overrides the scenario's trial count.
+    pub trials: Option<u32>,
+    /// Show a progress bar (hidden anyway when stderr is not a terminal).
+    pub progress: bool,
+    /// Keep UAV paths (for pictures) of the first trial of each variant.
+    pub record_paths: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            seed: None,
+            trials: None,
+            progress: true,
+            record_paths: false,
+        }
+    }
+}
+
+/// Statistics of one variant over its trials.
+#[derive(Clone, Debug, Serialize)]
+pub struct VariantSummary {
+    pub name: String,
+    pub policy: surveil_agents::PolicySpec,
+    pub motion: surveil_world::motion::MotionSpec,
+    /// Mean over trials of the worst (max) age in the measurement window.
+    pub worst_age_mean: f64,
+    pub worst_age_std: f64,
+    pub worst_age_min: i64,
+    pub worst_age_max: i64,
+    /// `worst_age_mean / lower_bound` (the paper's MRP*, SD*).
+    pub ratio: f64,
+    /// Mean over trials of the window's mean max age.
+    pub mean_max_age: f64,
+    /// Mean over trials of the window's mean age.
+    pub mean_age: f64,
+    /// The worst age of every trial, in trial order.
+    pub worst_ages: Vec<i64>,
+}
+
+/// The summary of a scenario run: what `summary.json` holds.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    pub scenario: String,
+    pub seed: u64,
+    pub trials: u32,
+    pub ticks: i64,
+    pub warmup: i64,
+    pub cells: usize,
+    pub uavs: u32,
+    pub lower_bound: f64,
+    pub variants: Vec<VariantSummary>,
+}
+
+/// A finished run: the summary plus what the outputs need.
+pub struct RunResults {
+    pub summary: Summary,
+    /// Per variant, per tick (index `i` = tick `i + 1`): max age and mean
+    /// age averaged over trials.
+    pub curves: Vec<(Vec<f64>, Vec<f64>)>,
+    /// Per variant, the paths of its first trial, when recorded.
+    pub paths: Vec<Option<Vec<Vec<surveil_world::Point>>>>,
+}
+
+/// Runs a trial in the chosen mode; the only place that dispatches on it.
+pub type TrialRunner<'a> = dyn Fn(&TrialSetup) -> anyhow::Result<TrialOutcome> + Sync + 'a;
+
+/// Runs every (variant, trial) of a scenario in-line, in parallel.
+pub fn run_scenario(sc: &Scenario, name: &str, opts: &RunOptions) -> anyhow::Result<RunResults> {
+    run_scenario_with(sc, name, opts, &|s| Ok(inline::run_trial(s)))
+}
+
+/// As [`run_scenario`], with a caller-chosen way to run each trial.
+pub fn run_scenario_with(
+    sc: &Scenario,
+    name: &str,
+    opts: &RunOptions,
+    runner: &TrialRunner,
+) -> anyhow::Result<RunResults> {
+    let seed = opts.seed.unwrap_or(sc.seed);
+    let trials = opts.trials.unwrap_or(sc.trials);
+    let variants = sc.variants();
+    let jobs: Vec<(usize, u64)> = (0..variants.len())
+        .flat_map(|v| (0..trials as u64).map(move |t| (v, t)))
+        .collect();
+    let bar = progress_bar(opts.progress, jobs.len() as u64, name);
+    let outcomes: Vec<anyhow::Result<TrialOutcome>> = jobs
+        .par_iter()
+        .map(|&(v, t)| {
+            let mut setup = sc.trial_setup(&variants[v], seed, t);
+            setup.record_paths = opts.record_paths && t == 0;
+            let out = runner(&setup);
+            bar.inc(1);
+            out
+        })
+        .collect();
+    bar.finish_and_clear();
+    let outcomes = outcomes.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
+    let lower_bound = sc.lower_bound();
+    let mut summaries = vec![];
+    let mut curves = vec![];
+    let mut paths = vec![];
+    for (v, variant) in variants.iter().enumerate() {
+        let runs = &outcomes[v * trials as usize..(v + 1) * trials as usize];
+        summaries.push(summarise(variant, runs, lower_bound));
+        curves.push(mean_curves(runs));
+        paths.push(runs[0].paths.clone());
+    }
+    let summary = Summary {
+        scenario: name.to_owned(),
+        seed,
+        trials,
+        ticks: sc.ticks,
+        warmup: sc.warmup,
+        cells: sc.grid().len(),
+        uavs: sc.uav.count,
+        lower_bound,
+        variants: summaries,
+    };
+    Ok(RunResults {
+        summary,
+        curves,
+        paths,
+    })
+}
+
+fn progress_bar(show: bool, len: u64, name: &str) -> ProgressBar {
+    if !show {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} trials ({eta} left)")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(name.to_owned());
+    bar
+}
+
+fn summarise(variant: &ResolvedVariant, runs: &[TrialOutcome], lower_bound: f64) -> VariantSummary {
+    let worst: Vec<i64> = runs.iter().map(|r| r.metrics.worst_age).collect();
+    let n = worst.len() as f64;
+    let mean = worst.iter().map(|&w| w as f64).sum::<f64>() / n;
+    let var = worst
+        .iter()
+        .map(|&w| (w as f64 - mean).powi(2))
+        .sum::<f64>()
+        / (n - 1.0).max(1.0);
+    VariantSummary {
+        name: variant.name.clone(),
+        policy: variant.policy.clone(),
+        motion: variant.motion.clone(),
+        worst_age_mean: mean,
+        worst_age_std: var.sqrt(),
+        worst_age_min: worst.iter().copied().min().unwrap_or(0),
+        worst_age_max: worst.iter().copied().max().unwrap_or(0),
+        ratio: mean / lower_bound,
+        mean_max_age: runs.iter().map(|r| r.metrics.mean_max_age).sum::<f64>() / n,
+        mean_age: runs.iter().map(|r| r.metrics.mean_age).sum::<f64>() / n,
+        worst_ages: worst,
+    }
+}
+
+fn mean_curves(runs: &[TrialOutcome]) -> (Vec<f64>, Vec<f64>) {
+    let len = runs[0].series.max_age.len();
+    let n = runs.len() as f64;
+    let mut max = vec![0.0; len];
+    let mut mean = vec![0.0; len];
+    for r in runs {
+        for i in 0..len {
+            max[i] += r.series.max_age[i] as f64 / n;
+            mean[i] += r.series.mean_age[i] / n;
+        }
+    }
+    (max, mean)
+}

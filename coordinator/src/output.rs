@@ -1,0 +1,59 @@
+//! Writing a run's results: `summary.json`, `max_age.csv` and the plots.
+//!
+//! Files are written to a temporary name and renamed into place, so an
+//! interrupted run never leaves a half-written result behind. Only
+//! deterministic figures go into `summary.json`; anything that depends on
+//! the wall clock belongs in a file of its own.
+
+use crate::experiment::RunResults;
+use anyhow::Context;
+use std::io::Write;
+use std::path::Path;
+
+/// The summary as the exact bytes written to `summary.json`.
+pub fn summary_json(results: &RunResults) -> String {
+    let mut s = serde_json::to_string_pretty(&results.summary).expect("summary serialises");
+    s.push('\n');
+    s
+}
+
+/// Writes `bytes` to `path` atomically (temporary file, then rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let tmp = path.with_extension(format!(
+        "{}.partial",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
+    let mut f =
+        std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+    f.write_all(bytes)
+        .with_context(|| format!("cannot write {}", tmp.display()))?;
+    f.sync_all().ok();
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot rename into {}", path.display()))
+}
+
+/// The per-tick curves as CSV: `tick`, then for each variant its
+/// trial-averaged max age and mean age.
+pub fn max_age_csv(results: &RunResults) -> String {
+    let mut out = String::from("tick");
+    for v in &results.summary.variants {
+        out.push_str(&format!(",{0}_max_age,{0}_mean_age", v.name));
+    }
+    out.push('\n');
+    let len = results.curves.first().map_or(0, |c| c.0.len());
+    for i in 0..len {
+        out.push_str(&(i + 1).to_string());
+        for (max, mean) in &results.curves {
+            out.push_str(&format!(",{},{}", max[i], mean[i]));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// Writes summary, curves and plots into `dir` (created if missing).
+pub fn write_all(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    write_atomic(&dir.join("summary.json"), summary_json(results).as_bytes())?;
+    write_atomic(&dir.join("max_age.csv"), max_age_csv(results).as_bytes())?;
+    crate::plots::write_plots(results, dir)
+}
