@@ -6,7 +6,9 @@ pub mod euclidean;
 use serde::{Deserialize, Serialize};
 use surveil_world::{Point, Pose};
 
-/// Distance from a pose to a point, in length units.
+/// Distance from a pose to a point, in length units. A model must never
+/// return less than the straight-line distance (no flyable path is shorter):
+/// the target policy's branch-and-bound relies on it.
 pub trait Distance: Send {
     fn dist(&self, from: &Pose, to: Point) -> f64;
 }
