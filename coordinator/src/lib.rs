@@ -2,4 +2,5 @@
 //! Scenario files, run modes, experiments, outputs and plots live here;
 //! the `surveil` binary is a thin CLI over this library.
 
+pub mod plot;
 pub mod run;
