@@ -79,6 +79,8 @@ pub struct RunResults {
     pub curves: Vec<(Vec<f64>, Vec<f64>)>,
     /// Per variant, the paths of its first trial, when recorded.
     pub paths: Vec<Option<Vec<Vec<surveil_world::Point>>>>,
+    /// The grid the run used.
+    pub grid: surveil_world::Grid,
 }
 
 /// Runs a trial in the chosen mode; the only place that dispatches on it.
@@ -140,6 +142,7 @@ pub fn run_scenario_with(
         summary,
         curves,
         paths,
+        grid: sc.grid(),
     })
 }
 

@@ -5,6 +5,6 @@
 pub mod catalog;
 pub mod experiment;
 pub mod output;
-pub mod plots;
+pub mod plot;
 pub mod run;
 pub mod scenario;

@@ -55,5 +55,83 @@ pub fn write_all(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     write_atomic(&dir.join("summary.json"), summary_json(results).as_bytes())?;
     write_atomic(&dir.join("max_age.csv"), max_age_csv(results).as_bytes())?;
-    crate::plots::write_plots(results, dir)
+    write_plots(results, dir)
+}
+
+/// Longest stretch of a path drawn in a picture: enough for one full sweep
+/// of the paper's grids, short enough to stay readable.
+const PATH_TICKS: usize = 2000;
+/// Points per curve in the pictures (the CSV keeps every tick).
+const CURVE_POINTS: usize = 1500;
+
+/// Writes the run's pictures: the trial-averaged max-age curves against the
+/// lower bound, every trial's worst age, and the first trial's paths.
+pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
+    use crate::plot;
+    let s = &results.summary;
+    let bound = vec![("lower bound".to_owned(), s.lower_bound)];
+    let step = results
+        .curves
+        .first()
+        .map_or(1, |c| c.0.len().div_ceil(CURVE_POINTS).max(1));
+    let curves: Vec<(String, Vec<(f64, f64)>)> = s
+        .variants
+        .iter()
+        .zip(&results.curves)
+        .map(|(v, (max, _))| {
+            let pts = max
+                .iter()
+                .enumerate()
+                .step_by(step)
+                .map(|(i, &m)| ((i + 1) as f64, m))
+                .collect();
+            (v.name.clone(), pts)
+        })
+        .collect();
+    let title = format!("{}: max age, mean of {} trial(s)", s.scenario, s.trials);
+    plot::curves(
+        dir.join("max_age"),
+        &title,
+        "tick",
+        "max age (ticks)",
+        &curves,
+        &bound,
+    )?;
+    if s.trials > 1 {
+        let per: Vec<(String, Vec<f64>)> = s
+            .variants
+            .iter()
+            .map(|v| {
+                (
+                    v.name.clone(),
+                    v.worst_ages.iter().map(|&w| w as f64).collect(),
+                )
+            })
+            .collect();
+        let title = format!(
+            "{}: worst age of each trial (after {} warm-up ticks)",
+            s.scenario, s.warmup
+        );
+        plot::per_trial(dir.join("worst_age_per_trial"), &title, &per, &bound)?;
+    }
+    for (v, paths) in s.variants.iter().zip(&results.paths) {
+        let Some(paths) = paths else { continue };
+        let cut: Vec<Vec<surveil_world::Point>> = paths
+            .iter()
+            .map(|p| p[..p.len().min(PATH_TICKS + 1)].to_vec())
+            .collect();
+        let shown = cut.first().map_or(0, |p| p.len().saturating_sub(1));
+        let title = format!(
+            "{} / {}: paths of trial 0, ticks 0-{shown}",
+            s.scenario, v.name
+        );
+        plot::paths(
+            dir.join(format!("paths_{}", v.name)),
+            &title,
+            &results.grid,
+            &cut,
+            None,
+        )?;
+    }
+    Ok(())
 }
