@@ -1,10 +1,20 @@
 //! Where a UAV flies next. The policies, one file each:
 //! - [`target`]: target-based, fly to the cell of highest value
 //!   `max(T_j + w0·d_ij, 0)` (paper §2);
+//! - [`sum_of_value`]: the vector sum of every cell's value over distance
+//!   (paper footnote 8);
+//! - [`potential_field`]: four quadrant sensors and a linear map to a
+//!   heading (after Tumer et al.);
+//! - [`planning`]: the longest path over a horizon of 1–3 moves;
+//! - [`random`]: a random heading every tick.
 //!
 //! Adding a policy is one new file, one variant of [`PolicySpec`] and one
 //! arm of [`PolicySpec::build`].
 
+pub mod planning;
+pub mod potential_field;
+pub mod random;
+pub mod sum_of_value;
 pub mod target;
 
 use crate::distance::DistanceSpec;
@@ -57,6 +67,34 @@ pub enum PolicySpec {
         #[serde(default)]
         distance: DistanceSpec,
     },
+    /// Sum of value: fly one step along `Σ_j (V_j / d_j)·unit(c_j - p)`
+    /// with the target policy's `V_j`.
+    SumOfValue {
+        /// Ticks per unit distance; `None` means `-1/V`, the same value
+        /// the target policy uses, so the two differ only in how they
+        /// combine the cells.
+        #[serde(default)]
+        w0: Option<f64>,
+        #[serde(default)]
+        distance: DistanceSpec,
+    },
+    /// Four body-frame quadrant sensors (`Σ age/d²`) mapped linearly to a
+    /// direction of flight.
+    PotentialField {
+        /// Rows (forward, left), columns (front-left, back-left,
+        /// back-right, front-right); default: each quadrant pulls along
+        /// its bisector ([`potential_field::DEFAULT_WEIGHTS`]).
+        #[serde(default = "potential_field::default_weights")]
+        weights: potential_field::Weights,
+    },
+    /// Longest path of `horizon` moves through the 20-neighbour cell
+    /// graph; results name it `planning-h<horizon>`.
+    Planning {
+        /// Moves looked ahead; the paper uses 1, 2 and 3.
+        horizon: u32,
+    },
+    /// A uniformly random heading every tick.
+    Random,
 }
 
 impl PolicySpec {
@@ -64,15 +102,33 @@ impl PolicySpec {
     pub fn name(&self) -> String {
         match self {
             PolicySpec::Target { .. } => "target".into(),
+            PolicySpec::SumOfValue { .. } => "sum-of-value".into(),
+            PolicySpec::PotentialField { .. } => "potential-field".into(),
+            PolicySpec::Planning { horizon } => format!("planning-h{horizon}"),
+            PolicySpec::Random => "random".into(),
         }
     }
 
+    /// The policy for one UAV.
     pub fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
         match self {
             PolicySpec::Target { w0, distance } => Box::new(target::TargetPolicy::new(
                 w0.unwrap_or(-1.0 / args.speed),
                 distance.build(),
             )),
+            PolicySpec::SumOfValue { w0, distance } => {
+                Box::new(sum_of_value::SumOfValuePolicy::new(
+                    w0.unwrap_or(-1.0 / args.speed),
+                    distance.build(),
+                ))
+            }
+            PolicySpec::PotentialField { weights } => {
+                Box::new(potential_field::PotentialFieldPolicy::new(*weights))
+            }
+            PolicySpec::Planning { horizon } => {
+                Box::new(planning::PlanningPolicy::new(*horizon as usize))
+            }
+            PolicySpec::Random => Box::new(random::RandomPolicy::new(args.rng)),
         }
     }
 }

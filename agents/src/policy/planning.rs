@@ -1,0 +1,332 @@
+//! Finite-horizon planning (paper §2, "Comparison with Planning Based
+//! Approach"): the longest path of `h` moves through the cell graph, the
+//! length being the sum of the ages of the cells entered, found by a
+//! longest-path variant of Dijkstra's algorithm; the UAV flies toward the
+//! first cell of that path and replans every tick. Horizons 1, 2 and 3 are
+//! the paper's (`planning-h1` .. `planning-h3`).
+//!
+//! **Graph.** Nodes are cells. The successors of a cell are the cells whose
+//! centres lie within `√5` cell sides of its centre: the 5×5 block around
+//! it without its corners and without itself, **20 cells**, the paper's
+//! "~20 for our problem" (a 3×3 block gives 8, a radius of 2 gives 12,
+//! the full 5×5 block 24). Near the walls the cells outside are dropped.
+//! The first move starts from the UAV's true position and may also go to
+//! the cell the UAV is in (whose centre it may not have covered yet).
+//!
+//! **Edge weight.** Entering cell `c` at time `t` (ticks from now; a move
+//! of length `d` takes `d / V` ticks, so moves are not all one tick long
+//! when `V` is not the hop length) weighs the age `c` will have then:
+//! `T_c + t` if the path has not visited `c` before, `t - t_v` if it
+//! visited `c` at `t_v`. The cells swept between centres are not credited
+//! (the paper weighs "the age of the cell" entered, nothing else).
+//!
+//! **Search.** Because the weights depend on the path (revisits), a label
+//! is a partial path, not a cell. Labels are settled in order of an upper
+//! bound on any completion (`value + Σ_remaining (A_max + t_k)`, with
+//! `A_max` the oldest age in the map and `t_k` the latest possible arrival
+//! time): Dijkstra's order with the sign of the objective flipped, which
+//! is exact because the bound never underestimates. The first complete
+//! path settled is a longest one; every path tying with it (relative
+//! [`super::TIE_EPS`]) is then settled too, and among those the least
+//! heading change toward the first cell wins, then the lower cell id (the
+//! paper's tie-break). The worst case settles `O(20^h)` labels.
+
+use super::{Best, Context, Policy, heading_change};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use surveil_world::{CellId, Point};
+
+/// Squared reach of one move, in cell sides (see the module doc).
+const REACH2: i32 = 5;
+
+/// The finite-horizon planning policy for one UAV.
+pub struct PlanningPolicy {
+    horizon: usize,
+    offsets: Vec<(i32, i32)>,
+    labels: Vec<Label>,
+    heap: BinaryHeap<Open>,
+}
+
+/// A partial path: its last cell, arrival time and length so far.
+#[derive(Clone, Copy, Debug)]
+struct Label {
+    parent: u32,
+    cell: CellId,
+    depth: u32,
+    t: f64,
+    value: f64,
+}
+
+/// A label waiting to be settled: highest bound first, then oldest label.
+#[derive(Clone, Copy, Debug)]
+struct Open {
+    bound: f64,
+    label: u32,
+}
+
+impl PartialEq for Open {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Open {}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Open {
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.bound
+            .total_cmp(&o.bound)
+            .then_with(|| o.label.cmp(&self.label))
+    }
+}
+
+const ROOT: u32 = u32::MAX;
+
+impl PlanningPolicy {
+    /// A planner looking `horizon` moves ahead (0 is taken as 1).
+    pub fn new(horizon: usize) -> Self {
+        let mut offsets = vec![];
+        for dy in -2i32..=2 {
+            for dx in -2i32..=2 {
+                if (dx, dy) != (0, 0) && dx * dx + dy * dy <= REACH2 {
+                    offsets.push((dx, dy));
+                }
+            }
+        }
+        Self {
+            horizon: horizon.max(1),
+            offsets,
+            labels: vec![],
+            heap: BinaryHeap::new(),
+        }
+    }
+
+    /// Number of successors of an interior cell (20).
+    pub fn degree(&self) -> usize {
+        self.offsets.len()
+    }
+
+    /// Age of `cell` at arrival time `t` along the path ending in `parent`.
+    fn weight(&self, ctx: &Context, parent: u32, cell: CellId, t: f64) -> f64 {
+        let mut p = parent;
+        while p != ROOT {
+            let l = &self.labels[p as usize];
+            if l.cell == cell {
+                return t - l.t;
+            }
+            p = l.parent;
+        }
+        ctx.map.age(cell, ctx.now) as f64 + t
+    }
+
+    fn push(
+        &mut self,
+        ctx: &Context,
+        parent: u32,
+        cell: CellId,
+        from: Point,
+        bound_step: (f64, f64),
+    ) {
+        let (t0, v0, depth) = match parent {
+            ROOT => (0.0, 0.0, 0),
+            p => {
+                let l = &self.labels[p as usize];
+                (l.t, l.value, l.depth)
+            }
+        };
+        let t = t0 + from.dist(ctx.grid.centre(cell)) / ctx.speed;
+        let value = v0 + self.weight(ctx, parent, cell, t);
+        let depth = depth + 1;
+        let (a_max, hop_t) = bound_step;
+        let left = (self.horizon as u32 - depth) as f64;
+        // Σ_{k=1..left} (a_max + t + k·hop_t)
+        let bound = value + left * (a_max + t) + hop_t * left * (left + 1.0) / 2.0;
+        let label = self.labels.len() as u32;
+        self.labels.push(Label {
+            parent,
+            cell,
+            depth,
+            t,
+            value,
+        });
+        self.heap.push(Open { bound, label });
+    }
+
+    fn first_cell(&self, mut label: u32) -> CellId {
+        while self.labels[label as usize].parent != ROOT {
+            label = self.labels[label as usize].parent;
+        }
+        self.labels[label as usize].cell
+    }
+
+    /// The longest path's first cell and its length.
+    pub fn plan(&mut self, ctx: &Context) -> Best {
+        self.labels.clear();
+        self.heap.clear();
+        let g = ctx.grid;
+        let a_max = ctx.map.max_age(ctx.now).max(0) as f64;
+        // Latest arrival per move: a hop of √5 sides plus slack for the
+        // first move, which starts off-centre.
+        let hop_t = (5f64.sqrt() + 1.0) * g.cell / ctx.speed;
+        let step = (a_max, hop_t);
+        let start = g.cell_at(ctx.pose.pos);
+        let mut kids: Vec<CellId> = vec![start];
+        kids.extend(self.neighbours(ctx, start));
+        for &c in &kids {
+            self.push(ctx, ROOT, c, ctx.pose.pos, step);
+        }
+        let mut best = Best::NONE;
+        while let Some(Open { bound, label }) = self.heap.pop() {
+            if bound < best.value - super::TIE_EPS * best.value.abs().max(1.0) {
+                break;
+            }
+            let l = self.labels[label as usize];
+            kids.clear();
+            if l.depth < self.horizon as u32 {
+                kids.extend(self.neighbours(ctx, l.cell));
+            }
+            if kids.is_empty() {
+                let first = self.first_cell(label);
+                best.offer(l.value, first, || {
+                    heading_change(&ctx.pose, g.centre(first))
+                });
+                continue;
+            }
+            let from = g.centre(l.cell);
+            for &c in &kids {
+                self.push(ctx, label, c, from, step);
+            }
+        }
+        best
+    }
+
+    fn neighbours<'a>(
+        &'a self,
+        ctx: &'a Context,
+        cell: CellId,
+    ) -> impl Iterator<Item = CellId> + 'a {
+        let g = ctx.grid;
+        let (ix, iy) = g.coords(cell);
+        self.offsets.iter().filter_map(move |&(dx, dy)| {
+            let (x, y) = (ix as i64 + dx as i64, iy as i64 + dy as i64);
+            (x >= 0 && y >= 0 && x < g.nx as i64 && y < g.ny as i64)
+                .then(|| g.id(x as u32, y as u32))
+        })
+    }
+}
+
+impl Policy for PlanningPolicy {
+    fn decide(&mut self, ctx: &Context) -> Point {
+        ctx.grid.centre(self.plan(ctx).cell)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use surveil_world::{AgeMap, Grid, Pose};
+
+    fn ctx<'a>(grid: &'a Grid, map: &'a AgeMap, pos: Point, speed: f64) -> Context<'a> {
+        Context {
+            grid,
+            map,
+            now: 1000,
+            me: 0,
+            pose: Pose { pos, heading: 0.0 },
+            peers: &[],
+            speed,
+            r_sensor: grid.cell / 2.0,
+        }
+    }
+
+    /// Brute force over every path of `h` moves, same weights.
+    fn brute(p: &PlanningPolicy, c: &Context, h: usize) -> f64 {
+        fn go(
+            p: &PlanningPolicy,
+            c: &Context,
+            path: &mut Vec<(CellId, f64)>,
+            from: Point,
+            t: f64,
+            left: usize,
+        ) -> f64 {
+            if left == 0 {
+                return 0.0;
+            }
+            let cands: Vec<CellId> = match path.last() {
+                None => {
+                    let s = c.grid.cell_at(from);
+                    std::iter::once(s).chain(p.neighbours(c, s)).collect()
+                }
+                Some(&(cell, _)) => p.neighbours(c, cell).collect(),
+            };
+            let mut best = f64::NEG_INFINITY;
+            for n in cands {
+                let ct = c.grid.centre(n);
+                let tn = t + from.dist(ct) / c.speed;
+                let w = match path.iter().rev().find(|(v, _)| *v == n) {
+                    Some(&(_, tv)) => tn - tv,
+                    None => c.map.age(n, c.now) as f64 + tn,
+                };
+                path.push((n, tn));
+                best = best.max(w + go(p, c, path, ct, tn, left - 1));
+                path.pop();
+            }
+            best
+        }
+        go(p, c, &mut vec![], c.pose.pos, 0.0, h)
+    }
+
+    #[test]
+    fn an_interior_cell_has_twenty_successors() {
+        let p = PlanningPolicy::new(1);
+        assert_eq!(p.degree(), 20);
+        let g = Grid::new(9, 9, 1.0);
+        let map = AgeMap::for_grid(&g);
+        let c = ctx(&g, &map, g.centre(40), 1.0);
+        assert_eq!(p.neighbours(&c, 40).count(), 20);
+        // A corner keeps the quarter-block: 7 cells.
+        assert_eq!(p.neighbours(&c, 0).count(), 7);
+    }
+
+    /// The best-first search returns the brute-force longest path length
+    /// on random maps, for every horizon the paper uses.
+    #[test]
+    fn search_matches_brute_force() {
+        use surveil_world::rng::{Purpose, below, stream, uniform};
+        let g = Grid::new(7, 6, 1.0);
+        let mut r = stream(9, 0, 0, Purpose::Policy);
+        for case in 0..30 {
+            let last: Vec<i64> = (0..g.len())
+                .map(|_| 1000 - below(&mut r, 40) as i64)
+                .collect();
+            let map = AgeMap::from_last_seen(last);
+            let pos = Point::new(uniform(&mut r, 0.0, 7.0), uniform(&mut r, 0.0, 6.0));
+            let speed = [0.6, 1.0, 2.5][case % 3];
+            let c = ctx(&g, &map, pos, speed);
+            for h in 1..=3 {
+                let mut p = PlanningPolicy::new(h);
+                let got = p.plan(&c).value;
+                let want = brute(&p, &c, h);
+                assert!(
+                    (got - want).abs() < 1e-9,
+                    "case {case} h {h}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    /// A cell entered twice counts only the ticks since the first entry:
+    /// on two cells, `1 → 0 → 1` weighs `(T1 + 1) + 2 + 2`, not `2·T1 + …`.
+    #[test]
+    fn revisits_are_weighed_by_the_time_since_the_visit() {
+        let g = Grid::new(2, 1, 1.0);
+        let map = AgeMap::from_last_seen(vec![1000, 950]);
+        let c = ctx(&g, &map, g.centre(0), 1.0);
+        let best = PlanningPolicy::new(3).plan(&c);
+        assert_eq!(best.cell, 1);
+        assert!((best.value - 55.0).abs() < 1e-9, "{}", best.value);
+    }
+}

@@ -1,0 +1,160 @@
+//! Potential-field-like policy (paper §2, "Comparison with Potential Field
+//! Like Approach", after Tumer et al.'s rovers): four quadrant sensors,
+//! each returning `Σ age_j / d_j²` over the cell centres in its quadrant,
+//! and a **linear** map from those four inputs to a direction of flight.
+//! The UAV flies one step `V` along that direction.
+//!
+//! **Body-frame quadrants.** The quadrants are taken relative to the
+//! UAV's heading (front-left, back-left, back-right, front-right), as a
+//! rover's sensors turn with the rover, and the output is a direction in
+//! the same frame (forward, left). With world-frame quadrants a linear
+//! map could only express compass preferences ("go north-east"), which
+//! mean nothing in a square area with random starts; in the body frame
+//! its asymmetries mean "prefer ahead over behind" or "turn toward the
+//! heavier side", i.e. the map can learn to keep flying rather than
+//! dither, and the result does not depend on how the area is rotated.
+//!
+//! Quadrant boundaries: with `r` the bearing of a cell relative to the
+//! heading in (-π, π], front-left is `0 ≤ r < π/2`, back-left
+//! `π/2 ≤ r ≤ π`, back-right `-π < r < -π/2`, front-right `-π/2 ≤ r < 0`.
+//! Cells whose centre is at zero distance have no bearing and are skipped;
+//! cells under the footprint have age 0 at decision time and add nothing.
+//! A zero output keeps the heading (see [`super::sum_of_value::step_along`]).
+
+use super::sum_of_value::step_along;
+use super::{Context, Policy};
+use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2};
+use surveil_world::Point;
+use surveil_world::geometry::wrap_angle;
+
+/// Rows: (forward, left) output; columns: sensors
+/// (front-left, back-left, back-right, front-right).
+pub type Weights = [[f64; 4]; 2];
+
+/// The default weights: each sensor pulls along the bisector of its
+/// quadrant with unit gain, so the output is the plain attraction of a
+/// potential field sampled by four sensors. This is the untuned baseline;
+/// tuned weights come from the ISIS example in the coordinator crate.
+pub const DEFAULT_WEIGHTS: Weights = [
+    [FRAC_1_SQRT_2, -FRAC_1_SQRT_2, -FRAC_1_SQRT_2, FRAC_1_SQRT_2],
+    [FRAC_1_SQRT_2, FRAC_1_SQRT_2, -FRAC_1_SQRT_2, -FRAC_1_SQRT_2],
+];
+
+/// The serde default for [`super::PolicySpec::PotentialField`].
+pub fn default_weights() -> Weights {
+    DEFAULT_WEIGHTS
+}
+
+/// Distances below this are "under the UAV": no bearing exists.
+const MIN_DIST: f64 = 1e-12;
+
+/// The potential-field policy for one UAV.
+pub struct PotentialFieldPolicy {
+    weights: Weights,
+}
+
+impl PotentialFieldPolicy {
+    pub fn new(weights: Weights) -> Self {
+        Self { weights }
+    }
+
+    /// The four sensor readings (front-left, back-left, back-right,
+    /// front-right).
+    pub fn sensors(ctx: &Context) -> [f64; 4] {
+        let pos = ctx.pose.pos;
+        let mut s = [0.0; 4];
+        for (j, &seen) in ctx.map.as_slice().iter().enumerate() {
+            let c = ctx.grid.centre(j as u32);
+            let d2 = pos.dist2(c);
+            if d2 < MIN_DIST * MIN_DIST {
+                continue;
+            }
+            let r = wrap_angle(pos.bearing_to(c) - ctx.pose.heading);
+            let q = if r >= 0.0 {
+                if r < FRAC_PI_2 { 0 } else { 1 }
+            } else if r < -FRAC_PI_2 {
+                2
+            } else {
+                3
+            };
+            s[q] += (ctx.now - seen) as f64 / d2;
+        }
+        s
+    }
+
+    /// The direction of flight in the world frame (not normalised).
+    pub fn direction(&self, ctx: &Context) -> (f64, f64) {
+        let s = Self::sensors(ctx);
+        let dot = |row: &[f64; 4]| row.iter().zip(&s).map(|(w, x)| w * x).sum::<f64>();
+        let (fwd, left) = (dot(&self.weights[0]), dot(&self.weights[1]));
+        let (c, sn) = (ctx.pose.heading.cos(), ctx.pose.heading.sin());
+        (fwd * c - left * sn, fwd * sn + left * c)
+    }
+}
+
+impl Policy for PotentialFieldPolicy {
+    fn decide(&mut self, ctx: &Context) -> Point {
+        let (vx, vy) = self.direction(ctx);
+        step_along(ctx, &ctx.pose, vx, vy)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use surveil_world::{AgeMap, Grid, Pose};
+
+    fn ctx<'a>(grid: &'a Grid, map: &'a AgeMap, pose: Pose) -> Context<'a> {
+        Context {
+            grid,
+            map,
+            now: 100,
+            me: 0,
+            pose,
+            peers: &[],
+            speed: 0.1,
+            r_sensor: grid.cell / 2.0,
+        }
+    }
+
+    /// A UAV heading north (+y) in the middle of a 3×3 grid with only the
+    /// south-west cell old: facing north, that cell is behind on the left,
+    /// so it reads on sensor 1 alone, and the default weights fly toward it.
+    #[test]
+    fn quadrants_turn_with_the_heading() {
+        let g = Grid::new(3, 3, 1.0);
+        let mut last = vec![100; 9];
+        last[g.id(0, 0) as usize] = 60;
+        let map = AgeMap::from_last_seen(last);
+        let pose = Pose {
+            pos: g.centre(4),
+            heading: FRAC_PI_2,
+        };
+        let c = ctx(&g, &map, pose);
+        let s = PotentialFieldPolicy::sensors(&c);
+        assert_eq!(s[0], 0.0);
+        assert!((s[1] - 40.0 / 2.0).abs() < 1e-12);
+        assert_eq!(s[2], 0.0);
+        assert_eq!(s[3], 0.0);
+        let to = PotentialFieldPolicy::new(DEFAULT_WEIGHTS).decide(&c);
+        let want = Point::new(1.5 - 0.1 * FRAC_1_SQRT_2, 1.5 - 0.1 * FRAC_1_SQRT_2);
+        assert!(to.dist(want) < 1e-12, "{to:?}");
+    }
+
+    /// Weights that only look ahead fly straight on, whatever is behind.
+    #[test]
+    fn a_forward_only_map_ignores_cells_behind() {
+        let g = Grid::new(3, 3, 1.0);
+        let mut last = vec![100; 9];
+        last[g.id(0, 1) as usize] = 0; // straight behind, very old
+        let map = AgeMap::from_last_seen(last);
+        let pose = Pose {
+            pos: g.centre(4),
+            heading: 0.0,
+        };
+        let w = [[1.0, 0.0, 0.0, 1.0], [0.0; 4]];
+        let to = PotentialFieldPolicy::new(w).decide(&ctx(&g, &map, pose));
+        // Nothing ahead reads: zero output, keep heading (east).
+        assert!(to.dist(Point::new(1.6, 1.5)) < 1e-12);
+    }
+}
