@@ -5,6 +5,7 @@
 
 pub mod agent;
 pub mod distance;
+pub mod optimize;
 pub mod policy;
 
 pub use agent::{Agent, AgentConfig};
