@@ -3,3 +3,4 @@
 //! the `surveil` binary is a thin CLI over this library.
 
 pub mod run;
+pub mod tune;

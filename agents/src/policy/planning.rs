@@ -13,18 +13,22 @@
 //! The first move starts from the UAV's true position and may also go to
 //! the cell the UAV is in (whose centre it may not have covered yet).
 //!
-//! **Edge weight.** Entering cell `c` at time `t` (ticks from now; a move
-//! of length `d` takes `d / V` ticks, so moves are not all one tick long
-//! when `V` is not the hop length) weighs the age `c` will have then:
-//! `T_c + t` if the path has not visited `c` before, `t - t_v` if it
-//! visited `c` at `t_v`. The cells swept between centres are not credited
-//! (the paper weighs "the age of the cell" entered, nothing else).
+//! **Edge weight.** Each move is one step of the plan, taken as one tick
+//! whatever its length: the graph is the paper's "cells reachable in one
+//! tick", and the weight of a move is the age of the cell entered at that
+//! step, `T_c + k` at step `k` (1-based) if the path has not entered `c`
+//! before, `k - k_v` if it entered `c` at step `k_v`. Moves are *not*
+//! timed by their true flight time: with every age equal, "age at
+//! arrival" would reward the farthest cell, and a UAV replanning every
+//! tick would flip between far cells on opposite sides and never leave
+//! its cell. Counting steps keeps the paper's weights (ages) and lets
+//! ties fall to the least heading change. The cells swept between centres
+//! are not credited: the paper weighs only "the age of the cell" entered.
 //!
 //! **Search.** Because the weights depend on the path (revisits), a label
 //! is a partial path, not a cell. Labels are settled in order of an upper
-//! bound on any completion (`value + Σ_remaining (A_max + t_k)`, with
-//! `A_max` the oldest age in the map and `t_k` the latest possible arrival
-//! time): Dijkstra's order with the sign of the objective flipped, which
+//! bound on any completion (`value + Σ_remaining (A_max + k)`, with
+//! `A_max` the oldest age in the map and `k` the step): Dijkstra's order with the sign of the objective flipped, which
 //! is exact because the bound never underestimates. The first complete
 //! path settled is a longest one; every path tying with it (relative
 //! [`super::TIE_EPS`]) is then settled too, and among those the least
@@ -109,7 +113,7 @@ impl PlanningPolicy {
         self.offsets.len()
     }
 
-    /// Age of `cell` at arrival time `t` along the path ending in `parent`.
+    /// Age of `cell` entered at step `t` after the path ending in `parent`.
     fn weight(&self, ctx: &Context, parent: u32, cell: CellId, t: f64) -> f64 {
         let mut p = parent;
         while p != ROOT {
@@ -122,28 +126,20 @@ impl PlanningPolicy {
         ctx.map.age(cell, ctx.now) as f64 + t
     }
 
-    fn push(
-        &mut self,
-        ctx: &Context,
-        parent: u32,
-        cell: CellId,
-        from: Point,
-        bound_step: (f64, f64),
-    ) {
-        let (t0, v0, depth) = match parent {
-            ROOT => (0.0, 0.0, 0),
+    fn push(&mut self, ctx: &Context, parent: u32, cell: CellId, a_max: f64) {
+        let (v0, depth) = match parent {
+            ROOT => (0.0, 0),
             p => {
                 let l = &self.labels[p as usize];
-                (l.t, l.value, l.depth)
+                (l.value, l.depth)
             }
         };
-        let t = t0 + from.dist(ctx.grid.centre(cell)) / ctx.speed;
-        let value = v0 + self.weight(ctx, parent, cell, t);
         let depth = depth + 1;
-        let (a_max, hop_t) = bound_step;
-        let left = (self.horizon as u32 - depth) as f64;
-        // Σ_{k=1..left} (a_max + t + k·hop_t)
-        let bound = value + left * (a_max + t) + hop_t * left * (left + 1.0) / 2.0;
+        let t = depth as f64;
+        let value = v0 + self.weight(ctx, parent, cell, t);
+        // Σ_{k = depth+1 ..= horizon} (a_max + k)
+        let (d, h) = (t, self.horizon as f64);
+        let bound = value + (h - d) * a_max + (h * (h + 1.0) - d * (d + 1.0)) / 2.0;
         let label = self.labels.len() as u32;
         self.labels.push(Label {
             parent,
@@ -168,15 +164,11 @@ impl PlanningPolicy {
         self.heap.clear();
         let g = ctx.grid;
         let a_max = ctx.map.max_age(ctx.now).max(0) as f64;
-        // Latest arrival per move: a hop of √5 sides plus slack for the
-        // first move, which starts off-centre.
-        let hop_t = (5f64.sqrt() + 1.0) * g.cell / ctx.speed;
-        let step = (a_max, hop_t);
         let start = g.cell_at(ctx.pose.pos);
         let mut kids: Vec<CellId> = vec![start];
         kids.extend(self.neighbours(ctx, start));
         for &c in &kids {
-            self.push(ctx, ROOT, c, ctx.pose.pos, step);
+            self.push(ctx, ROOT, c, a_max);
         }
         let mut best = Best::NONE;
         while let Some(Open { bound, label }) = self.heap.pop() {
@@ -195,9 +187,8 @@ impl PlanningPolicy {
                 });
                 continue;
             }
-            let from = g.centre(l.cell);
             for &c in &kids {
-                self.push(ctx, label, c, from, step);
+                self.push(ctx, label, c, a_max);
             }
         }
         best
@@ -244,39 +235,31 @@ mod tests {
 
     /// Brute force over every path of `h` moves, same weights.
     fn brute(p: &PlanningPolicy, c: &Context, h: usize) -> f64 {
-        fn go(
-            p: &PlanningPolicy,
-            c: &Context,
-            path: &mut Vec<(CellId, f64)>,
-            from: Point,
-            t: f64,
-            left: usize,
-        ) -> f64 {
+        fn go(p: &PlanningPolicy, c: &Context, path: &mut Vec<(CellId, f64)>, left: usize) -> f64 {
             if left == 0 {
                 return 0.0;
             }
             let cands: Vec<CellId> = match path.last() {
                 None => {
-                    let s = c.grid.cell_at(from);
+                    let s = c.grid.cell_at(c.pose.pos);
                     std::iter::once(s).chain(p.neighbours(c, s)).collect()
                 }
                 Some(&(cell, _)) => p.neighbours(c, cell).collect(),
             };
             let mut best = f64::NEG_INFINITY;
             for n in cands {
-                let ct = c.grid.centre(n);
-                let tn = t + from.dist(ct) / c.speed;
+                let tn = path.len() as f64 + 1.0;
                 let w = match path.iter().rev().find(|(v, _)| *v == n) {
                     Some(&(_, tv)) => tn - tv,
                     None => c.map.age(n, c.now) as f64 + tn,
                 };
                 path.push((n, tn));
-                best = best.max(w + go(p, c, path, ct, tn, left - 1));
+                best = best.max(w + go(p, c, path, left - 1));
                 path.pop();
             }
             best
         }
-        go(p, c, &mut vec![], c.pose.pos, 0.0, h)
+        go(p, c, &mut vec![], h)
     }
 
     #[test]
