@@ -29,7 +29,7 @@ fn parse(name: &str) -> PolicySpec {
         "potential-field" => PolicySpec::PotentialField {
             weights: surveil_agents::policy::potential_field::DEFAULT_WEIGHTS,
         },
-        "random" => PolicySpec::Random,
+        "random" => PolicySpec::Random {},
         _ if name.starts_with("planning-h") => PolicySpec::Planning {
             horizon: name["planning-h".len()..].parse().expect("planning-hN"),
         },

@@ -230,7 +230,7 @@ mod tests {
     #[test]
     fn starts_lie_inside_and_differ_per_trial() {
         let s = SquareSetting { uavs: 3, ..tiny() };
-        let spec = PolicySpec::Random;
+        let spec = PolicySpec::Random {};
         let (a, b) = (s.setup(&spec, 0), s.setup(&spec, 1));
         assert_ne!(a.starts, b.starts);
         assert_eq!(a.starts, s.setup(&spec, 0).starts);

@@ -37,7 +37,7 @@ fn target() -> PolicySpec {
 
 #[test]
 fn target_beats_random() {
-    let (t, r) = (score(target()), score(PolicySpec::Random));
+    let (t, r) = (score(target()), score(PolicySpec::Random {}));
     assert!(t < r, "target {t} vs random {r}");
 }
 

@@ -93,8 +93,10 @@ pub enum PolicySpec {
         /// Moves looked ahead; the paper uses 1, 2 and 3.
         horizon: u32,
     },
-    /// A uniformly random heading every tick.
-    Random,
+    /// A uniformly random heading every tick. Written with braces: serde
+    /// does not apply `deny_unknown_fields` to the unit variants of an
+    /// internally tagged enum, and a misspelt field must not pass silently.
+    Random {},
 }
 
 impl PolicySpec {
@@ -105,7 +107,7 @@ impl PolicySpec {
             PolicySpec::SumOfValue { .. } => "sum-of-value".into(),
             PolicySpec::PotentialField { .. } => "potential-field".into(),
             PolicySpec::Planning { horizon } => format!("planning-h{horizon}"),
-            PolicySpec::Random => "random".into(),
+            PolicySpec::Random {} => "random".into(),
         }
     }
 
@@ -128,7 +130,7 @@ impl PolicySpec {
             PolicySpec::Planning { horizon } => {
                 Box::new(planning::PlanningPolicy::new(*horizon as usize))
             }
-            PolicySpec::Random => Box::new(random::RandomPolicy::new(args.rng)),
+            PolicySpec::Random {} => Box::new(random::RandomPolicy::new(args.rng)),
         }
     }
 }
