@@ -5,6 +5,8 @@
 //! no files, no clock. The runtime in `surveil-coordinator` drives it.
 
 pub mod age_map;
+pub mod aircraft;
+pub mod dubins;
 pub mod geometry;
 pub mod grid;
 pub mod messages;
