@@ -90,7 +90,11 @@ impl Airframe {
 /// `R_turn = V² / (g√(n²−1))`, infinite for `n ≤ 1`.
 pub fn turn_radius_from_load_factor(v: f64, n: f64) -> f64 {
     let s = (n * n - 1.0).max(0.0).sqrt();
-    if s == 0.0 { f64::INFINITY } else { v * v / (G * s) }
+    if s == 0.0 {
+        f64::INFINITY
+    } else {
+        v * v / (G * s)
+    }
 }
 
 /// `ψ̇_max = g√(n²−1) / V`, zero for `n ≤ 1`.

@@ -211,7 +211,11 @@ mod tests {
             for i in 0..n {
                 let (lo, hi) = (TAU * i as f64 / n as f64, TAU * (i + 1) as f64 / n as f64);
                 if lateral(lo) == 0.0 || lateral(lo).signum() != lateral(hi).signum() {
-                    let a = if lateral(lo) == 0.0 { lo } else { bisect(lateral, lo, hi) };
+                    let a = if lateral(lo) == 0.0 {
+                        lo
+                    } else {
+                        bisect(lateral, lo, hi)
+                    };
                     if ahead(a) >= 0.0 {
                         best = best.min(r * a + arc_end(from, s, r, a).pos.dist(to));
                     }

@@ -144,7 +144,11 @@ mod tests {
     #[test]
     fn lqr_cost_beats_a_hand_tuned_gain() {
         let (a, b) = double_integrator(0.1);
-        let (q, r, qf) = (Matrix2::identity(), Matrix1::new(0.1), Matrix2::identity() * 5.0);
+        let (q, r, qf) = (
+            Matrix2::identity(),
+            Matrix1::new(0.1),
+            Matrix2::identity() * 5.0,
+        );
         let n = 50;
         let gains = finite_horizon(&a, &b, &q, &r, &qf, n);
         let cost = |gain: &dyn Fn(usize) -> nalgebra::Matrix1x2<f64>| {

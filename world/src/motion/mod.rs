@@ -178,7 +178,9 @@ impl MotionSpec {
                 ..
             } => {
                 let v = speed / tick_seconds;
-                Some(crate::aircraft::turn_radius_from_side_force(mass, v, f_ymax))
+                Some(crate::aircraft::turn_radius_from_side_force(
+                    mass, v, f_ymax,
+                ))
             }
             MotionSpec::PointMass {
                 mass,

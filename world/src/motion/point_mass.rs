@@ -96,14 +96,20 @@ pub fn linearise(p: &Params, s: &State, c: &Controls) -> (Matrix6<f64>, Matrix6x
         let (mut hi, mut lo) = (*s, *s);
         hi[j] += e;
         lo[j] -= e;
-        a.set_column(j, &((p.derivative(&hi, c) - p.derivative(&lo, c)) / (2.0 * e)));
+        a.set_column(
+            j,
+            &((p.derivative(&hi, c) - p.derivative(&lo, c)) / (2.0 * e)),
+        );
     }
     for j in 0..3 {
         let e = 1e-6 * c[j].abs().max(1.0);
         let (mut hi, mut lo) = (*c, *c);
         hi[j] += e;
         lo[j] -= e;
-        b.set_column(j, &((p.derivative(s, &hi) - p.derivative(s, &lo)) / (2.0 * e)));
+        b.set_column(
+            j,
+            &((p.derivative(s, &hi) - p.derivative(s, &lo)) / (2.0 * e)),
+        );
     }
     (a, b)
 }
@@ -133,34 +139,62 @@ pub struct Tracker {
     trim: Controls,
 }
 
-impl Tracker {
-    /// Designs the gains for `substeps` steps of `h` seconds.
-    pub fn design(p: &Params, v: f64, alt: f64, h: f64, substeps: usize) -> Self {
-        let (s0, c0) = trim(p, v, alt);
-        let (a, b) = linearise(p, &s0, &c0);
+/// The discrete LQR problem of one sub-step: the RK4 map of the
+/// linearisation about level trim at heading 0, and the weights.
+pub struct Design {
+    pub ad: Matrix6<f64>,
+    pub bd: Matrix6x3<f64>,
+    pub q: Matrix6<f64>,
+    pub r: Matrix3<f64>,
+    pub q_final: Matrix6<f64>,
+    pub trim: Controls,
+}
+
+impl Design {
+    /// The problem at speed `v`, altitude `alt`, sub-step `h` seconds.
+    pub fn new(p: &Params, v: f64, alt: f64, h: f64) -> Self {
+        let (s0, trim) = trim(p, v, alt);
+        let (a, b) = linearise(p, &s0, &trim);
         let (ad, bd) = rk4::linear_map(&a, &b, h);
-        let (q, r, qf) = weights(v, h);
+        let (q, r, q_final) = weights(v, h);
         Self {
-            gains: lqr::finite_horizon(&ad, &bd, &q, &r, &qf, substeps),
-            trim: c0,
+            ad,
+            bd,
+            q,
+            r,
+            q_final,
+            trim,
+        }
+    }
+}
+
+impl Tracker {
+    /// Solves the problem over `substeps` steps (one tick).
+    pub fn design(d: &Design, substeps: usize) -> Self {
+        Self {
+            gains: lqr::finite_horizon(&d.ad, &d.bd, &d.q, &d.r, &d.q_final, substeps),
+            trim: d.trim,
         }
     }
 
     /// The discrete closed-loop map over one tick, `Π (A − B K_k)`, on the
     /// linearised model (for stability checks).
-    pub fn tick_map(&self, p: &Params, v: f64, alt: f64, h: f64) -> Matrix6<f64> {
-        let (s0, c0) = trim(p, v, alt);
-        let (a, b) = linearise(p, &s0, &c0);
-        let (ad, bd) = rk4::linear_map(&a, &b, h);
+    pub fn tick_map(&self, d: &Design) -> Matrix6<f64> {
         self.gains
             .iter()
-            .fold(Matrix6::identity(), |m, k| (ad - bd * k) * m)
+            .fold(Matrix6::identity(), |m, k| (d.ad - d.bd * k) * m)
     }
 
-    /// The controls at sub-step `k` for state `s` and reference `r`.
-    fn controls(&self, p: &Params, k: usize, s: &State, r: &State) -> Controls {
-        let psi = s[1].atan2(s[0]);
-        let e = rotate(&(s - r), -psi);
+    /// The controls at sub-step `k` for state `s`, reference `r` flying
+    /// along heading `frame`.
+    fn controls(&self, p: &Params, k: usize, s: &State, r: &State, frame: f64) -> Controls {
+        let mut e = rotate(&(s - r), -frame);
+        // Velocity error as speed error and cross-track velocity: a vehicle
+        // still turning toward the frame lags along it, and that lag is no
+        // reason to fly faster than the constant survey speed.
+        let v_h = s[0].hypot(s[1]);
+        e[0] = v_h - r[0].hypot(r[1]);
+        e[1] = v_h * wrap_angle(s[1].atan2(s[0]) - frame).sin();
         let d = lqr::control(&self.gains[k], &e);
         let cl_level = (self.trim[0] + d[0]).max(0.0);
         let phi_lim = (cl_level / p.cl_max).clamp(0.0, 1.0).acos();
@@ -181,19 +215,19 @@ impl Tracker {
 fn weights(v: f64, h: f64) -> (Matrix6<f64>, Matrix3<f64>, Matrix6<f64>) {
     let inv2 = |x: f64| 1.0 / (x * x);
     let q = Matrix6::from_diagonal(&Vector6::new(
-        inv2(0.2 * v),
-        inv2(0.2 * v),
+        inv2(0.05 * v),
+        inv2(0.5 * v),
         inv2(0.3),
-        inv2(2.0),
+        inv2(10.0 * v),
         inv2(2.0),
         inv2(0.5),
     )) * h;
     let r = Matrix3::from_diagonal(&Vector3::new(inv2(0.3), inv2(0.05), inv2(0.5))) * h;
     let qf = Matrix6::from_diagonal(&Vector6::new(
-        inv2(0.1 * v),
-        inv2(0.1 * v),
+        inv2(0.05 * v),
+        inv2(0.2 * v),
         inv2(0.3),
-        inv2(0.2),
+        inv2(v),
         inv2(0.2),
         inv2(0.5),
     ));
@@ -242,7 +276,7 @@ impl PointMass {
         state[3] = start.pos.x;
         state[4] = start.pos.y;
         Self {
-            tracker: Tracker::design(&params, v, altitude, h, substeps),
+            tracker: Tracker::design(&Design::new(&params, v, altitude, h), substeps),
             params,
             state,
             v,
@@ -280,7 +314,11 @@ impl Motion for PointMass {
             wrap_angle(start.pos.bearing_to(target) - start.heading)
         };
         let err = if err.abs() > FRAC_PI_2 {
-            FRAC_PI_2.copysign(if err == std::f64::consts::PI { 1.0 } else { err })
+            FRAC_PI_2.copysign(if err == std::f64::consts::PI {
+                1.0
+            } else {
+                err
+            })
         } else {
             err
         };
@@ -297,7 +335,9 @@ impl Motion for PointMass {
                 start.pos.y + self.v * t * sd,
                 self.alt,
             );
-            let c = self.tracker.controls(&self.params, k, &self.state, &reference);
+            let c = self
+                .tracker
+                .controls(&self.params, k, &self.state, &reference, dir);
             self.step_open_loop(&c);
             path.push(self.pose().pos);
         }

@@ -84,13 +84,20 @@ impl SideForce {
         self.v / self.rate_max
     }
 
+    /// Maximum turn rate `F_ymax/(mV)`, rad/s.
+    pub fn max_turn_rate(&self) -> f64 {
+        self.rate_max
+    }
+
     /// Largest side force commanded so far, N.
     pub fn peak_side_force(&self) -> f64 {
         self.peak_side_force
     }
 
-    /// Flies for `t` seconds at turn rate `rate`, appending points.
-    fn fly(&mut self, rate: f64, t: f64, path: &mut Vec<Point>) {
+    /// Flies for `t` seconds at turn rate `rate` (rad/s, not checked
+    /// against the limit: the controllers never exceed it), appending the
+    /// points along the way to `path`.
+    pub fn fly(&mut self, rate: f64, t: f64, path: &mut Vec<Point>) {
         if t <= 0.0 {
             return;
         }
@@ -104,7 +111,10 @@ impl SideForce {
                 Point::new(x + self.v * dt * psi.cos(), y + self.v * dt * psi.sin())
             } else {
                 let k = self.v / rate;
-                Point::new(x + k * (psi1.sin() - psi.sin()), y - k * (psi1.cos() - psi.cos()))
+                Point::new(
+                    x + k * (psi1.sin() - psi.sin()),
+                    y - k * (psi1.cos() - psi.cos()),
+                )
             };
             self.pose.heading = wrap_angle(psi1);
             path.push(self.pose.pos);
@@ -273,7 +283,10 @@ mod tests {
             }
             usize::MAX
         };
-        let (md, pu) = (arrival(Controller::MinDistance), arrival(Controller::Pursuit));
+        let (md, pu) = (
+            arrival(Controller::MinDistance),
+            arrival(Controller::Pursuit),
+        );
         assert!(md < pu, "min-distance {md} ticks, pursuit {pu}");
     }
 }
