@@ -27,6 +27,12 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// at distance `d` is `1e-7·d`.
 const FULL_TURN_EPS: f64 = 1e-7;
 
+/// A target this close (relative to `R`) inside a turn circle counts as on
+/// it. A vehicle flying the last arc of a path keeps its target on the
+/// circle only up to rounding, and a target rounded inside would make
+/// every short path infeasible and send the vehicle round a long loop.
+const ON_CIRCLE_EPS: f64 = 1e-9;
+
 /// The two families of minimum-length free-final-heading paths.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
@@ -74,7 +80,7 @@ fn arc_angle(s: f64, from: f64, to: f64) -> f64 {
 pub fn turn_straight(from: &Pose, to: Point, s: f64, r: f64) -> Option<Path> {
     let c = circle_centre(from, s, r);
     let d = c.dist(to);
-    if d < r * (1.0 - 1e-12) {
+    if d < r * (1.0 - ON_CIRCLE_EPS) {
         return None;
     }
     let straight = (d * d - r * r).max(0.0).sqrt();
@@ -100,7 +106,7 @@ pub fn turn_turn(from: &Pose, to: Point, s: f64, r: f64) -> impl Iterator<Item =
     let c1 = circle_centre(from, s, r);
     let d1 = c1.dist(to);
     let start = from.heading - s * FRAC_PI_2;
-    let solutions: Vec<f64> = if d1 < r || d1 > 3.0 * r || d1 == 0.0 {
+    let solutions: Vec<f64> = if d1 < r * (1.0 - ON_CIRCLE_EPS) || d1 > 3.0 * r {
         vec![]
     } else {
         let cos_delta = ((3.0 * r * r + d1 * d1) / (4.0 * r * d1)).clamp(-1.0, 1.0);

@@ -38,6 +38,10 @@ pub enum Controller {
 /// below a sensor radius.
 const MAX_ARC_PER_POINT: f64 = 0.2;
 
+/// Arcs shorter than this (radians) are skipped: they are rounding left
+/// over where one segment of a path ends and the next begins.
+const ARC_EPS: f64 = 1e-9;
+
 /// A vehicle under the side-force model.
 pub struct SideForce {
     pose: Pose,
@@ -124,20 +128,25 @@ impl SideForce {
     /// One control sub-step of `h` seconds toward `target`.
     fn substep(&mut self, target: Point, h: f64, path: &mut Vec<Point>) {
         let mut left = h;
-        // A sub-step holds at most: first arc, second segment, straight on.
-        for _ in 0..3 {
-            if left <= 0.0 {
-                return;
-            }
-            let (rate, t) = match self.controller {
+        let mut rate = 0.0;
+        // A sub-step normally holds at most three segments (first arc,
+        // second segment, straight on past the target); the bound only
+        // guards against rounding ping-pong, after which the last command
+        // is held.
+        for _ in 0..8 {
+            let (r, t) = match self.controller {
                 Controller::Pursuit => self.pursuit_segment(target),
                 Controller::MinDistance => self.min_distance_segment(target),
             };
+            rate = r;
             let t = t.min(left);
             self.fly(rate, t, path);
             left -= t;
+            if left <= 1e-12 {
+                return;
+            }
         }
-        self.fly(0.0, left, path);
+        self.fly(rate, left, path);
     }
 
     /// (turn rate, duration) of the next pursuit segment.
@@ -159,7 +168,7 @@ impl SideForce {
         if p.length < 1e-9 {
             return (0.0, f64::INFINITY);
         }
-        if p.arc > 0.0 {
+        if p.arc > ARC_EPS {
             return (self.rate_max * p.turn, p.arc / self.rate_max);
         }
         match p.kind {
