@@ -1,6 +1,9 @@
-//! How far a UAV must fly to reach a cell. There is one distance model so far:
-//! - [`euclidean`]: the straight-line distance (the paper's EDP).
+//! How far a UAV must fly to reach a cell. There are two distance models:
+//! - [`euclidean`]: the straight-line distance (the paper's EDP);
+//! - [`dubins`]: the minimum flyable length under a turn-radius limit,
+//!   free final heading (the paper's ADP).
 
+pub mod dubins;
 pub mod euclidean;
 
 use serde::{Deserialize, Serialize};
@@ -18,12 +21,68 @@ pub enum DistanceSpec {
     /// Straight-line distance (EDP).
     #[default]
     Euclidean,
+    /// Dubins length with free final heading (ADP).
+    Dubins {
+        /// Minimum turn radius in length units. Left out, it is the
+        /// vehicle's own, filled in by [`DistanceSpec::with_turn_radius`]
+        /// from `MotionSpec::turn_radius` when the scenario is resolved.
+        #[serde(default)]
+        turn_radius: Option<f64>,
+    },
 }
 
 impl DistanceSpec {
+    /// Fills a missing Dubins radius with the vehicle's (`None`: a vehicle
+    /// that turns on the spot, radius 0). An explicit radius is kept.
+    pub fn with_turn_radius(self, vehicle: Option<f64>) -> Self {
+        match self {
+            DistanceSpec::Dubins { turn_radius: None } => DistanceSpec::Dubins {
+                turn_radius: Some(vehicle.unwrap_or(0.0)),
+            },
+            other => other,
+        }
+    }
+
+    /// # Panics
+    /// On a Dubins spec whose radius was never resolved (see
+    /// [`DistanceSpec::with_turn_radius`]): guessing one would silently
+    /// turn the ADP into another policy.
     pub fn build(&self) -> Box<dyn Distance> {
         match self {
             DistanceSpec::Euclidean => Box::new(euclidean::Euclidean),
+            DistanceSpec::Dubins { turn_radius } => Box::new(dubins::Dubins::new(turn_radius.expect(
+                "dubins distance without a turn radius: resolve it with DistanceSpec::with_turn_radius",
+            ))),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vehicle_radius_fills_only_a_missing_one() {
+        let open = DistanceSpec::Dubins { turn_radius: None };
+        let r = |s: DistanceSpec| match s {
+            DistanceSpec::Dubins { turn_radius } => turn_radius,
+            DistanceSpec::Euclidean => None,
+        };
+        assert_eq!(r(open.clone().with_turn_radius(Some(5.0))), Some(5.0));
+        assert_eq!(r(open.with_turn_radius(None)), Some(0.0));
+        let fixed = DistanceSpec::Dubins {
+            turn_radius: Some(2.0),
+        };
+        assert_eq!(r(fixed.with_turn_radius(Some(5.0))), Some(2.0));
+        assert_eq!(
+            DistanceSpec::Euclidean.with_turn_radius(Some(5.0)),
+            DistanceSpec::Euclidean
+        );
+    }
+
+    #[test]
+    #[should_panic(expected = "without a turn radius")]
+    fn unresolved_dubins_radius_is_refused() {
+        DistanceSpec::Dubins { turn_radius: None }.build();
     }
 }

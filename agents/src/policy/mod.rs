@@ -67,6 +67,18 @@ impl PolicySpec {
         }
     }
 
+    /// Resolves a distance model that needs the vehicle's minimum turn
+    /// radius (`MotionSpec::turn_radius`; `None` for a vehicle that turns
+    /// on the spot). Call it once when the scenario is resolved.
+    pub fn with_turn_radius(self, vehicle: Option<f64>) -> Self {
+        match self {
+            PolicySpec::Target { w0, distance } => PolicySpec::Target {
+                w0,
+                distance: distance.with_turn_radius(vehicle),
+            },
+        }
+    }
+
     pub fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
         match self {
             PolicySpec::Target { w0, distance } => Box::new(target::TargetPolicy::new(
