@@ -128,6 +128,7 @@ fn spec(cl_max: f64) -> MotionSpec {
         altitude: ALT,
         cd0: 0.03,
         k: 0.033,
+        capture_radius: 0.0,
         tick_seconds: 1.0,
         substeps: 20,
     }
@@ -187,4 +188,22 @@ fn lqr_tracker_holds_trim_and_respects_the_turn_limit() {
         }
     }
     assert!((m.pose().heading - std::f64::consts::FRAC_PI_2).abs() < 0.05);
+}
+
+/// A target inside the turn circle on its own side (one cell abeam, R
+/// 4.13 m at C_Lmax 1.0) is reached by turning away first; turning toward
+/// it would orbit it for ever, 2.9 m off, just outside the sensor radius.
+#[test]
+fn lqr_tracker_reaches_a_target_inside_its_turn_circle() {
+    let target = Point::new(0.0, 5.37);
+    let mut m = spec(1.0).build(Pose::default(), V);
+    let mut path = vec![];
+    for _ in 0..10 {
+        m.advance(target, &mut path);
+    }
+    let best = path
+        .windows(2)
+        .map(|w| dist_point_segment(target, w[0], w[1]))
+        .fold(f64::INFINITY, f64::min);
+    assert!(best < 0.5, "closest {best:.2} m");
 }

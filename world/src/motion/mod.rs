@@ -96,6 +96,10 @@ pub enum MotionSpec {
         /// Induced-drag factor of the polar `C_D = C_D0 + k C_L²`.
         #[serde(default = "default_k")]
         k: f64,
+        /// How close to a target counts as reaching it, m; a scenario
+        /// sets its sensor radius (default 0: the exact point).
+        #[serde(default)]
+        capture_radius: f64,
         #[serde(default = "one_second")]
         tick_seconds: f64,
         #[serde(default = "twenty")]
@@ -128,15 +132,19 @@ impl MotionSpec {
                 altitude,
                 tick_seconds,
                 substeps,
+                capture_radius,
                 ..
-            } => Box::new(point_mass::PointMass::new(
-                start,
-                speed,
-                self.point_mass_params().expect("point-mass spec"),
-                altitude,
-                tick_seconds,
-                substeps,
-            )),
+            } => Box::new(
+                point_mass::PointMass::new(
+                    start,
+                    speed,
+                    self.point_mass_params().expect("point-mass spec"),
+                    altitude,
+                    tick_seconds,
+                    substeps,
+                )
+                .with_capture_radius(capture_radius),
+            ),
         }
     }
 

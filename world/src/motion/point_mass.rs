@@ -125,10 +125,17 @@ pub fn linearise(p: &Params, s: &State, c: &Controls) -> (Matrix6<f64>, Matrix6x
 /// once the error is rotated into the vehicle's current heading frame
 /// (gain scheduling by heading at no cost).
 ///
-/// Two choices the paper leaves open:
-/// - A target behind the beam is tracked on the beam, on its side (dead
-///   astern: to the left). A linear regulator would answer a point behind
-///   it by braking, not by turning.
+/// Choices the paper leaves open:
+/// - A target ahead of the beam is tracked toward, as the paper says,
+///   unless it lies inside the turn circle on its own side deeper than
+///   the capture radius: any controller that turns toward such a target
+///   orbits it for ever without reaching it (measured: at C_Lmax 1.0 and
+///   0.9 in the Fig. 15 setting every run locked into such an orbit), so
+///   the vehicle turns away first, as the shortest free-heading path
+///   ([`crate::dubins`], at the `C_Lmax` turn radius) does. A target
+///   behind the beam is tracked on the beam, on the side of that path's
+///   first turn: a linear regulator would answer a point behind it by
+///   braking, not turning. See [`tracked_bearing`].
 /// - Lift is bank-compensated, `C_L = (C_L0 + δC_L)/cos φ`, the usual
 ///   coordinated-turn feed-forward, and altitude has priority over turn
 ///   rate: the bank is limited so that this lift fits within `C_Lmax`.
@@ -234,6 +241,29 @@ fn weights(v: f64, h: f64) -> (Matrix6<f64>, Matrix3<f64>, Matrix6<f64>) {
     (q, r, qf)
 }
 
+/// Bearing of the tracked point relative to the heading, in
+/// `[−π/2, π/2]` (see [`Tracker`]). Toward the target when it is ahead of
+/// the beam and turning toward it reaches it: either the target lies
+/// outside the turn circle on its side, or the orbit on that circle passes
+/// within `capture` of it. Otherwise the beam, on the side the shortest
+/// free-heading path turns to first.
+pub fn tracked_bearing(pose: &Pose, target: Point, r_turn: f64, capture: f64) -> f64 {
+    if pose.pos.dist2(target) < 1e-18 {
+        return 0.0;
+    }
+    let err = wrap_angle(pose.pos.bearing_to(target) - pose.heading);
+    let toward = if err < 0.0 { -1.0 } else { 1.0 };
+    if err.abs() <= FRAC_PI_2 {
+        let inside = r_turn - crate::dubins::circle_centre(pose, toward, r_turn).dist(target);
+        if inside <= capture {
+            return err;
+        }
+    }
+    let first = crate::dubins::shortest(pose, target, r_turn).turn;
+    let side = if first != 0.0 { first } else { toward };
+    side * FRAC_PI_2
+}
+
 /// Rotates the horizontal pairs `(u, v)` and `(x, y)` by `a`.
 fn rotate(s: &State, a: f64) -> State {
     let (sa, ca) = a.sin_cos();
@@ -254,6 +284,10 @@ pub struct PointMass {
     v: f64,
     alt: f64,
     h: f64,
+    /// Level-turn radius at `C_Lmax`, for the choice of turn side.
+    r_turn: f64,
+    /// How close counts as reaching a target (see [`tracked_bearing`]).
+    capture: f64,
     tracker: Tracker,
 }
 
@@ -282,7 +316,20 @@ impl PointMass {
             v,
             alt: altitude,
             h,
+            r_turn: params
+                .airframe(altitude)
+                .turn_radius(v, params.cl_max)
+                .min(1e9),
+            capture: 0.0,
         }
+    }
+
+    /// Sets how close to a target counts as reaching it, in metres
+    /// (default 0: the exact point). A scenario sets its sensor radius:
+    /// an orbit that sweeps the target cell need not be broken.
+    pub fn with_capture_radius(mut self, capture: f64) -> Self {
+        self.capture = capture.max(0.0);
+        self
     }
 
     /// The full state `[u v w x y h]`.
@@ -308,20 +355,7 @@ impl Motion for PointMass {
     fn advance(&mut self, target: Point, path: &mut Vec<Point>) {
         let start = self.pose();
         path.push(start.pos);
-        let err = if start.pos.dist2(target) < 1e-18 {
-            0.0
-        } else {
-            wrap_angle(start.pos.bearing_to(target) - start.heading)
-        };
-        let err = if err.abs() > FRAC_PI_2 {
-            FRAC_PI_2.copysign(if err == std::f64::consts::PI {
-                1.0
-            } else {
-                err
-            })
-        } else {
-            err
-        };
+        let err = tracked_bearing(&start, target, self.r_turn, self.capture);
         let dir = start.heading + err;
         let (sd, cd) = dir.sin_cos();
         let n = self.tracker.gains.len();

@@ -7,12 +7,15 @@
 //! circular arc or segment: nothing is integrated numerically. Two
 //! controllers turn the commanded point into a side force:
 //! - [`Controller::Pursuit`]: turn toward the target's bearing at the
-//!   maximum rate until pointing at it, then fly straight (the
-//!   heading-pursuit baseline used with the EDP; it can orbit a target
-//!   inside its turn circle for ever);
+//!   maximum rate until pointing at it, then fly straight. A naive
+//!   baseline: a target inside its turn circle is orbited for ever, and
+//!   under the target policy (which keeps choosing that cell) a run can
+//!   lock into such an orbit;
 //! - [`Controller::MinDistance`]: the paper's minimum-distance controller,
 //!   flying the minimum-length free-final-heading path of
-//!   [`crate::dubins`], re-planned at the start of every sub-step.
+//!   [`crate::dubins`], re-planned at the start of every sub-step. The
+//!   paper flies it under both the EDP and the ADP ("we follow the
+//!   shortest path to the cell"), which is why it is the default.
 //!
 //! Past the target (reached within a tick) the vehicle holds its heading:
 //! a fixed wing cannot stop, and the next command will turn it.
