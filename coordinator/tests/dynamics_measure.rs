@@ -164,3 +164,18 @@ fn table2_one_uav_edp_against_adp() {
         );
     }
 }
+
+/// Context for Table 2: the same one-UAV setting without turn limits.
+#[test]
+#[ignore]
+fn table2_kinematic_baseline() {
+    let grid = Grid::new(10, 10, 5.0);
+    let got = measure(
+        grid,
+        5.0,
+        &MotionSpec::Kinematic,
+        DistanceSpec::Euclidean,
+        50,
+    );
+    println!("table2 kinematic: worst age {got}");
+}

@@ -121,9 +121,11 @@ pub fn linearise(p: &Params, s: &State, c: &Controls) -> (Matrix6<f64>, Matrix6x
 /// straight to it at `V`, at the trim altitude. The gains come from a
 /// finite-horizon LQR over the tick (one step per sub-step) on the
 /// linearisation about trimmed level flight at heading 0; since the
-/// dynamics are symmetric about the vertical, they serve every heading
-/// once the error is rotated into the vehicle's current heading frame
-/// (gain scheduling by heading at no cost).
+/// dynamics are symmetric about the vertical, they serve any heading once
+/// the error is rotated into the frame of the reference, which is held
+/// for the tick. In that frame the velocity error is taken as speed
+/// error plus cross-track velocity (see `Tracker::controls`), so a
+/// vehicle still turning toward the reference is not pushed to speed up.
 ///
 /// Choices the paper leaves open:
 /// - A target ahead of the beam is tracked toward, as the paper says,
