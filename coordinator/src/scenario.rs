@@ -339,6 +339,13 @@ impl Scenario {
             }
             _ => {}
         }
+        check_motion("motion", &self.motion).or_else(|(f, v, r)| bad(&f, v, &r))?;
+        for (i, v) in self.variants.iter().enumerate() {
+            if let Some(m) = &v.motion {
+                check_motion(&format!("variants[{i}].motion"), m)
+                    .or_else(|(f, v, r)| bad(&f, v, &r))?;
+            }
+        }
         let names: Vec<String> = self.variants().into_iter().map(|v| v.name).collect();
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
@@ -487,6 +494,80 @@ impl Scenario {
             agents,
             warmup: self.warmup,
             record_paths: false,
+        }
+    }
+}
+
+/// Range checks of a motion model's parameters: `(field, value, reason)`
+/// of the first bad one.
+fn check_motion(table: &str, m: &MotionSpec) -> Result<(), (String, String, String)> {
+    let positive = |name: &str, x: f64| {
+        if x.is_finite() && x > 0.0 {
+            Ok(())
+        } else {
+            Err((
+                format!("{table}.{name}"),
+                x.to_string(),
+                "must be a positive number".to_owned(),
+            ))
+        }
+    };
+    let substeps = |n: u32| {
+        if n >= 1 {
+            Ok(())
+        } else {
+            Err((
+                format!("{table}.substeps"),
+                n.to_string(),
+                "must be at least 1".to_owned(),
+            ))
+        }
+    };
+    match *m {
+        MotionSpec::Kinematic => Ok(()),
+        MotionSpec::SideForce {
+            mass,
+            f_ymax,
+            tick_seconds,
+            substeps: n,
+            ..
+        } => {
+            positive("mass", mass)?;
+            positive("f_ymax", f_ymax)?;
+            positive("tick_seconds", tick_seconds)?;
+            substeps(n)
+        }
+        MotionSpec::PointMass {
+            mass,
+            s_ref,
+            cl_max,
+            ct_max,
+            altitude,
+            tick_seconds,
+            substeps: n,
+            capture_radius,
+            ..
+        } => {
+            positive("mass", mass)?;
+            positive("s_ref", s_ref)?;
+            positive("cl_max", cl_max)?;
+            positive("ct_max", ct_max)?;
+            positive("tick_seconds", tick_seconds)?;
+            if !(0.0..=11_000.0).contains(&altitude) {
+                return Err((
+                    format!("{table}.altitude"),
+                    altitude.to_string(),
+                    "must be in 0..=11000 m (the ISA troposphere)".into(),
+                ));
+            }
+            if !(capture_radius.is_finite() && capture_radius >= 0.0) {
+                return Err((
+                    format!("{table}.capture_radius"),
+                    capture_radius.to_string(),
+                    "must not be negative".into(),
+                ));
+            }
+            substeps(n)
         }
     }
 }
