@@ -1,1 +1,147 @@
-//! Integration tests live in `tests/`; this crate has no library code.
+//! Helpers for the integration tests in `tests/`, which spawn the real
+//! `surveil` binary.
+//!
+//! `env!("CARGO_BIN_EXE_surveil")` exists only for tests of the package
+//! that owns the binary, so [`surveil_bin`] builds it instead (a no-op
+//! when up to date) with the cargo that runs the tests, for the profile
+//! the tests were built with, and returns `target/<profile>/surveil`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+/// The `surveil` binary, built once per test process.
+pub fn surveil_bin() -> &'static Path {
+    static BIN: OnceLock<PathBuf> = OnceLock::new();
+    BIN.get_or_init(|| {
+        // target/<profile>/deps/<test exe>
+        let exe = std::env::current_exe().expect("test executable");
+        let profile_dir = exe
+            .parent()
+            .and_then(Path::parent)
+            .expect("target/<profile>");
+        let release = profile_dir.file_name().is_some_and(|n| n == "release");
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let mut cmd = Command::new(cargo);
+        cmd.args([
+            "build",
+            "-q",
+            "-p",
+            "surveil-coordinator",
+            "--bin",
+            "surveil",
+        ]);
+        if release {
+            cmd.arg("--release");
+        }
+        let status = cmd.status().expect("running cargo build");
+        assert!(status.success(), "cargo build of surveil failed");
+        profile_dir.join("surveil")
+    })
+}
+
+/// A fresh, empty scratch folder for one test.
+pub fn scratch(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("surveil-it-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}
+
+/// A 3-UAV scenario on a 10 × 10 grid, `ticks` long, with extra TOML
+/// (`[[failures]]`, `[runtime]`) appended.
+pub fn scenario(dir: &Path, ticks: u32, extra: &str) -> PathBuf {
+    let text = format!(
+        r#"name = "runtime-it"
+seed = 5
+trials = 1
+ticks = {ticks}
+warmup = {warmup}
+
+[area]
+width = 1.0
+height = 1.0
+r_sensor = 0.05
+
+[uav]
+count = 3
+speed = 0.1
+start = "random"
+
+[policy]
+policy = "target"
+{extra}
+"#,
+        warmup = ticks / 4
+    );
+    let p = dir.join("scenario.toml");
+    std::fs::write(&p, text).expect("scenario file");
+    p
+}
+
+/// Files of an iceoryx2 prefix left in the shared-memory folder or under
+/// iceoryx2's root, except the per-prefix node counter iceoryx2 keeps for
+/// good by design.
+pub fn iox_files(prefix: &str) -> Vec<PathBuf> {
+    fn walk(dir: &Path, prefix: &str, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+            let p = e.path();
+            if e.file_name().to_string_lossy().starts_with(prefix)
+                && !p.to_string_lossy().ends_with(".global_mgmt")
+            {
+                out.push(p.clone());
+            }
+            if p.is_dir() {
+                walk(&p, prefix, out);
+            }
+        }
+    }
+    let mut out = vec![];
+    walk(Path::new("/dev/shm"), prefix, &mut out);
+    walk(Path::new("/tmp/iceoryx2"), prefix, &mut out);
+    out
+}
+
+/// Child pids of `pid` (all its threads), with their command lines.
+pub fn children(pid: u32) -> Vec<(u32, String)> {
+    let mut out = vec![];
+    for t in std::fs::read_dir(format!("/proc/{pid}/task"))
+        .into_iter()
+        .flatten()
+        .flatten()
+    {
+        let Ok(s) = std::fs::read_to_string(t.path().join("children")) else {
+            continue;
+        };
+        for k in s.split_whitespace().filter_map(|p| p.parse::<u32>().ok()) {
+            let line = std::fs::read(format!("/proc/{k}/cmdline"))
+                .map(|b| String::from_utf8_lossy(&b).replace('\0', " "))
+                .unwrap_or_default();
+            out.push((k, line));
+        }
+    }
+    out
+}
+
+/// Whether a process is gone or a zombie.
+pub fn is_dead(pid: u32) -> bool {
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        Err(_) => true,
+        Ok(s) => s
+            .rsplit(')')
+            .next()
+            .is_some_and(|r| r.trim_start().starts_with('Z')),
+    }
+}
+
+/// Whether any JSON object anywhere in `v` has all the given fields.
+pub fn has_object(v: &serde_json::Value, fields: &[(&str, serde_json::Value)]) -> bool {
+    match v {
+        serde_json::Value::Object(m) => {
+            fields.iter().all(|(k, want)| m.get(*k) == Some(want))
+                || m.values().any(|x| has_object(x, fields))
+        }
+        serde_json::Value::Array(a) => a.iter().any(|x| has_object(x, fields)),
+        _ => false,
+    }
+}

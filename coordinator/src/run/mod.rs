@@ -50,6 +50,24 @@ fn default_deadline_ms() -> u64 {
     DEFAULT_DEADLINE_MS
 }
 
+/// A scenario's `[runtime]` table: how the concurrent modes behave.
+/// Nothing here may change a result, only whether a run can keep up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RuntimeSpec {
+    /// See [`TrialSetup::deadline_ms`] and [`DEFAULT_DEADLINE_MS`].
+    #[serde(default = "default_deadline_ms")]
+    pub deadline_ms: u64,
+}
+
+impl Default for RuntimeSpec {
+    fn default() -> Self {
+        Self {
+            deadline_ms: DEFAULT_DEADLINE_MS,
+        }
+    }
+}
+
 /// What a trial produced. Everything except `timing` depends only on the
 /// setup: it is identical in every mode and every run.
 #[derive(Clone, Debug, Serialize, Deserialize)]

@@ -1,0 +1,157 @@
+//! The run modes through the real CLI: `surveil run SCENARIO --mode M
+//! --out DIR`. Each test isolates its iceoryx2 files with its own
+//! `SURVEIL_IOX_PREFIX` and its run directories with its own `TMPDIR`.
+//!
+//! Ignored until the CLI has `--mode` and the scenario file has
+//! `[runtime]` and `[[failures]]` (the library-level versions of these
+//! tests live in `coordinator/tests/`).
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+use surveil_tests::*;
+
+const BOUND: Duration = Duration::from_secs(120);
+
+fn command(scenario: &Path, mode: &str, out: &Path, prefix: &str, tmp: &Path) -> Command {
+    let mut c = Command::new(surveil_bin());
+    c.arg("run")
+        .arg(scenario)
+        .args(["--mode", mode, "--quiet", "--out"])
+        .arg(out)
+        .env("SURVEIL_IOX_PREFIX", prefix)
+        .env("TMPDIR", tmp)
+        .stdout(Stdio::null());
+    c
+}
+
+/// Runs to the end and returns summary.json's bytes.
+fn run(scenario: &Path, mode: &str, dir: &Path, prefix: &str) -> Vec<u8> {
+    std::fs::create_dir_all(dir).unwrap();
+    let out = dir.join(format!("out-{mode}-{}", prefix.len()));
+    let status = command(scenario, mode, &out, prefix, dir).status().unwrap();
+    assert!(status.success(), "surveil run --mode {mode} failed");
+    std::fs::read(out.join("summary.json")).unwrap()
+}
+
+fn spawn(scenario: &Path, mode: &str, dir: &Path, prefix: &str) -> Child {
+    command(scenario, mode, &dir.join("out-bg"), prefix, dir)
+        .spawn()
+        .unwrap()
+}
+
+/// A scenario that keeps every process alive for `ms`: UAV 0 goes silent
+/// at tick 1 and the world waits out the deadline.
+fn stalled(dir: &Path, ms: u64) -> PathBuf {
+    let extra = format!(
+        "[runtime]\ndeadline_ms = {ms}\n\n[[failures]]\nuav = 0\ntick = 1\nkind = \"silent\"\n"
+    );
+    scenario(dir, 20, &extra)
+}
+
+fn wait_until(what: &str, mut ok: impl FnMut() -> bool) {
+    let until = Instant::now() + BOUND;
+    while !ok() {
+        assert!(Instant::now() < until, "timed out waiting for {what}");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+#[test]
+#[ignore = "needs `surveil run --mode` (CLI)"]
+fn a_summary_json_is_identical_in_every_mode() {
+    let dir = scratch("modes");
+    let sc = scenario(&dir, 600, "");
+    let inline = run(&sc, "inline", &dir, "svit_a_");
+    assert_eq!(run(&sc, "threads", &dir, "svit_a_"), inline);
+    assert_eq!(run(&sc, "processes", &dir, "svit_a_"), inline);
+    assert_eq!(
+        run(&sc, "processes", &dir, "svit_a_"),
+        inline,
+        "a second run"
+    );
+}
+
+#[test]
+#[ignore = "needs `surveil run --mode` and scenario [runtime]/[[failures]]"]
+fn b_one_os_process_per_uav_plus_the_world() {
+    let dir = scratch("procs");
+    let sc = stalled(&dir, 3000);
+    let mut child = spawn(&sc, "processes", &dir, "svit_b_");
+    let mut kids = vec![];
+    wait_until("4 children", || {
+        kids = children(child.id());
+        kids.len() >= 4
+    });
+    let agents = kids.iter().filter(|k| k.1.contains("--role agent")).count();
+    let worlds = kids.iter().filter(|k| k.1.contains("--role world")).count();
+    assert_eq!((agents, worlds), (3, 1), "{kids:#?}");
+    assert!(child.wait().unwrap().success());
+}
+
+#[test]
+#[ignore = "needs `surveil run --mode` and scenario [[failures]]"]
+fn c_agent_killed_at_200_of_1000_is_recorded_and_nothing_remains() {
+    let dir = scratch("crash");
+    let sc = scenario(
+        &dir,
+        1000,
+        "[[failures]]\nuav = 1\ntick = 200\nkind = \"crash\"\n",
+    );
+    let summary = run(&sc, "processes", &dir, "svit_c_");
+    let v: serde_json::Value = serde_json::from_slice(&summary).unwrap();
+    let record = [("uav", 1.into()), ("detected", 200.into())];
+    assert!(has_object(&v, &record), "no failure record in {v}");
+    assert_eq!(run(&sc, "inline", &dir, "svit_c_"), summary);
+    assert!(
+        iox_files("svit_c_").is_empty(),
+        "{:?}",
+        iox_files("svit_c_")
+    );
+}
+
+#[test]
+#[ignore = "needs `surveil run --mode` (CLI)"]
+fn d_two_runs_at_once_do_not_interfere() {
+    let dir = scratch("pair");
+    let sc = scenario(&dir, 800, "");
+    let inline = run(&sc, "inline", &dir, "svit_d_");
+    let (x, y) = std::thread::scope(|s| {
+        let a = s.spawn(|| run(&sc, "processes", &dir.join("x"), "svit_d_"));
+        let b = s.spawn(|| run(&sc, "processes", &dir.join("y"), "svit_d_"));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert_eq!((x == inline, y == inline), (true, true));
+    assert!(iox_files("svit_d_").is_empty());
+}
+
+#[test]
+#[ignore = "needs `surveil run --mode` and scenario [runtime]/[[failures]]"]
+fn e_after_a_killed_coordinator_the_next_run_starts_and_cleans() {
+    let dir = scratch("killed");
+    let sc = stalled(&dir, 60_000);
+    let mut child = spawn(&sc, "processes", &dir, "svit_e_");
+    // Once the world has every agent connected (its ready marker).
+    wait_until("the run to start", || {
+        std::fs::read_dir(&dir)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .any(|e| e.path().join("ready").exists())
+    });
+    let kids: Vec<u32> = children(child.id()).into_iter().map(|k| k.0).collect();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    wait_until("the children to die", || kids.iter().all(|&k| is_dead(k)));
+    assert!(
+        !iox_files("svit_e_").is_empty(),
+        "a killed run leaves files"
+    );
+    let sc2 = scenario(&dir, 100, "");
+    run(&sc2, "processes", &dir, "svit_e_");
+    assert!(
+        iox_files("svit_e_").is_empty(),
+        "{:?}",
+        iox_files("svit_e_")
+    );
+}
