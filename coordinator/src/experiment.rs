@@ -55,6 +55,14 @@ pub struct VariantSummary {
     pub mean_age: f64,
     /// The worst age of every trial, in trial order.
     pub worst_ages: Vec<i64>,
+    /// Failures, deadline misses and plan agreement of every trial, in
+    /// trial order; left out when no trial had any.
+    #[serde(skip_serializing_if = "all_quiet")]
+    pub events: Vec<surveil_world::failure::RunEvents>,
+}
+
+fn all_quiet(events: &[surveil_world::failure::RunEvents]) -> bool {
+    events.iter().all(|e| *e == Default::default())
 }
 
 /// The summary of a scenario run: what `summary.json` holds.
@@ -181,6 +189,7 @@ fn summarise(variant: &ResolvedVariant, runs: &[TrialOutcome], lower_bound: f64)
         mean_max_age: runs.iter().map(|r| r.metrics.mean_max_age).sum::<f64>() / n,
         mean_age: runs.iter().map(|r| r.metrics.mean_age).sum::<f64>() / n,
         worst_ages: worst,
+        events: runs.iter().map(|r| r.events.clone()).collect(),
     }
 }
 

@@ -49,6 +49,9 @@ struct RunArgs {
     /// Print the summary as one JSON object on stdout.
     #[arg(long)]
     json: bool,
+    /// How world and agents run; the results do not depend on it.
+    #[arg(long, value_enum, default_value = "inline")]
+    mode: surveil_coordinator::run::RunMode,
     #[command(flatten)]
     common: Common,
 }
@@ -162,7 +165,11 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     if opts.trials == Some(0) {
         return Err(BadInput("--trials must be at least 1".into()).into());
     }
-    let results = run_scenario(&sc, &name, &opts)?;
+    let mode = args.mode;
+    let runner = move |s: &surveil_coordinator::run::TrialSetup| {
+        Ok(surveil_coordinator::run::run_trial(mode, s)?)
+    };
+    let results = surveil_coordinator::experiment::run_scenario_with(&sc, &name, &opts, &runner)?;
     if let Some(dir) = &args.out {
         output::write_all(&results, dir)?;
     }

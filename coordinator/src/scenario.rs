@@ -153,6 +153,12 @@ pub struct Scenario {
     pub policy: Option<PolicySpec>,
     #[serde(default)]
     pub variants: Vec<Variant>,
+    /// `[runtime]`: deadlines of the concurrent run modes.
+    #[serde(default)]
+    pub runtime: crate::run::RuntimeSpec,
+    /// `[[failures]]`: planned UAV failures.
+    #[serde(default)]
+    pub failures: Vec<surveil_world::failure::FailureSpec>,
 }
 
 fn one() -> f64 {
@@ -494,8 +500,8 @@ impl Scenario {
             agents,
             warmup: self.warmup,
             record_paths: false,
-            failures: vec![],
-            deadline_ms: crate::run::DEFAULT_DEADLINE_MS,
+            failures: self.failures.clone(),
+            deadline_ms: self.runtime.deadline_ms,
         }
     }
 }

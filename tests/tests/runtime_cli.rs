@@ -1,10 +1,7 @@
 //! The run modes through the real CLI: `surveil run SCENARIO --mode M
 //! --out DIR`. Each test isolates its iceoryx2 files with its own
 //! `SURVEIL_IOX_PREFIX` and its run directories with its own `TMPDIR`.
-//!
-//! Ignored until the CLI has `--mode` and the scenario file has
-//! `[runtime]` and `[[failures]]` (the library-level versions of these
-//! tests live in `coordinator/tests/`).
+//! The library-level versions of these tests live in `coordinator/tests/`.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -58,7 +55,6 @@ fn wait_until(what: &str, mut ok: impl FnMut() -> bool) {
 }
 
 #[test]
-#[ignore = "needs `surveil run --mode` (CLI)"]
 fn a_summary_json_is_identical_in_every_mode() {
     let dir = scratch("modes");
     let sc = scenario(&dir, 600, "");
@@ -73,7 +69,6 @@ fn a_summary_json_is_identical_in_every_mode() {
 }
 
 #[test]
-#[ignore = "needs `surveil run --mode` and scenario [runtime]/[[failures]]"]
 fn b_one_os_process_per_uav_plus_the_world() {
     let dir = scratch("procs");
     let sc = stalled(&dir, 3000);
@@ -90,7 +85,6 @@ fn b_one_os_process_per_uav_plus_the_world() {
 }
 
 #[test]
-#[ignore = "needs `surveil run --mode` and scenario [[failures]]"]
 fn c_agent_killed_at_200_of_1000_is_recorded_and_nothing_remains() {
     let dir = scratch("crash");
     let sc = scenario(
@@ -111,7 +105,6 @@ fn c_agent_killed_at_200_of_1000_is_recorded_and_nothing_remains() {
 }
 
 #[test]
-#[ignore = "needs `surveil run --mode` (CLI)"]
 fn d_two_runs_at_once_do_not_interfere() {
     let dir = scratch("pair");
     let sc = scenario(&dir, 800, "");
@@ -126,7 +119,6 @@ fn d_two_runs_at_once_do_not_interfere() {
 }
 
 #[test]
-#[ignore = "needs `surveil run --mode` and scenario [runtime]/[[failures]]"]
 fn e_after_a_killed_coordinator_the_next_run_starts_and_cleans() {
     let dir = scratch("killed");
     let sc = stalled(&dir, 60_000);

@@ -18,6 +18,27 @@ use surveil_agents::AgentConfig;
 use surveil_world::failure::{FailureSpec, RunEvents};
 use surveil_world::{AgeMap, Pose, WorldConfig};
 
+/// How a trial's world and agents run (`--mode`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum RunMode {
+    /// One thread, no transport: the fastest, and the reference.
+    #[default]
+    Inline,
+    /// A thread per agent, crossbeam channels.
+    Threads,
+    /// A process per agent and one for the world, iceoryx2.
+    Processes,
+}
+
+/// Runs one trial in `mode` (processes mode with default options).
+pub fn run_trial(mode: RunMode, setup: &TrialSetup) -> Result<TrialOutcome, RunError> {
+    match mode {
+        RunMode::Inline => Ok(inline::try_run_trial(setup)?),
+        RunMode::Threads => threads::run_trial(setup),
+        RunMode::Processes => processes::run_trial(setup, &processes::ProcessOptions::default()),
+    }
+}
+
 /// Everything one trial needs, fully resolved from a scenario and a seed:
 /// the same value drives every run mode.
 #[derive(Clone, Debug, Serialize, Deserialize)]
