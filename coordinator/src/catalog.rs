@@ -9,6 +9,55 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
     ("planning", include_str!("../../experiments/planning.toml")),
     ("fig7", include_str!("../../experiments/fig7.toml")),
     ("fig8", include_str!("../../experiments/fig8.toml")),
+    ("fig15", include_str!("../../experiments/fig15.toml")),
+    (
+        "table2-1-5n",
+        include_str!("../../experiments/table2-1-5n.toml"),
+    ),
+    (
+        "table2-1-8n",
+        include_str!("../../experiments/table2-1-8n.toml"),
+    ),
+    (
+        "table2-1-15n",
+        include_str!("../../experiments/table2-1-15n.toml"),
+    ),
+    (
+        "table2-3-5n",
+        include_str!("../../experiments/table2-3-5n.toml"),
+    ),
+    (
+        "table2-3-8n",
+        include_str!("../../experiments/table2-3-8n.toml"),
+    ),
+    (
+        "table2-3-15n",
+        include_str!("../../experiments/table2-3-15n.toml"),
+    ),
+    (
+        "table2-5-5n",
+        include_str!("../../experiments/table2-5-5n.toml"),
+    ),
+    (
+        "table2-5-8n",
+        include_str!("../../experiments/table2-5-8n.toml"),
+    ),
+    (
+        "table2-5-15n",
+        include_str!("../../experiments/table2-5-15n.toml"),
+    ),
+    (
+        "table2-10-5n",
+        include_str!("../../experiments/table2-10-5n.toml"),
+    ),
+    (
+        "table2-10-8n",
+        include_str!("../../experiments/table2-10-8n.toml"),
+    ),
+    (
+        "table2-10-15n",
+        include_str!("../../experiments/table2-10-15n.toml"),
+    ),
 ];
 
 /// The scenario `surveil run` runs without a file: the paper's Fig. 8

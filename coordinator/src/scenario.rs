@@ -392,19 +392,25 @@ impl Scenario {
 
     /// The variants in file order (the single `[policy]` as one variant).
     pub fn variants(&self) -> Vec<ResolvedVariant> {
+        let resolve = |name: Option<String>, policy: &PolicySpec, motion: &MotionSpec| {
+            let radius = motion.turn_radius(self.uav.speed);
+            ResolvedVariant {
+                name: name.unwrap_or_else(|| policy.name()),
+                policy: policy.clone().with_turn_radius(radius),
+                motion: motion.clone(),
+            }
+        };
         if let Some(p) = &self.policy {
-            return vec![ResolvedVariant {
-                name: p.name(),
-                policy: p.clone(),
-                motion: self.motion.clone(),
-            }];
+            return vec![resolve(None, p, &self.motion)];
         }
         self.variants
             .iter()
-            .map(|v| ResolvedVariant {
-                name: v.name.clone().unwrap_or_else(|| v.policy.name()),
-                policy: v.policy.clone(),
-                motion: v.motion.clone().unwrap_or_else(|| self.motion.clone()),
+            .map(|v| {
+                resolve(
+                    v.name.clone(),
+                    &v.policy,
+                    v.motion.as_ref().unwrap_or(&self.motion),
+                )
             })
             .collect()
     }
