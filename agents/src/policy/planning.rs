@@ -10,8 +10,9 @@
 //! it without its corners and without itself, **20 cells**, the paper's
 //! "~20 for our problem" (a 3×3 block gives 8, a radius of 2 gives 12,
 //! the full 5×5 block 24). Near the walls the cells outside are dropped.
-//! The first move starts from the UAV's true position and may also go to
-//! the cell the UAV is in (whose centre it may not have covered yet).
+//! The path starts in the cell holding the UAV; its first move may also
+//! stay in that cell (go to its centre, which an off-centre UAV may not
+//! have covered yet: then its age is not zero and it may be worth it).
 //!
 //! **Edge weight.** Each move is one step of the plan, taken as one tick
 //! whatever its length: the graph is the paper's "cells reachable in one
@@ -28,8 +29,9 @@
 //! **Search.** Because the weights depend on the path (revisits), a label
 //! is a partial path, not a cell. Labels are settled in order of an upper
 //! bound on any completion (`value + Σ_remaining (A_max + k)`, with
-//! `A_max` the oldest age in the map and `k` the step): Dijkstra's order with the sign of the objective flipped, which
-//! is exact because the bound never underestimates. The first complete
+//! `A_max` the oldest age in the map and `k` the step): Dijkstra's order
+//! with the sign of the objective flipped, which is exact because the
+//! bound never underestimates. The first complete
 //! path settled is a longest one; every path tying with it (relative
 //! [`super::TIE_EPS`]) is then settled too, and among those the least
 //! heading change toward the first cell wins, then the lower cell id (the
@@ -287,7 +289,7 @@ mod tests {
                 .collect();
             let map = AgeMap::from_last_seen(last);
             let pos = Point::new(uniform(&mut r, 0.0, 7.0), uniform(&mut r, 0.0, 6.0));
-            let speed = [0.6, 1.0, 2.5][case % 3];
+            let speed = [0.6, 1.0, 2.5][case % 3]; // must not matter
             let c = ctx(&g, &map, pos, speed);
             for h in 1..=3 {
                 let mut p = PlanningPolicy::new(h);
