@@ -90,7 +90,8 @@ pub enum PolicySpec {
     /// Longest path of `horizon` moves through the 20-neighbour cell
     /// graph; results name it `planning-h<horizon>`.
     Planning {
-        /// Moves looked ahead; the paper uses 1, 2 and 3.
+        /// Moves looked ahead; the paper uses 1, 2 and 3 (0 plans as 1).
+        /// The cost grows as `20^horizon` labels per tick at worst.
         horizon: u32,
     },
     /// A uniformly random heading every tick. Written with braces: serde
