@@ -215,12 +215,12 @@ fn print_table(results: &surveil_coordinator::experiment::RunResults) {
         s.scenario, s.cells, s.uavs, s.trials, s.ticks, s.warmup, s.lower_bound
     );
     println!(
-        "  {:18} {:>10} {:>8} {:>7} {:>7} {:>7}",
+        "  {:24} {:>10} {:>8} {:>7} {:>7} {:>7}",
         "variant", "worst age", "std", "min", "max", "ratio"
     );
     for v in &s.variants {
         println!(
-            "  {:18} {:>10.1} {:>8.1} {:>7} {:>7} {:>7.3}",
+            "  {:24} {:>10.1} {:>8.1} {:>7} {:>7} {:>7.3}",
             v.name, v.worst_age_mean, v.worst_age_std, v.worst_age_min, v.worst_age_max, v.ratio
         );
     }
