@@ -4,7 +4,10 @@
 //! No I/O, no clock: the runtime drives it with messages.
 
 pub mod agent;
+pub mod assign;
 pub mod distance;
+pub mod optimize;
+pub mod partition;
 pub mod policy;
 
 pub use agent::{Agent, AgentConfig};
