@@ -43,6 +43,8 @@ impl Agent {
             uav: cfg.uav,
             speed: cfg.speed,
             rng,
+            seed: cfg.seed,
+            trial: cfg.trial,
         });
         Self {
             uav: cfg.uav,

@@ -257,9 +257,33 @@ mod tests {
         // parts (cut again), the right half one.
         let grid = Grid::new(10, 10, 1.0);
         let rects = decode(&grid, &[0.5, 1.5], 3);
-        assert_eq!(rects[0], Rect { x0: 0, y0: 0, w: 5, h: 5 });
-        assert_eq!(rects[1], Rect { x0: 0, y0: 5, w: 5, h: 5 });
-        assert_eq!(rects[2], Rect { x0: 5, y0: 0, w: 5, h: 10 });
+        assert_eq!(
+            rects[0],
+            Rect {
+                x0: 0,
+                y0: 0,
+                w: 5,
+                h: 5
+            }
+        );
+        assert_eq!(
+            rects[1],
+            Rect {
+                x0: 0,
+                y0: 5,
+                w: 5,
+                h: 5
+            }
+        );
+        assert_eq!(
+            rects[2],
+            Rect {
+                x0: 5,
+                y0: 0,
+                w: 5,
+                h: 10
+            }
+        );
     }
 
     #[test]
@@ -286,8 +310,19 @@ mod tests {
     #[test]
     fn nearest_centre_is_inside_and_closest() {
         let grid = Grid::new(10, 10, 1.0);
-        let r = Rect { x0: 2, y0: 3, w: 3, h: 2 };
-        assert_eq!(r.nearest_centre(&grid, Point::new(0.0, 0.0)), Some(grid.centre_of(2, 3)));
-        assert_eq!(r.nearest_centre(&grid, Point::new(3.4, 4.2)), Some(grid.centre_of(3, 4)));
+        let r = Rect {
+            x0: 2,
+            y0: 3,
+            w: 3,
+            h: 2,
+        };
+        assert_eq!(
+            r.nearest_centre(&grid, Point::new(0.0, 0.0)),
+            Some(grid.centre_of(2, 3))
+        );
+        assert_eq!(
+            r.nearest_centre(&grid, Point::new(3.4, 4.2)),
+            Some(grid.centre_of(3, 4))
+        );
     }
 }

@@ -34,9 +34,7 @@ pub struct Bottleneck {
 pub fn feasible(n: usize, cost: &[i64], t: i64) -> bool {
     let allowed: Vec<i64> = cost.iter().map(|&c| i64::from(c <= t)).collect();
     let a = auction::max_benefit(n, &allowed);
-    a.iter()
-        .enumerate()
-        .all(|(i, &j)| allowed[i * n + j] == 1)
+    a.iter().enumerate().all(|(i, &j)| allowed[i * n + j] == 1)
 }
 
 /// The sorted distinct costs of the matrix.
@@ -125,9 +123,8 @@ mod tests {
     use proptest::prelude::*;
 
     fn matrix(max_value: i64) -> impl Strategy<Value = (usize, Vec<i64>)> {
-        (1usize..=6).prop_flat_map(move |n| {
-            (Just(n), proptest::collection::vec(0..=max_value, n * n))
-        })
+        (1usize..=6)
+            .prop_flat_map(move |n| (Just(n), proptest::collection::vec(0..=max_value, n * n)))
     }
 
     proptest! {

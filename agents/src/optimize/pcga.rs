@@ -93,7 +93,12 @@ pub fn minimize(
         clamp(x);
     }
     while pop.len() < size {
-        pop.push(bounds.iter().map(|&(lo, hi)| uniform(rng, lo, hi)).collect());
+        pop.push(
+            bounds
+                .iter()
+                .map(|&(lo, hi)| uniform(rng, lo, hi))
+                .collect(),
+        );
     }
     let score = |v: f64| if v.is_finite() { v } else { f64::INFINITY };
     let mut fit: Vec<f64> = pop.iter().map(|x| score(objective(x))).collect();
@@ -175,7 +180,13 @@ mod tests {
 
     fn run(seed: u64) -> GaResult {
         let mut rng = stream(seed, 0, 0, Purpose::Optimizer);
-        minimize(&[(-1.0, 1.0); 5], &[], &GaConfig::default(), &mut rng, sphere)
+        minimize(
+            &[(-1.0, 1.0); 5],
+            &[],
+            &GaConfig::default(),
+            &mut rng,
+            sphere,
+        )
     }
 
     #[test]

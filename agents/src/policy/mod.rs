@@ -1,10 +1,16 @@
 //! Where a UAV flies next. The policies, one file each:
 //! - [`target`]: target-based, fly to the cell of highest value
 //!   `max(T_j + w0·d_ij, 0)` (paper §2);
+//! - [`mrp`]: multi-agent reactive policy, the target value plus a term
+//!   for the nearest peer's distance (paper §3);
+//! - [`sd`]: space decomposition, one rectangle per UAV found by a GA and
+//!   a bottleneck assignment replicated in every agent (paper §3).
 //!
 //! Adding a policy is one new file, one variant of [`PolicySpec`] and one
 //! arm of [`PolicySpec::build`].
 
+pub mod mrp;
+pub mod sd;
 pub mod target;
 
 use crate::distance::DistanceSpec;
@@ -43,6 +49,10 @@ pub struct BuildArgs {
     pub speed: f64,
     /// The agent's own seeded stream (purpose `Policy`).
     pub rng: ChaCha8Rng,
+    /// Scenario seed and trial, for streams every agent must share
+    /// (replicated planning draws `stream(seed, trial, 0, Purpose::Plan)`).
+    pub seed: u64,
+    pub trial: u64,
 }
 
 /// A policy and its parameters, as a scenario names it.
@@ -57,6 +67,26 @@ pub enum PolicySpec {
         #[serde(default)]
         distance: DistanceSpec,
     },
+    /// Multi-agent reactive policy:
+    /// `V_j = max(T_j + w0·d_ij + w1·min_{k≠i} d_kj, 0)`.
+    Mrp {
+        /// Ticks per unit distance to the cell; `None` means `-1/V`.
+        #[serde(default)]
+        w0: Option<f64>,
+        /// Ticks per unit distance from the nearest peer to the cell;
+        /// `None` means `+1/V` (the sign of the paper's Fig. 10 inequality).
+        #[serde(default)]
+        w1: Option<f64>,
+        /// Per-UAV weights indexed by UAV id; a UAV beyond the list uses
+        /// `w0`/`w1`. Tuned weights may differ between UAVs (paper §3).
+        #[serde(default)]
+        per_uav: Vec<mrp::MrpWeights>,
+        #[serde(default)]
+        distance: DistanceSpec,
+    },
+    /// Space decomposition: a replicated GA partition plus bottleneck
+    /// assignment, then the target policy inside the own rectangle.
+    Sd(#[serde(default)] sd::SdSettings),
 }
 
 impl PolicySpec {
@@ -64,6 +94,8 @@ impl PolicySpec {
     pub fn name(&self) -> String {
         match self {
             PolicySpec::Target { .. } => "target".into(),
+            PolicySpec::Mrp { .. } => "mrp".into(),
+            PolicySpec::Sd(_) => "sd".into(),
         }
     }
 
@@ -73,6 +105,34 @@ impl PolicySpec {
                 w0.unwrap_or(-1.0 / args.speed),
                 distance.build(),
             )),
+            PolicySpec::Mrp { distance, .. } => Box::new(mrp::MrpPolicy::new(
+                self.mrp_weights(args.uav, args.speed),
+                distance.build(),
+            )),
+            PolicySpec::Sd(settings) => Box::new(sd::SdPolicy::new(
+                args.uav,
+                args.seed,
+                args.trial,
+                settings.clone(),
+            )),
+        }
+    }
+
+    /// The MRP weights UAV `uav` flies with at speed `speed` (defaults for
+    /// any other policy).
+    pub fn mrp_weights(&self, uav: UavId, speed: f64) -> mrp::MrpWeights {
+        let analytic = mrp::MrpWeights::analytic(speed);
+        match self {
+            PolicySpec::Mrp {
+                w0, w1, per_uav, ..
+            } => per_uav
+                .get(uav as usize)
+                .copied()
+                .unwrap_or(mrp::MrpWeights {
+                    w0: w0.unwrap_or(analytic.w0),
+                    w1: w1.unwrap_or(analytic.w1),
+                }),
+            _ => analytic,
         }
     }
 }

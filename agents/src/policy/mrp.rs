@@ -1,0 +1,252 @@
+//! Multi-agent reactive policy, MRP (paper §3): the target-based policy
+//! with a term for the other UAVs,
+//! `V_j = max(T_j + w0·d_ij + w1·min_{k≠i} d_kj, 0)`,
+//! where `d_kj` is the distance from peer `k` (its pose as last heard, one
+//! tick old) to cell `j`. The UAV flies toward the cell of highest value,
+//! ties going to the least heading change, then the lower cell id.
+//!
+//! **Sign of `w1`.** The paper's text says both weights equal `−1/V` in
+//! the two-UAV, two-cell case, but its own inequality (Fig. 10) reads
+//! `T_j − d_1j/V + d_2j/V`, i.e. `w0 = −1/V`, `w1 = +1/V`: a cell the
+//! nearest peer is far from is worth more, which is what spreads the UAVs
+//! out. The default follows the inequality; the tests show that with
+//! `w1 = −1/V` even the trivial Fig. 9 case fails (the UAVs leave the cells
+//! they should hold). Both weights are tuned per UAV count offline anyway.
+//!
+//! With no peers heard the extra term is 0 and the policy is the
+//! single-UAV target policy.
+
+use super::{Best, Context, Policy};
+use crate::distance::Distance;
+use serde::{Deserialize, Serialize};
+use surveil_world::Point;
+
+/// One UAV's MRP weights, in ticks per unit distance.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MrpWeights {
+    pub w0: f64,
+    pub w1: f64,
+}
+
+impl MrpWeights {
+    /// The two-cell analysis' weights for speed `v`: `w0 = −1/V`,
+    /// `w1 = +1/V` (see the module docs for the sign).
+    pub fn analytic(v: f64) -> Self {
+        Self {
+            w0: -1.0 / v,
+            w1: 1.0 / v,
+        }
+    }
+}
+
+/// The MRP for one UAV.
+pub struct MrpPolicy {
+    weights: MrpWeights,
+    distance: Box<dyn Distance>,
+}
+
+impl MrpPolicy {
+    pub fn new(weights: MrpWeights, distance: Box<dyn Distance>) -> Self {
+        Self { weights, distance }
+    }
+
+    pub fn weights(&self) -> MrpWeights {
+        self.weights
+    }
+
+    /// The value of cell `c` (centre `at`, age `t_j`) for this UAV.
+    fn value(&self, ctx: &Context, at: Point, t_j: f64) -> f64 {
+        let own = self.distance.dist(&ctx.pose, at);
+        let nearest_peer = ctx
+            .peers
+            .iter()
+            .filter(|(id, _)| *id != ctx.me)
+            .map(|(_, p)| self.distance.dist(p, at))
+            .fold(f64::INFINITY, f64::min);
+        let peer_term = if nearest_peer.is_finite() {
+            self.weights.w1 * nearest_peer
+        } else {
+            0.0
+        };
+        (t_j + self.weights.w0 * own + peer_term).max(0.0)
+    }
+
+    /// The chosen cell and its value.
+    pub fn best(&self, ctx: &Context) -> Best {
+        let mut best = Best::NONE;
+        for (j, &seen) in ctx.map.as_slice().iter().enumerate() {
+            let c = ctx.grid.centre(j as u32);
+            let v = self.value(ctx, c, (ctx.now - seen) as f64);
+            best.offer(v, j as u32, || super::heading_change(&ctx.pose, c));
+        }
+        best
+    }
+}
+
+impl Policy for MrpPolicy {
+    fn decide(&mut self, ctx: &Context) -> Point {
+        ctx.grid.centre(self.best(ctx).cell)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::agent::{Agent, AgentConfig};
+    use crate::distance::euclidean::Euclidean;
+    use crate::policy::PolicySpec;
+    use surveil_world::messages::UavId;
+    use surveil_world::rng::{Purpose, stream, uniform};
+    use surveil_world::{AgeMap, Grid, Pose, World, WorldConfig};
+
+    const V: f64 = 0.1;
+
+    fn pose(x: f64) -> Pose {
+        Pose {
+            pos: Point::new(x, 0.5),
+            heading: 0.0,
+        }
+    }
+
+    /// UAV 1's choice in the 1-D, two-cell world of Fig. 10 (cells 1 unit
+    /// apart, centres at x = 0.5 and 1.5): `true` for the left cell.
+    fn mrp_goes_left(w: MrpWeights, x1: f64, x2: f64, t1: f64, t2: f64) -> bool {
+        let grid = Grid::new(2, 1, 1.0);
+        let now = 1000;
+        let map = AgeMap::from_last_seen(vec![now - t1 as i64, now - t2 as i64]);
+        let peers = [(1 as UavId, pose(0.5 + x2))];
+        let ctx = Context {
+            grid: &grid,
+            map: &map,
+            now,
+            me: 0,
+            pose: pose(0.5 + x1),
+            peers: &peers,
+            speed: V,
+            r_sensor: 0.5,
+        };
+        MrpPolicy::new(w, Box::new(Euclidean)).best(&ctx).cell == 0
+    }
+
+    /// Fig. 10: UAV 2 (right of cell 2) will take cell 2; UAV 1 should go
+    /// left iff `T2 + (x2 − 1)/V ≤ T1 + (2 − x1)/V`. With `x2 − x1 = 1`
+    /// the paper's rearrangement is exact and the MRP with the analytic
+    /// weights must make the optimal choice every time.
+    #[test]
+    fn fig10_two_uavs_two_cells_choice_is_optimal() {
+        let mut rng = stream(1, 0, 0, Purpose::Policy);
+        let (mut agree, mut agree_neg, mut total) = (0, 0, 0);
+        for _ in 0..500 {
+            let x1 = uniform(&mut rng, 0.05, 0.95);
+            let x2 = x1 + 1.0;
+            let t1 = uniform(&mut rng, 40.0, 80.0).round();
+            let t2 = uniform(&mut rng, 40.0, 80.0).round();
+            let lhs = t2 + (x2 - 1.0) / V;
+            let rhs = t1 + (2.0 - x1) / V;
+            if (lhs - rhs).abs() < 1e-6 {
+                continue; // a tie: either choice is optimal
+            }
+            let optimal_left = lhs <= rhs;
+            total += 1;
+            agree +=
+                (mrp_goes_left(MrpWeights::analytic(V), x1, x2, t1, t2) == optimal_left) as u32;
+            let neg = MrpWeights {
+                w0: -1.0 / V,
+                w1: -1.0 / V,
+            };
+            agree_neg += (mrp_goes_left(neg, x1, x2, t1, t2) == optimal_left) as u32;
+        }
+        assert!(total > 400);
+        assert_eq!(agree, total);
+        assert!(
+            agree_neg < total,
+            "the other sign should be distinguishable"
+        );
+    }
+
+    /// Runs two MRP agents over the two cells of Fig. 9 and returns, per
+    /// tick of the last 20, the cell each UAV is over.
+    fn fig9_run(w: MrpWeights) -> Vec<(u32, u32)> {
+        let grid = Grid::new(2, 1, 1.0);
+        let cfg = WorldConfig {
+            grid,
+            r_sensor: 0.5,
+            speed: V,
+            motion: Default::default(),
+            ticks: 80,
+        };
+        // UAV 0 nearer cell 0, UAV 1 nearer cell 1.
+        let starts = [pose(0.8), pose(1.3)];
+        let mut world = World::new(cfg, &starts, AgeMap::for_grid(&grid));
+        let spec = PolicySpec::Mrp {
+            w0: Some(w.w0),
+            w1: Some(w.w1),
+            per_uav: vec![],
+            distance: Default::default(),
+        };
+        let mut agents: Vec<Agent> = (0..2)
+            .map(|uav| {
+                Agent::new(AgentConfig {
+                    uav,
+                    grid,
+                    r_sensor: 0.5,
+                    speed: V,
+                    policy: spec.clone(),
+                    initial: AgeMap::for_grid(&grid),
+                    seed: 1,
+                    trial: 0,
+                })
+            })
+            .collect();
+        let mut inbox = vec![];
+        let mut over = vec![];
+        while !world.finished() {
+            let mut out = vec![];
+            let mut cmds = vec![];
+            for tick in world.tick_messages() {
+                let a = &mut agents[tick.uav as usize];
+                for u in &inbox {
+                    a.hear(u);
+                }
+                let (u, c) = a.on_tick(&tick);
+                out.push(u);
+                cmds.push(c);
+            }
+            world.step(&cmds);
+            inbox = out;
+            if world.now() > 60 {
+                over.push((
+                    grid.cell_at(world.pose(0).pos),
+                    grid.cell_at(world.pose(1).pos),
+                ));
+            }
+        }
+        over
+    }
+
+    /// Fig. 9: the best policy is for each UAV to fly to its nearest cell
+    /// and stay there.
+    #[test]
+    fn fig9_each_uav_holds_its_nearest_cell() {
+        let over = fig9_run(MrpWeights::analytic(V));
+        assert!(over.iter().all(|&o| o == (0, 1)), "{over:?}");
+        let neg = fig9_run(MrpWeights {
+            w0: -1.0 / V,
+            w1: -1.0 / V,
+        });
+        assert!(neg.iter().any(|&o| o != (0, 1)));
+    }
+
+    #[test]
+    fn per_uav_weights_override_the_shared_pair() {
+        let spec = PolicySpec::Mrp {
+            w0: Some(-3.0),
+            w1: None,
+            per_uav: vec![MrpWeights { w0: -1.0, w1: 2.0 }],
+            distance: Default::default(),
+        };
+        assert_eq!(spec.mrp_weights(0, 0.5), MrpWeights { w0: -1.0, w1: 2.0 });
+        assert_eq!(spec.mrp_weights(1, 0.5), MrpWeights { w0: -3.0, w1: 2.0 });
+    }
+}

@@ -1,0 +1,247 @@
+//! What the space decomposition's optimizer minimises: an estimate, in
+//! ticks, of the worst age one UAV starting at a given pose will let the
+//! cells of one rectangle reach. Two estimators ([`SdObjective`]):
+//!
+//! - **analytic**: flight time to the rectangle plus the length of the
+//!   shortest closed tour of its cells. A `w × h` block with both sides
+//!   ≥ 2 has a Hamiltonian cycle when `w·h` is even (tour = `w·h` cells)
+//!   and needs one extra step when it is odd; a one-cell-wide strip can
+//!   only be swept back and forth (`2(n − 1)`); a single cell is seen every
+//!   tick (1). Tour cells convert to ticks by `cell / V`. The flight time
+//!   is included because it is the first revisit's delay and, after a
+//!   re-plan, the gap a moved UAV leaves behind.
+//! - **simulated**: one UAV flies the in-partition target policy
+//!   ([`choose_in_rect`], the very rule the agents use) from its pose, with
+//!   kinematic motion; after it has had the flight time plus one tour to
+//!   settle, the worst age of the rectangle's cells over `cycles` more
+//!   tours is the estimate. It sees what the tour bound cannot (how well
+//!   the reactive policy actually covers this shape) at a cost of
+//!   `O(ticks × cells)` per rectangle.
+//!
+//! Ages are measured as `surveil_world::metrics` does: before the tick's
+//! sightings reset the cells they cover. The estimators ignore the other
+//! UAVs (each partition is watched by its own UAV alone).
+
+use crate::partition::Rect;
+use crate::policy::{Best, heading_change};
+use serde::{Deserialize, Serialize};
+use surveil_world::motion::Motion;
+use surveil_world::motion::kinematic::Kinematic;
+use surveil_world::sensor::Sweep;
+use surveil_world::{CellId, Grid, Point, Pose, Tick};
+
+/// Which estimate the partition optimizer minimises.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SdObjective {
+    /// Flight time plus tour length; microseconds per partition. The
+    /// default: it ranked candidate partitions about as well as the short
+    /// simulation for a tiny fraction of the compute (see the report of
+    /// the comparison in the space decomposition's docs).
+    #[default]
+    Analytic,
+    /// A short single-UAV simulation inside the rectangle.
+    Simulated,
+}
+
+/// Evaluates rectangles for one scenario geometry.
+#[derive(Clone, Debug)]
+pub struct Estimator {
+    pub grid: Grid,
+    /// Length units per tick.
+    pub speed: f64,
+    pub r_sensor: f64,
+    /// Weight of the in-partition target policy, ticks per unit distance.
+    pub w0: f64,
+    pub objective: SdObjective,
+    /// Tours measured by the simulated estimate after settling.
+    pub sim_cycles: u32,
+}
+
+impl Estimator {
+    /// The configured estimate for `rect` watched by a UAV at `from`.
+    pub fn estimate(&self, rect: &Rect, from: Pose) -> Tick {
+        match self.objective {
+            SdObjective::Analytic => self.analytic(rect, from.pos),
+            SdObjective::Simulated => self.simulate(rect, from, self.sim_cycles),
+        }
+    }
+
+    /// Flight time plus tour length, in ticks (0 for an empty rectangle).
+    pub fn analytic(&self, rect: &Rect, from: Point) -> Tick {
+        if rect.is_empty() {
+            return 0;
+        }
+        self.flight_ticks(rect, from) + self.tour_ticks(rect)
+    }
+
+    /// Ticks to fly from `from` to the rectangle's nearest cell centre.
+    pub fn flight_ticks(&self, rect: &Rect, from: Point) -> Tick {
+        rect.nearest_centre(&self.grid, from).map_or(0, |c| {
+            (from.dist(c) / self.speed - 1e-9).ceil().max(0.0) as Tick
+        })
+    }
+
+    /// Ticks of the shortest closed tour over the rectangle's cells.
+    pub fn tour_ticks(&self, rect: &Rect) -> Tick {
+        let n = rect.len() as f64;
+        let steps = match (rect.w, rect.h) {
+            (0, _) | (_, 0) => 0.0,
+            (1, 1) => 1.0,
+            (1, _) | (_, 1) => 2.0 * (n - 1.0),
+            _ if rect.len() % 2 == 0 => n,
+            _ => n + 1.0,
+        };
+        (steps * self.grid.cell / self.speed - 1e-9).ceil().max(0.0) as Tick
+    }
+
+    /// Worst age of the rectangle over `cycles` tours after a settling
+    /// time of flight plus one tour, one UAV, kinematic motion.
+    pub fn simulate(&self, rect: &Rect, from: Pose, cycles: u32) -> Tick {
+        if rect.is_empty() {
+            return 0;
+        }
+        let g = &self.grid;
+        let tour = self.tour_ticks(rect).max(1);
+        let settle = self.flight_ticks(rect, from.pos) + tour;
+        let horizon = settle + tour * cycles.max(1) as Tick;
+        let local = |c: CellId| {
+            let (ix, iy) = g.coords(c);
+            rect.contains(ix, iy)
+                .then(|| ((iy - rect.y0) * rect.w + (ix - rect.x0)) as usize)
+        };
+        let mut last_seen = vec![0 as Tick; rect.len()];
+        let mut sweep = Sweep::of_path(g, &[from.pos], self.r_sensor);
+        let mut motion = Kinematic::new(from, self.speed);
+        let mut path = Vec::with_capacity(4);
+        let mut worst = 0;
+        for t in 0..horizon {
+            // Sightings of the last integration (at t = 0: the start).
+            for &c in &sweep.passed {
+                if let Some(k) = local(c) {
+                    last_seen[k] = last_seen[k].max(t - 1);
+                }
+            }
+            for &c in &sweep.end {
+                if let Some(k) = local(c) {
+                    last_seen[k] = t;
+                }
+            }
+            let pose = motion.pose();
+            let target = choose_in_rect(g, rect, &pose, self.w0, |c| {
+                t - local(c).map_or(t, |k| last_seen[k])
+            });
+            path.clear();
+            motion.advance(g.centre(target), &mut path);
+            sweep.fill(g, &path, self.r_sensor);
+            if t + 1 > settle {
+                let oldest = last_seen.iter().copied().min().unwrap_or(t + 1);
+                worst = worst.max(t + 1 - oldest);
+            }
+        }
+        worst
+    }
+}
+
+/// The target-based choice restricted to `rect`: the cell of highest
+/// `max(age + w0·d, 0)`, ties to the least heading change, then the lower
+/// id. `age(c)` gives a cell's age in ticks. `rect` must not be empty.
+pub fn choose_in_rect(
+    grid: &Grid,
+    rect: &Rect,
+    pose: &Pose,
+    w0: f64,
+    age: impl Fn(CellId) -> Tick,
+) -> CellId {
+    let mut best = Best::NONE;
+    for c in rect.cells(grid) {
+        let at = grid.centre(c);
+        let v = (age(c) as f64 + w0 * pose.pos.dist(at)).max(0.0);
+        best.offer(v, c, || heading_change(pose, at));
+    }
+    best.cell
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn est(objective: SdObjective) -> Estimator {
+        Estimator {
+            grid: Grid::new(25, 25, 0.04),
+            speed: 0.04,
+            r_sensor: 0.02,
+            w0: -1.0 / 0.04,
+            objective,
+            sim_cycles: 3,
+        }
+    }
+
+    fn at_cell(e: &Estimator, ix: u32, iy: u32) -> Pose {
+        Pose {
+            pos: e.grid.centre_of(ix, iy),
+            heading: 0.0,
+        }
+    }
+
+    #[test]
+    fn tour_lengths_follow_the_shape() {
+        let e = est(SdObjective::Analytic);
+        let r = |w, h| Rect { x0: 0, y0: 0, w, h };
+        assert_eq!(e.tour_ticks(&r(4, 6)), 24);
+        assert_eq!(e.tour_ticks(&r(5, 5)), 26);
+        assert_eq!(e.tour_ticks(&r(1, 6)), 10);
+        assert_eq!(e.tour_ticks(&r(1, 1)), 1);
+        assert_eq!(e.tour_ticks(&r(0, 3)), 0);
+    }
+
+    #[test]
+    fn flight_time_counts_cells_to_the_nearest_edge() {
+        let e = est(SdObjective::Analytic);
+        let r = Rect {
+            x0: 10,
+            y0: 0,
+            w: 5,
+            h: 5,
+        };
+        assert_eq!(e.flight_ticks(&r, e.grid.centre_of(3, 2)), 7);
+        assert_eq!(e.flight_ticks(&r, e.grid.centre_of(12, 2)), 0);
+        assert_eq!(e.analytic(&r, e.grid.centre_of(3, 2)), 7 + 26);
+    }
+
+    /// The reactive policy cannot beat the tour bound, and on a strip it
+    /// sweeps back and forth, which the tour bound also says.
+    #[test]
+    fn simulation_is_at_least_the_tour_and_exact_on_a_strip() {
+        let e = est(SdObjective::Simulated);
+        let block = Rect {
+            x0: 0,
+            y0: 0,
+            w: 6,
+            h: 8,
+        };
+        let s = e.simulate(&block, at_cell(&e, 20, 20), 3);
+        assert!(s >= e.tour_ticks(&block), "{s}");
+        assert!(s <= 3 * e.tour_ticks(&block), "{s}");
+        let strip = Rect {
+            x0: 3,
+            y0: 4,
+            w: 1,
+            h: 9,
+        };
+        assert_eq!(e.simulate(&strip, at_cell(&e, 3, 4), 3), 16);
+    }
+
+    #[test]
+    fn simulation_is_deterministic() {
+        let e = est(SdObjective::Simulated);
+        let r = Rect {
+            x0: 5,
+            y0: 5,
+            w: 7,
+            h: 9,
+        };
+        let p = at_cell(&e, 0, 24);
+        assert_eq!(e.simulate(&r, p, 2), e.simulate(&r, p, 2));
+    }
+}
