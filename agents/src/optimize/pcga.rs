@@ -217,7 +217,13 @@ mod tests {
             generations: 3,
             ..GaConfig::default()
         };
-        let r = minimize(&[(-1.0, 1.0); 5], &[seed.clone()], &cfg, &mut rng, sphere);
+        let r = minimize(
+            &[(-1.0, 1.0); 5],
+            std::slice::from_ref(&seed),
+            &cfg,
+            &mut rng,
+            sphere,
+        );
         assert_eq!(r.value, 0.0);
         assert_eq!(r.best, seed);
         assert_eq!(r.evaluations, 24 + 3 * 22);

@@ -89,7 +89,7 @@ impl Estimator {
             (0, _) | (_, 0) => 0.0,
             (1, 1) => 1.0,
             (1, _) | (_, 1) => 2.0 * (n - 1.0),
-            _ if rect.len() % 2 == 0 => n,
+            _ if rect.len().is_multiple_of(2) => n,
             _ => n + 1.0,
         };
         (steps * self.grid.cell / self.speed - 1e-9).ceil().max(0.0) as Tick

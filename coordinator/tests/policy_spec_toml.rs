@@ -1,0 +1,45 @@
+//! The MRP and SD policy entries parse from scenario TOML as documented,
+//! with defaults for what is left out and errors for unknown fields.
+
+use surveil_agents::PolicySpec;
+use surveil_agents::policy::mrp::MrpWeights;
+use surveil_agents::policy::sd::SdSettings;
+use surveil_agents::policy::sd::estimate::SdObjective;
+
+#[test]
+fn sd_with_no_fields_takes_the_defaults() {
+    let s: PolicySpec = toml::from_str(r#"policy = "sd""#).unwrap();
+    assert_eq!(s, PolicySpec::Sd(SdSettings::default()));
+    assert_eq!(s.name(), "sd");
+}
+
+#[test]
+fn sd_fields_override_the_defaults() {
+    let s: PolicySpec = toml::from_str(
+        "policy = \"sd\"\nobjective = \"simulated\"\nsim_cycles = 3\n[ga]\npopulation = 10\n",
+    )
+    .unwrap();
+    let PolicySpec::Sd(set) = s else {
+        panic!("not sd: {s:?}")
+    };
+    assert_eq!(set.objective, SdObjective::Simulated);
+    assert_eq!(set.sim_cycles, 3);
+    assert_eq!(set.ga.population, 10);
+    assert_eq!(set.ga.generations, SdSettings::default().ga.generations);
+}
+
+#[test]
+fn mrp_weights_per_uav_and_shared() {
+    let s: PolicySpec =
+        toml::from_str("policy = \"mrp\"\nw1 = 5.0\nper_uav = [{ w0 = -1.0, w1 = 2.0 }]\n")
+            .unwrap();
+    assert_eq!(s.name(), "mrp");
+    assert_eq!(s.mrp_weights(0, 0.04), MrpWeights { w0: -1.0, w1: 2.0 });
+    assert_eq!(s.mrp_weights(3, 0.04), MrpWeights { w0: -25.0, w1: 5.0 });
+}
+
+#[test]
+fn unknown_fields_are_rejected() {
+    assert!(toml::from_str::<PolicySpec>("policy = \"sd\"\nbogus = 1\n").is_err());
+    assert!(toml::from_str::<PolicySpec>("policy = \"mrp\"\nw2 = 1.0\n").is_err());
+}
