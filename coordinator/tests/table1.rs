@@ -5,7 +5,8 @@
 //! `cargo test --release -p surveil-coordinator --test table1 -- --ignored --nocapture`.
 //! `TABLE1_TRIALS` (default 50), `TABLE1_TICKS` (default 3000) and
 //! `TABLE1_WARMUP` (default 1000) override the run length, and
-//! `TABLE1_POLICIES` (comma list of `mrp`, `mrp-neg`, `mrp:K` for `w1 = K/V`, `mrp-het`, `sd`,
+//! `TABLE1_POLICIES` (comma list of `mrp`, `mrp-neg`, `mrp:K` for `w1 = K/V`, `mrp2:A:B` for
+//! `w0 = A/V, w1 = B/V`, `mrp-het[:K]`, `sd`,
 //! `sd-sim`) the
 //! rows.
 
@@ -89,17 +90,35 @@ fn policy(name: &str) -> PolicySpec {
         }),
         // Per-UAV weights, a symmetric swarm made asymmetric: identical
         // weights let two UAVs that meet make identical decisions forever.
-        "mrp-het" => PolicySpec::Mrp {
-            w0: None,
-            w1: None,
-            per_uav: (0..10)
-                .map(|i| MrpWeights {
-                    w0: -(1.0 + 0.2 * i as f64) / V,
-                    w1: 1.0 / V,
-                })
-                .collect(),
-            distance: Default::default(),
-        },
+        // `mrp-het` is `mrp-het:1`; `mrp-het:K` has w1 = K/V.
+        "mrp-het" => policy("mrp-het:1"),
+        other if other.starts_with("mrp-het:") => {
+            let k: f64 = other[8..].parse().expect("mrp-het:K needs a number");
+            PolicySpec::Mrp {
+                w0: None,
+                w1: None,
+                per_uav: (0..10)
+                    .map(|i| MrpWeights {
+                        w0: -(1.0 + 0.2 * i as f64) / V,
+                        w1: k / V,
+                    })
+                    .collect(),
+                distance: Default::default(),
+            }
+        }
+        // `mrp2:A:B`: w0 = A/V, w1 = B/V.
+        other if other.starts_with("mrp2:") => {
+            let ab: Vec<f64> = other[5..]
+                .split(':')
+                .map(|x| x.parse().expect("mrp2:A:B"))
+                .collect();
+            PolicySpec::Mrp {
+                w0: Some(ab[0] / V),
+                w1: Some(ab[1] / V),
+                per_uav: vec![],
+                distance: Default::default(),
+            }
+        }
         // `mrp:K`: w0 = -1/V, w1 = K/V.
         other if other.starts_with("mrp:") => PolicySpec::Mrp {
             w0: Some(-1.0 / V),

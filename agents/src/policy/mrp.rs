@@ -13,6 +13,16 @@
 //! `w1 = −1/V` even the trivial Fig. 9 case fails (the UAVs leave the cells
 //! they should hold). Both weights are tuned per UAV count offline anyway.
 //!
+//! **The analytic weights are only a starting point.** On the unit
+//! square they do badly (worse than one UAV): once ages reach hundreds of
+//! ticks they dwarf both distance terms (at most `1.4/V` = 35 ticks), so
+//! every UAV chases the same globally oldest cells, and UAVs that meet
+//! then stay together, since equal inputs give equal decisions and at
+//! coincidence `d_kj = d_ij` cancels the peer term. Weights of larger
+//! magnitude spread them (`w0 = −4/V`, `w1 = +10/V` came within 5–31 % of
+//! the paper's tuned MRP for 3 and 5 UAVs in a two-trial probe), and
+//! per-UAV weights break the symmetry; the paper tunes both offline.
+//!
 //! With no peers heard the extra term is 0 and the policy is the
 //! single-UAV target policy.
 

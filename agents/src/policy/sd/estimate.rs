@@ -34,10 +34,13 @@ use surveil_world::{CellId, Grid, Point, Pose, Tick};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SdObjective {
-    /// Flight time plus tour length; microseconds per partition. The
-    /// default: it ranked candidate partitions about as well as the short
-    /// simulation for a tiny fraction of the compute (see the report of
-    /// the comparison in the space decomposition's docs).
+    /// Flight time plus tour length; about a microsecond per candidate
+    /// partition. The default: as a predictor of the long simulated worst
+    /// age it ranks candidates nearly as well as the short simulation
+    /// (Spearman 0.80–0.99 against 1.00) at about 1/10 000 of the cost,
+    /// and the GA plans it yields were 2–9 % worse in the long run while
+    /// planning in milliseconds instead of ~10 s per agent
+    /// (`coordinator/tests/sd_objective.rs`).
     #[default]
     Analytic,
     /// A short single-UAV simulation inside the rectangle.

@@ -1,0 +1,190 @@
+//! Tests of the space decomposition: replicated agreement, exact cover,
+//! assignment sense and re-planning on membership change.
+
+use super::*;
+use crate::agent::{Agent, AgentConfig};
+use crate::policy::PolicySpec;
+use surveil_world::{AgeMap, Grid, World, WorldConfig};
+
+const V: f64 = 0.04;
+
+fn grid() -> Grid {
+    Grid::new(25, 25, V)
+}
+
+fn starts() -> Vec<Pose> {
+    [(0.1, 0.1), (0.9, 0.85), (0.2, 0.9), (0.55, 0.4)]
+        .iter()
+        .map(|&(x, y)| Pose {
+            pos: Point::new(x, y),
+            heading: 0.3,
+        })
+        .collect()
+}
+
+fn spec() -> PolicySpec {
+    PolicySpec::Sd(SdSettings {
+        ga: GaConfig {
+            population: 12,
+            generations: 8,
+            ..GaConfig::default()
+        },
+        ..SdSettings::default()
+    })
+}
+
+/// Runs independent agents in lockstep for `ticks` ticks and returns
+/// each tick's plan hashes, one per agent.
+fn run(ticks: i64) -> Vec<Vec<u64>> {
+    let g = grid();
+    let cfg = WorldConfig {
+        grid: g,
+        r_sensor: V / 2.0,
+        speed: V,
+        motion: Default::default(),
+        ticks,
+    };
+    let starts = starts();
+    let mut world = World::new(cfg, &starts, AgeMap::for_grid(&g));
+    let mut agents: Vec<Agent> = (0..starts.len() as UavId)
+        .map(|uav| {
+            Agent::new(AgentConfig {
+                uav,
+                grid: g,
+                r_sensor: V / 2.0,
+                speed: V,
+                policy: spec(),
+                initial: AgeMap::for_grid(&g),
+                seed: 42,
+                trial: 3,
+            })
+        })
+        .collect();
+    let (mut inbox, mut hashes) = (vec![], vec![]);
+    while !world.finished() {
+        let (mut out, mut cmds) = (vec![], vec![]);
+        for tick in world.tick_messages() {
+            let a = &mut agents[tick.uav as usize];
+            for u in &inbox {
+                a.hear(u);
+            }
+            let (u, c) = a.on_tick(&tick);
+            out.push(u);
+            cmds.push(c);
+        }
+        hashes.push(cmds.iter().map(|c| c.plan_hash).collect());
+        world.step(&cmds);
+        inbox = out;
+    }
+    hashes
+}
+
+#[test]
+fn independent_agents_agree_on_the_plan() {
+    let hashes = run(5);
+    assert!(hashes[0].iter().all(|&h| h == 0), "no plan at tick 0");
+    for h in &hashes[1..] {
+        assert!(h[0] != 0 && h.iter().all(|&x| x == h[0]), "{h:?}");
+    }
+    // The plan is the one computed directly from the start poses.
+    let SdSettings { ga, .. } = match spec() {
+        PolicySpec::Sd(s) => s,
+        _ => unreachable!(),
+    };
+    let est = SdSettings::default().estimator(grid(), V, V / 2.0);
+    let uavs: Vec<(UavId, Pose)> = starts()
+        .into_iter()
+        .enumerate()
+        .map(|(i, p)| (i as UavId, p))
+        .collect();
+    let direct = plan(&est, &ga, &uavs, &mut rng::stream(42, 3, 0, Purpose::Plan));
+    assert_eq!(hashes[1][0], direct.hash());
+    // Another trial draws other numbers (the hash is not a constant).
+    let other = plan(&est, &ga, &uavs, &mut rng::stream(42, 4, 0, Purpose::Plan));
+    assert_eq!(other.rects.len(), 4);
+}
+
+#[test]
+fn plan_covers_the_grid_and_gives_every_uav_one_rectangle() {
+    let est = SdSettings::default().estimator(grid(), V, V / 2.0);
+    let uavs: Vec<(UavId, Pose)> = starts()
+        .into_iter()
+        .enumerate()
+        .map(|(i, p)| (i as UavId, p))
+        .collect();
+    let p = plan(
+        &est,
+        &GaConfig::default(),
+        &uavs,
+        &mut rng::stream(1, 0, 0, Purpose::Plan),
+    );
+    let mut owners = p.owner.clone();
+    owners.sort_unstable();
+    assert_eq!(owners, vec![0, 1, 2, 3]);
+    let mut count = vec![0; grid().len()];
+    for r in &p.rects {
+        for c in r.cells(&grid()) {
+            count[c as usize] += 1;
+        }
+    }
+    assert!(count.iter().all(|&k| k == 1));
+    // The bottleneck cannot beat a quarter of the cells, and the GA
+    // (seeded with the balanced partition) should come close to it.
+    assert!(p.bottleneck >= 625 / 4, "{}", p.bottleneck);
+    assert!(p.bottleneck <= 625 / 4 + 40, "{}", p.bottleneck);
+    assert!(p.evaluations > 0);
+}
+
+/// Two UAVs in opposite corners: each must get the half it sits in
+/// (the other assignment adds a long flight to the bottleneck).
+#[test]
+fn each_uav_gets_the_part_it_is_in() {
+    let g = Grid::new(10, 10, 1.0);
+    let est = SdSettings::default().estimator(g, 1.0, 0.5);
+    let at = |x, y| Pose {
+        pos: Point::new(x, y),
+        heading: 0.0,
+    };
+    let uavs = [(0, at(9.5, 9.5)), (1, at(0.5, 0.5))];
+    let p = plan(
+        &est,
+        &GaConfig::default(),
+        &uavs,
+        &mut rng::stream(1, 0, 0, Purpose::Plan),
+    );
+    for &(u, pose) in &uavs {
+        let r = p.rect_of(u).unwrap();
+        let (ix, iy) = g.coords(g.cell_at(pose.pos));
+        assert!(r.contains(ix, iy), "{u}: {r:?}");
+    }
+}
+
+#[test]
+fn losing_a_peer_triggers_a_new_plan() {
+    let g = grid();
+    let map = AgeMap::for_grid(&g);
+    let mut sd = SdPolicy::new(0, 7, 0, SdSettings::default());
+    let me = starts()[0];
+    let all: Vec<(UavId, Pose)> = (1..4).map(|i| (i, starts()[i as usize])).collect();
+    let decide = |now: Tick, peers: &[(UavId, Pose)], sd: &mut SdPolicy| {
+        let c = Context {
+            grid: &g,
+            map: &map,
+            now,
+            me: 0,
+            pose: me,
+            peers,
+            speed: V,
+            r_sensor: V / 2.0,
+        };
+        sd.decide(&c);
+        sd.plan().map(|p| p.rects.len())
+    };
+    assert_eq!(decide(0, &[], &mut sd), None);
+    assert_eq!(decide(1, &all, &mut sd), Some(4));
+    let h4 = sd.plan_hash();
+    assert_eq!(decide(2, &all, &mut sd), Some(4));
+    assert_eq!(sd.plan_hash(), h4, "same membership keeps the plan");
+    assert_eq!(decide(3, &all[..2], &mut sd), Some(3));
+    assert_ne!(sd.plan_hash(), h4);
+}
