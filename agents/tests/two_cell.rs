@@ -63,6 +63,8 @@ fn policy_choice(x: f64, v: f64, t1: i64, t2: i64, heading: f64) -> Side {
         uav: 0,
         speed: v,
         rng: stream(0, 0, 0, Purpose::Policy),
+        seed: 0,
+        trial: 0,
     });
     let ctx = Context {
         grid: &grid,
