@@ -7,13 +7,19 @@
 //!   heading (after Tumer et al.);
 //! - [`planning`]: the longest path over a horizon of 1–3 moves;
 //! - [`random`]: a random heading every tick.
+//! - [`mrp`]: multi-agent reactive policy, the target value plus a term
+//!   for the nearest peer's distance (paper §3);
+//! - [`sd`]: space decomposition, one rectangle per UAV found by a GA and
+//!   a bottleneck assignment replicated in every agent (paper §3).
 //!
 //! Adding a policy is one new file, one variant of [`PolicySpec`] and one
 //! arm of [`PolicySpec::build`].
 
+pub mod mrp;
 pub mod planning;
 pub mod potential_field;
 pub mod random;
+pub mod sd;
 pub mod sum_of_value;
 pub mod target;
 
@@ -53,6 +59,10 @@ pub struct BuildArgs {
     pub speed: f64,
     /// The agent's own seeded stream (purpose `Policy`).
     pub rng: ChaCha8Rng,
+    /// Scenario seed and trial, for streams every agent must share
+    /// (replicated planning draws `stream(seed, trial, 0, Purpose::Plan)`).
+    pub seed: u64,
+    pub trial: u64,
 }
 
 /// A policy and its parameters, as a scenario names it.
@@ -90,13 +100,34 @@ pub enum PolicySpec {
     /// Longest path of `horizon` moves through the 20-neighbour cell
     /// graph; results name it `planning-h<horizon>`.
     Planning {
-        /// Moves looked ahead; the paper uses 1, 2 and 3.
+        /// Moves looked ahead; the paper uses 1, 2 and 3 (0 plans as 1).
+        /// The cost grows as `20^horizon` labels per tick at worst.
         horizon: u32,
     },
     /// A uniformly random heading every tick. Written with braces: serde
     /// does not apply `deny_unknown_fields` to the unit variants of an
     /// internally tagged enum, and a misspelt field must not pass silently.
     Random {},
+    /// Multi-agent reactive policy:
+    /// `V_j = max(T_j + w0·d_ij + w1·min_{k≠i} d_kj, 0)`.
+    Mrp {
+        /// Ticks per unit distance to the cell; `None` means `-1/V`.
+        #[serde(default)]
+        w0: Option<f64>,
+        /// Ticks per unit distance from the nearest peer to the cell;
+        /// `None` means `+1/V` (the sign of the paper's Fig. 10 inequality).
+        #[serde(default)]
+        w1: Option<f64>,
+        /// Per-UAV weights indexed by UAV id; a UAV beyond the list uses
+        /// `w0`/`w1`. Tuned weights may differ between UAVs (paper §3).
+        #[serde(default)]
+        per_uav: Vec<mrp::MrpWeights>,
+        #[serde(default)]
+        distance: DistanceSpec,
+    },
+    /// Space decomposition: a replicated GA partition plus bottleneck
+    /// assignment, then the target policy inside the own rectangle.
+    Sd(#[serde(default)] sd::SdSettings),
 }
 
 impl PolicySpec {
@@ -108,6 +139,8 @@ impl PolicySpec {
             PolicySpec::PotentialField { .. } => "potential-field".into(),
             PolicySpec::Planning { horizon } => format!("planning-h{horizon}"),
             PolicySpec::Random {} => "random".into(),
+            PolicySpec::Mrp { .. } => "mrp".into(),
+            PolicySpec::Sd(_) => "sd".into(),
         }
     }
 
@@ -122,6 +155,17 @@ impl PolicySpec {
             },
             PolicySpec::SumOfValue { w0, distance } => PolicySpec::SumOfValue {
                 w0,
+                distance: distance.with_turn_radius(vehicle),
+            },
+            PolicySpec::Mrp {
+                w0,
+                w1,
+                per_uav,
+                distance,
+            } => PolicySpec::Mrp {
+                w0,
+                w1,
+                per_uav,
                 distance: distance.with_turn_radius(vehicle),
             },
             other => other,
@@ -148,6 +192,34 @@ impl PolicySpec {
                 Box::new(planning::PlanningPolicy::new(*horizon as usize))
             }
             PolicySpec::Random {} => Box::new(random::RandomPolicy::new(args.rng)),
+            PolicySpec::Mrp { distance, .. } => Box::new(mrp::MrpPolicy::new(
+                self.mrp_weights(args.uav, args.speed),
+                distance.build(),
+            )),
+            PolicySpec::Sd(settings) => Box::new(sd::SdPolicy::new(
+                args.uav,
+                args.seed,
+                args.trial,
+                settings.clone(),
+            )),
+        }
+    }
+
+    /// The MRP weights UAV `uav` flies with at speed `speed` (defaults for
+    /// any other policy).
+    pub fn mrp_weights(&self, uav: UavId, speed: f64) -> mrp::MrpWeights {
+        let analytic = mrp::MrpWeights::analytic(speed);
+        match self {
+            PolicySpec::Mrp {
+                w0, w1, per_uav, ..
+            } => per_uav
+                .get(uav as usize)
+                .copied()
+                .unwrap_or(mrp::MrpWeights {
+                    w0: w0.unwrap_or(analytic.w0),
+                    w1: w1.unwrap_or(analytic.w1),
+                }),
+            _ => analytic,
         }
     }
 }

@@ -1,0 +1,274 @@
+//! Space decomposition, SD (paper §3): the area is cut into one rectangle
+//! per UAV by the recursive partitioning of [`crate::partition`], whose
+//! `m − 1` cut genes are optimised by the GA of [`crate::optimize::pcga`];
+//! inside the GA loop partitions go to UAVs by a greedy nearest-first
+//! heuristic, and the final partition is assigned by the bottleneck
+//! (minimax) assignment of [`crate::assign::bottleneck`]. Each UAV then flies
+//! the target-based policy restricted to the cells of its rectangle (which
+//! also takes it there).
+//!
+//! **Replicated, leaderless.** Every agent computes the plan itself from
+//! identical inputs: the sorted live membership, everyone's pose at the
+//! previous tick, and one random stream shared by all
+//! (`rng::stream(seed, trial, 0, Purpose::Plan)`). No agent knows the
+//! others' start poses at tick 0, so during tick 0 each UAV holds its
+//! position and at tick 1 plans from the tick-0 poses that every agent has
+//! just heard (its own it remembers): the start positions. When the set of
+//! peers an agent hears from changes (a peer is declared failed, or a new
+//! one is heard), it re-plans the same way from the previous tick's
+//! poses. [`SdPolicy::plan_hash`] hashes the rectangles and the assignment,
+//! so the runtime can check that all agents agree.
+//!
+//! **Objective.** The GA minimises the worst estimated age over the
+//! partitions, `max_p est(p)`, plus `1e-3 ×` their mean to break the wide
+//! plateaus of a max of integers toward partitions that are good
+//! everywhere. See [`estimate`] for the two estimators.
+
+pub mod estimate;
+
+use super::{Context, Policy};
+use crate::assign::bottleneck;
+use crate::optimize::pcga::{self, GaConfig};
+use crate::partition::{self, Rect};
+use estimate::{Estimator, choose_in_rect};
+use surveil_world::messages::UavId;
+use surveil_world::rng::{self, Purpose};
+use surveil_world::{Point, Pose, Tick};
+
+/// A partition and who watches what.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// The rectangles, in partition decoding order.
+    pub rects: Vec<Rect>,
+    /// `owner[p]` is the UAV assigned to `rects[p]`.
+    pub owner: Vec<UavId>,
+    /// The bottleneck value of the final assignment, estimated ticks.
+    pub bottleneck: Tick,
+    /// GA objective evaluations spent.
+    pub evaluations: usize,
+}
+
+impl Plan {
+    /// The rectangle of `uav`, if it has one.
+    pub fn rect_of(&self, uav: UavId) -> Option<Rect> {
+        self.owner
+            .iter()
+            .position(|&u| u == uav)
+            .map(|p| self.rects[p])
+    }
+
+    /// Hash of the rectangles and the assignment, for plan agreement.
+    pub fn hash(&self) -> u64 {
+        let mut key = Vec::with_capacity(self.rects.len() * 5);
+        for (r, &u) in self.rects.iter().zip(&self.owner) {
+            key.extend([r.x0, r.y0, r.w, r.h, u].map(u64::from));
+        }
+        rng::hash_key(0x5D_71A4, &key)
+    }
+}
+
+/// Computes the plan for the UAVs `uavs` (sorted by id, poses agreed by
+/// all) with the GA driven by `rng`. A pure function of its inputs: every
+/// agent that calls it with the same inputs gets the same plan.
+pub fn plan(
+    est: &Estimator,
+    ga: &GaConfig,
+    uavs: &[(UavId, Pose)],
+    rng: &mut rng::ChaCha8Rng,
+) -> Plan {
+    let m = uavs.len();
+    if m == 0 {
+        return Plan {
+            rects: vec![],
+            owner: vec![],
+            bottleneck: 0,
+            evaluations: 0,
+        };
+    }
+    let grid = est.grid;
+    let (genes, evaluations) = if m == 1 {
+        (vec![], 0)
+    } else {
+        let bounds = vec![(0.0, 2.0); partition::gene_count(m)];
+        let seeds = [partition::balanced_genes(&grid, m)];
+        let r = pcga::minimize(&bounds, &seeds, ga, rng, |g| {
+            let rects = partition::decode(&grid, g, m);
+            let owner = greedy(&grid, &rects, uavs);
+            let costs: Vec<Tick> = rects
+                .iter()
+                .zip(&owner)
+                .map(|(r, &i)| est.estimate(r, uavs[i].1))
+                .collect();
+            let worst = costs.iter().copied().max().unwrap_or(0) as f64;
+            let mean = costs.iter().sum::<Tick>() as f64 / m as f64;
+            worst + 1e-3 * mean
+        });
+        (r.best, r.evaluations)
+    };
+    let rects = partition::decode(&grid, &genes, m);
+    // cost[i][p]: UAV i watching rectangle p.
+    let cost: Vec<Tick> = uavs
+        .iter()
+        .flat_map(|&(_, pose)| rects.iter().map(move |r| est.estimate(r, pose)))
+        .collect();
+    let b = bottleneck::threshold(m, &cost);
+    let mut owner = vec![0; m];
+    for (i, &p) in b.assignment.iter().enumerate() {
+        owner[p] = uavs[i].0;
+    }
+    Plan {
+        rects,
+        owner,
+        bottleneck: b.value,
+        evaluations,
+    }
+}
+
+/// The GA's assignment heuristic: pairs (UAV, rectangle) taken in order of
+/// the distance from the UAV to the rectangle's nearest cell centre (then
+/// UAV index, then rectangle index), each UAV and rectangle used once.
+/// Returns, per rectangle, the index into `uavs`. Empty rectangles go last.
+pub fn greedy(grid: &surveil_world::Grid, rects: &[Rect], uavs: &[(UavId, Pose)]) -> Vec<usize> {
+    let m = rects.len();
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(m * m);
+    for (i, &(_, pose)) in uavs.iter().enumerate() {
+        for (p, r) in rects.iter().enumerate() {
+            let d = r
+                .nearest_centre(grid, pose.pos)
+                .map_or(f64::INFINITY, |c| pose.pos.dist2(c));
+            pairs.push((d, i, p));
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let mut owner = vec![usize::MAX; m];
+    let mut used = vec![false; uavs.len()];
+    for (_, i, p) in pairs {
+        if owner[p] == usize::MAX && !used[i] {
+            owner[p] = i;
+            used[i] = true;
+        }
+    }
+    owner
+}
+
+/// The settings of the SD policy, as its scenario entry gives them.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SdSettings {
+    /// Weight of the in-partition target policy; `None` means `-1/V`.
+    pub w0: Option<f64>,
+    pub objective: estimate::SdObjective,
+    /// Tours the simulated estimate measures. 2: the first tour after
+    /// settling already shows a shape's steady pattern, the second catches
+    /// the patterns that alternate.
+    pub sim_cycles: u32,
+    pub ga: GaConfig,
+    /// Re-plan when the heard membership changes.
+    pub replan: bool,
+}
+
+impl Default for SdSettings {
+    fn default() -> Self {
+        Self {
+            w0: None,
+            objective: estimate::SdObjective::default(),
+            sim_cycles: 2,
+            ga: GaConfig::default(),
+            replan: true,
+        }
+    }
+}
+
+impl SdSettings {
+    /// The estimator for a scenario's geometry.
+    pub fn estimator(&self, grid: surveil_world::Grid, speed: f64, r_sensor: f64) -> Estimator {
+        Estimator {
+            grid,
+            speed,
+            r_sensor,
+            w0: self.w0.unwrap_or(-1.0 / speed),
+            objective: self.objective,
+            sim_cycles: self.sim_cycles,
+        }
+    }
+}
+
+/// The SD policy of one UAV.
+pub struct SdPolicy {
+    me: UavId,
+    seed: u64,
+    trial: u64,
+    settings: SdSettings,
+    /// Own pose at the previous tick (`None` before tick 0 was handled).
+    prev: Option<Pose>,
+    /// Membership the current plan was made for, and the plan.
+    plan: Option<(Vec<UavId>, Plan)>,
+}
+
+impl SdPolicy {
+    /// The policy of UAV `me` in trial `trial` of a scenario seeded `seed`.
+    pub fn new(me: UavId, seed: u64, trial: u64, settings: SdSettings) -> Self {
+        Self {
+            me,
+            seed,
+            trial,
+            settings,
+            prev: None,
+            plan: None,
+        }
+    }
+
+    /// The current plan, once made.
+    pub fn plan(&self) -> Option<&Plan> {
+        self.plan.as_ref().map(|(_, p)| p)
+    }
+
+    fn make_plan(&mut self, members: Vec<UavId>, ctx: &Context, prev: Pose) {
+        let uavs: Vec<(UavId, Pose)> = members
+            .iter()
+            .map(|&u| {
+                let heard = ctx.peers.iter().find(|(id, _)| *id == u);
+                (u, heard.map_or(prev, |&(_, p)| p))
+            })
+            .collect();
+        let est = self.settings.estimator(*ctx.grid, ctx.speed, ctx.r_sensor);
+        let mut rng = rng::stream(self.seed, self.trial, 0, Purpose::Plan);
+        let p = plan(&est, &self.settings.ga, &uavs, &mut rng);
+        self.plan = Some((members, p));
+    }
+}
+
+impl Policy for SdPolicy {
+    fn decide(&mut self, ctx: &Context) -> Point {
+        let Some(prev) = self.prev.replace(ctx.pose) else {
+            return ctx.pose.pos; // tick 0: hold, nobody knows the others yet
+        };
+        let mut members: Vec<UavId> = ctx.peers.iter().map(|&(u, _)| u).collect();
+        members.push(self.me);
+        members.sort_unstable();
+        members.dedup();
+        let stale = match &self.plan {
+            None => true,
+            Some((had, _)) => self.settings.replan && *had != members,
+        };
+        if stale {
+            self.make_plan(members, ctx, prev);
+        }
+        let rect = self
+            .plan()
+            .and_then(|p| p.rect_of(self.me))
+            .filter(|r| !r.is_empty());
+        // A UAV without cells of its own patrols the whole area.
+        let rect = rect.unwrap_or_else(|| Rect::of_grid(ctx.grid));
+        let w0 = self.settings.w0.unwrap_or(-1.0 / ctx.speed);
+        let cell = choose_in_rect(ctx.grid, &rect, &ctx.pose, w0, |c| ctx.map.age(c, ctx.now));
+        ctx.grid.centre(cell)
+    }
+
+    fn plan_hash(&self) -> u64 {
+        self.plan().map_or(0, Plan::hash)
+    }
+}
+
+#[cfg(test)]
+mod tests;
