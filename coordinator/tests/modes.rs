@@ -102,3 +102,27 @@ fn two_processes_runs_at_once_do_not_interfere() {
     assert_eq!(deterministic(&rb), deterministic(&inline::run_trial(&b)));
     assert!(files_with_prefix(&prefix).is_empty());
 }
+
+/// Replicated planning across processes: every agent runs the same GA on
+/// what it heard, re-plans when a peer is lost, and the world records
+/// whether their plan hashes agree. All of it must match inline mode.
+#[test]
+fn space_decomposition_replans_identically_in_every_mode() {
+    let crash = FailureSpec {
+        uav: 2,
+        tick: 100,
+        kind: FailureKind::Crash,
+    };
+    let mut s = setup(3, 300, vec![crash]);
+    for a in &mut s.agents {
+        a.policy = surveil_agents::PolicySpec::Sd(Default::default());
+    }
+    let i = inline::run_trial(&s);
+    assert_eq!(i.events.failures.len(), 1);
+    let reference = deterministic(&i);
+    assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);
+    let prefix = test_prefix("sd");
+    let p = processes::run_trial(&s, &options(&prefix)).unwrap();
+    assert_eq!(deterministic(&p), reference);
+    assert!(files_with_prefix(&prefix).is_empty());
+}
