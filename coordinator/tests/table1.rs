@@ -66,6 +66,8 @@ fn setup(m: usize, policy: &PolicySpec, trial: u64, ticks: i64, warmup: i64) -> 
         agents,
         warmup,
         record_paths: false,
+        failures: vec![],
+        deadline_ms: surveil_coordinator::run::DEFAULT_DEADLINE_MS,
     }
 }
 
