@@ -10,6 +10,12 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
     ("fig7", include_str!("../../experiments/fig7.toml")),
     ("fig8", include_str!("../../experiments/fig8.toml")),
     ("fig15", include_str!("../../experiments/fig15.toml")),
+    ("table1-3", include_str!("../../experiments/table1-3.toml")),
+    ("table1-5", include_str!("../../experiments/table1-5.toml")),
+    (
+        "table1-10",
+        include_str!("../../experiments/table1-10.toml"),
+    ),
     (
         "table2-1-5n",
         include_str!("../../experiments/table2-1-5n.toml"),
@@ -70,4 +76,39 @@ pub fn find(name: &str) -> Option<&'static str> {
         .iter()
         .find(|(n, _)| *n == name)
         .map(|(_, t)| *t)
+}
+
+/// `(path relative to experiments/, TOML text)` of every shipped weights
+/// file, so shipped experiments run anywhere.
+pub const WEIGHTS: &[(&str, &str)] = &[
+    (
+        "weights/table1-3-mrp.toml",
+        include_str!("../../experiments/weights/table1-3-mrp.toml"),
+    ),
+    (
+        "weights/table1-5-mrp.toml",
+        include_str!("../../experiments/weights/table1-5-mrp.toml"),
+    ),
+    (
+        "weights/table1-10-mrp.toml",
+        include_str!("../../experiments/weights/table1-10-mrp.toml"),
+    ),
+];
+
+/// A shipped weights file, by the name a scenario gives it.
+pub fn weights(name: &str) -> Result<String, String> {
+    WEIGHTS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| (*t).to_owned())
+        .ok_or_else(|| format!("no shipped weights file {name:?}"))
+}
+
+/// A shipped experiment, parsed, with its weights resolved from the binary.
+pub fn scenario(
+    name: &str,
+) -> Result<crate::scenario::Scenario, crate::scenario::ScenarioLoadError> {
+    let text = find(name).unwrap_or("");
+    let path = std::path::PathBuf::from(format!("experiments/{name}.toml"));
+    crate::scenario::Scenario::parse_with(text, &path, &weights)
 }

@@ -55,6 +55,11 @@ pub struct VariantSummary {
     pub mean_age: f64,
     /// The worst age of every trial, in trial order.
     pub worst_ages: Vec<i64>,
+    /// Ticks, summed over trials, at which the live agents' commands
+    /// carried different plan hashes. For a replicated planner (`sd`) 0
+    /// means every agent flew the same plan at every tick, without a
+    /// leader; planless policies always give 0.
+    pub plan_disagreeing_ticks: u64,
     /// Failures, deadline misses and plan agreement of every trial, in
     /// trial order; left out when no trial had any.
     #[serde(skip_serializing_if = "all_quiet")]
@@ -89,6 +94,9 @@ pub struct RunResults {
     pub paths: Vec<Option<Vec<Vec<surveil_world::Point>>>>,
     /// The grid the run used.
     pub grid: surveil_world::Grid,
+    /// Wall-clock figures per variant and trial: kept out of the summary,
+    /// which must not depend on the machine.
+    pub timing: Vec<Vec<crate::run::Timing>>,
 }
 
 /// Runs a trial in the chosen mode; the only place that dispatches on it.
@@ -146,11 +154,18 @@ pub fn run_scenario_with(
         lower_bound,
         variants: summaries,
     };
+    let timing = (0..variants.len())
+        .map(|v| {
+            let runs = &outcomes[v * trials as usize..(v + 1) * trials as usize];
+            runs.iter().map(|o| o.timing.clone()).collect()
+        })
+        .collect();
     Ok(RunResults {
         summary,
         curves,
         paths,
         grid: sc.grid(),
+        timing,
     })
 }
 
@@ -189,6 +204,10 @@ fn summarise(variant: &ResolvedVariant, runs: &[TrialOutcome], lower_bound: f64)
         mean_max_age: runs.iter().map(|r| r.metrics.mean_max_age).sum::<f64>() / n,
         mean_age: runs.iter().map(|r| r.metrics.mean_age).sum::<f64>() / n,
         worst_ages: worst,
+        plan_disagreeing_ticks: runs
+            .iter()
+            .map(|r| r.events.plan_agreement.disagreeing_ticks)
+            .sum(),
         events: runs.iter().map(|r| r.events.clone()).collect(),
     }
 }

@@ -10,3 +10,4 @@ pub mod run;
 pub mod scenario;
 pub mod transport;
 pub mod tune;
+pub mod weights;

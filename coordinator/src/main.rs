@@ -26,11 +26,42 @@ enum Command {
     Run(RunArgs),
     /// Regenerate the paper's experiments shipped in `experiments/`.
     Reproduce(ReproduceArgs),
+    /// Tune a variant's weights (target w0, MRP w0/w1) with ISIS and write a weights file.
+    Tune(TuneArgs),
     /// List the shipped experiments.
     List,
     /// One world or agent process of a processes-mode run (internal).
     #[command(hide = true)]
     Child(surveil_coordinator::run::processes::ChildArgs),
+}
+
+#[derive(clap::Args)]
+struct TuneArgs {
+    /// Scenario TOML file, or the name of a shipped experiment.
+    scenario: String,
+    /// The variant to tune (default: the first).
+    #[arg(long)]
+    variant: Option<String>,
+    /// Trials per evaluation (the objective is noisy; candidates of one
+    /// generation share the same trials).
+    #[arg(long, default_value_t = 8)]
+    trials: u64,
+    #[arg(long, default_value_t = 20)]
+    generations: usize,
+    /// Candidates per generation.
+    #[arg(long, default_value_t = 8)]
+    population: usize,
+    /// One (w0, w1) pair per UAV instead of one shared pair.
+    #[arg(long)]
+    per_uav: bool,
+    /// Seed of the ISIS sampling.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the weights file here (default: print it).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    common: Common,
 }
 
 #[derive(clap::Args)]
@@ -68,6 +99,10 @@ struct ReproduceArgs {
     /// results use the scenario's own count).
     #[arg(long)]
     trials: Option<u32>,
+    /// Tune the weights files the experiments use again (with the settings
+    /// each file records), writing them under `experiments/`, before running.
+    #[arg(long)]
+    retune: bool,
     #[command(flatten)]
     common: Common,
 }
@@ -118,9 +153,10 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Run(args) => run(args),
         Command::Reproduce(args) => reproduce(args),
         Command::Child(args) => surveil_coordinator::run::processes::child_main(&args),
+        Command::Tune(args) => tune(args),
         Command::List => {
-            for (name, text) in catalog::EXPERIMENTS {
-                let sc = Scenario::parse(text, Path::new(name))?;
+            for (name, _) in catalog::EXPERIMENTS {
+                let sc = catalog::scenario(name)?;
                 let first = sc
                     .description
                     .as_deref()
@@ -183,10 +219,17 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
 
 fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
     args.common.apply()?;
+    let group: Vec<&str> = catalog::EXPERIMENTS
+        .iter()
+        .map(|(n, _)| *n)
+        .filter(|n| n.starts_with(&format!("{}-", args.name)))
+        .collect();
     let names: Vec<&str> = if args.name == "all" {
         catalog::EXPERIMENTS.iter().map(|(n, _)| *n).collect()
     } else if catalog::find(&args.name).is_some() {
         vec![args.name.as_str()]
+    } else if !group.is_empty() {
+        group
     } else {
         let known: Vec<&str> = catalog::EXPERIMENTS.iter().map(|(n, _)| *n).collect();
         return Err(BadInput(format!(
@@ -197,8 +240,11 @@ fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
         .into());
     };
     for name in names {
-        let text = catalog::find(name).expect("listed");
-        let sc = Scenario::parse(text, Path::new(&format!("experiments/{name}.toml")))?;
+        let sc = if args.retune {
+            retune(name, args.common.quiet)?
+        } else {
+            catalog::scenario(name)?
+        };
         let opts = RunOptions {
             seed: None,
             trials: args.trials,
@@ -215,6 +261,84 @@ fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
             dir.display()
         );
         print_table(&results);
+    }
+    Ok(())
+}
+
+/// Tunes again every weights file experiment `name` references, with the
+/// settings recorded in it, writes them under `experiments/`, and returns
+/// the scenario with the new weights.
+fn retune(name: &str, quiet: bool) -> anyhow::Result<Scenario> {
+    let text = catalog::find(name).expect("listed");
+    let path = PathBuf::from(format!("experiments/{name}.toml"));
+    let sc = Scenario::parse_without_weights(text, &path)?;
+    for v in &sc.variants {
+        let Some(file) = &v.weights else { continue };
+        let old: surveil_coordinator::weights::WeightsFile =
+            toml::from_str(&catalog::weights(file).map_err(anyhow::Error::msg)?)?;
+        let t = old
+            .tuning
+            .context("weights file without a [tuning] record")?;
+        let opts = surveil_coordinator::tune::TuneOptions {
+            variant: Some(t.variant.clone()),
+            trials: t.trials_per_evaluation,
+            generations: t.generations,
+            population: t.population,
+            per_uav: t.per_uav,
+            seed: t.isis_seed,
+            progress: !quiet,
+        };
+        let new = surveil_coordinator::tune::tune_scenario(&sc, name, &opts)?;
+        let out = Path::new("experiments").join(file);
+        let body = format!(
+            "# Written by `surveil reproduce {name} --retune`.\n{}",
+            toml::to_string(&new)?
+        );
+        output::write_atomic(&out, body.as_bytes())?;
+        eprintln!("{name}: retuned {} into {}", t.variant, out.display());
+    }
+    Ok(Scenario::load(&path)?)
+}
+
+fn tune(args: TuneArgs) -> anyhow::Result<()> {
+    args.common.apply()?;
+    let path = Path::new(&args.scenario);
+    let (sc, name) = if path.exists() || catalog::find(&args.scenario).is_none() {
+        let sc = Scenario::load(path)?;
+        let stem = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("scenario")
+            .to_owned();
+        let name = sc.name.clone().unwrap_or(stem);
+        (sc, name)
+    } else {
+        (catalog::scenario(&args.scenario)?, args.scenario.clone())
+    };
+    let opts = surveil_coordinator::tune::TuneOptions {
+        variant: args.variant,
+        trials: args.trials.max(1),
+        generations: args.generations.max(1),
+        population: args.population.max(1),
+        per_uav: args.per_uav,
+        seed: args.seed,
+        progress: !args.common.quiet,
+    };
+    let file = surveil_coordinator::tune::tune_scenario(&sc, &name, &opts)?;
+    let mut text = format!(
+        "# Written by `surveil tune {}`; weights in ticks per unit distance.\n",
+        std::env::args().skip(2).collect::<Vec<_>>().join(" ")
+    );
+    text.push_str(&toml::to_string(&file).context("weights serialise")?);
+    if let Some(t) = &file.tuning {
+        eprintln!(
+            "{name}/{}: tuned {:.1}, analytic {:.1} (mean worst age over the scenario's {} trials)",
+            t.variant, t.tuned_worst_age, t.analytic_worst_age, t.check_trials
+        );
+    }
+    match &args.out {
+        Some(out) => output::write_atomic(out, text.as_bytes())?,
+        None => print!("{text}"),
     }
     Ok(())
 }

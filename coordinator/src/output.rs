@@ -17,6 +17,23 @@ pub fn summary_json(results: &RunResults) -> String {
     s
 }
 
+/// Wall-clock figures (`timing.json`): per variant, per trial, the run
+/// mode, loop time, tick latency and failure-detection delays. They vary
+/// from run to run, so they live apart from `summary.json`.
+pub fn timing_json(results: &RunResults) -> String {
+    let per_variant: Vec<serde_json::Value> = results
+        .summary
+        .variants
+        .iter()
+        .zip(&results.timing)
+        .map(|(v, t)| serde_json::json!({ "name": v.name, "trials": t }))
+        .collect();
+    let mut s = serde_json::to_string_pretty(&serde_json::json!({ "variants": per_variant }))
+        .expect("timing serialises");
+    s.push('\n');
+    s
+}
+
 /// Writes `bytes` to `path` atomically (temporary file, then rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     let tmp = path.with_extension(format!(
@@ -55,11 +72,12 @@ pub fn write_all(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     write_atomic(&dir.join("summary.json"), summary_json(results).as_bytes())?;
     write_atomic(&dir.join("max_age.csv"), max_age_csv(results).as_bytes())?;
+    write_atomic(&dir.join("timing.json"), timing_json(results).as_bytes())?;
     write_plots(results, dir)
 }
 
-/// Longest stretch of a path drawn in a picture: enough for one full sweep
-/// of the paper's grids, short enough to stay readable.
+/// Ticks of path drawn in a picture, shared among its UAVs: enough for a
+/// full sweep of the paper's grids, short enough to stay readable.
 const PATH_TICKS: usize = 2000;
 /// Points per curve in the pictures (the CSV keeps every tick).
 const CURVE_POINTS: usize = 1500;
@@ -116,14 +134,18 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     }
     for (v, paths) in s.variants.iter().zip(&results.paths) {
         let Some(paths) = paths else { continue };
-        let cut: Vec<Vec<surveil_world::Point>> = paths
-            .iter()
-            .map(|p| p[..p.len().min(PATH_TICKS + 1)].to_vec())
-            .collect();
-        let shown = cut.first().map_or(0, |p| p.len().saturating_sub(1));
+        // The last stretch of the run (the settled pattern), shorter the
+        // more UAVs share the picture.
+        let window = (PATH_TICKS / paths.len().max(1)).max(100);
+        let len = paths.first().map_or(0, Vec::len);
+        let from = len.saturating_sub(window + 1);
+        let cut: Vec<Vec<surveil_world::Point>> =
+            paths.iter().map(|p| p[from..].to_vec()).collect();
         let title = format!(
-            "{} / {}: paths of trial 0, ticks 0-{shown}",
-            s.scenario, v.name
+            "{} / {}: paths of trial 0, ticks {from}-{}",
+            s.scenario,
+            v.name,
+            len.saturating_sub(1)
         );
         plot::paths(
             dir.join(format!("paths_{}", v.name)),

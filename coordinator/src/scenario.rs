@@ -120,6 +120,10 @@ pub struct Variant {
     pub policy: PolicySpec,
     #[serde(default)]
     pub motion: Option<MotionSpec>,
+    /// A weights file written by `surveil tune` (path relative to the
+    /// scenario file) whose weights replace the policy's own.
+    #[serde(default)]
+    pub weights: Option<String>,
 }
 
 /// A scenario file as written.
@@ -189,8 +193,67 @@ impl Scenario {
         Self::parse(&text, path)
     }
 
-    /// Parses and checks scenario text; `path` names it in errors.
+    /// Parses and checks scenario text; `path` names it in errors, and
+    /// weights files are read relative to its folder.
     pub fn parse(text: &str, path: &Path) -> Result<Self, ScenarioLoadError> {
+        let dir = path.parent().map(Path::to_owned).unwrap_or_default();
+        Self::parse_with(text, path, &|name| {
+            std::fs::read_to_string(dir.join(name)).map_err(|e| e.to_string())
+        })
+    }
+
+    /// As [`Scenario::parse`], reading weights files through `read`
+    /// (the shipped experiments read theirs from the binary).
+    pub fn parse_with(
+        text: &str,
+        path: &Path,
+        read: &dyn Fn(&str) -> Result<String, String>,
+    ) -> Result<Self, ScenarioLoadError> {
+        let mut sc = Self::parse_unresolved(text, path)?;
+        sc.resolve_weights(path, read)?;
+        Ok(sc)
+    }
+
+    fn resolve_weights(
+        &mut self,
+        path: &Path,
+        read: &dyn Fn(&str) -> Result<String, String>,
+    ) -> Result<(), ScenarioLoadError> {
+        for (i, v) in self.variants.iter_mut().enumerate() {
+            let Some(file) = v.weights.clone() else {
+                continue;
+            };
+            let bad = |reason: String| ScenarioLoadError::Invalid {
+                path: path.to_owned(),
+                field: format!("variants[{i}].weights"),
+                value: format!("{file:?}"),
+                reason,
+            };
+            let text = read(&file).map_err(|e| bad(format!("cannot read: {e}")))?;
+            let w: crate::weights::WeightsFile = toml::from_str(&text)
+                .map_err(|e| bad(e.message().split_whitespace().collect::<Vec<_>>().join(" ")))?;
+            v.policy = w.apply(&v.policy).map_err(bad)?;
+            if let Some(extra) = v
+                .policy
+                .mrp_per_uav_len()
+                .filter(|&n| n != self.uav.count as usize)
+            {
+                return Err(bad(format!(
+                    "holds {extra} per-UAV pairs for {} UAVs",
+                    self.uav.count
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Parses and checks scenario text but leaves `weights` references
+    /// unread (each variant keeps its own weights).
+    pub fn parse_without_weights(text: &str, path: &Path) -> Result<Self, ScenarioLoadError> {
+        Self::parse_unresolved(text, path)
+    }
+
+    fn parse_unresolved(text: &str, path: &Path) -> Result<Self, ScenarioLoadError> {
         let sc: Scenario = toml::from_str(text).map_err(|e| {
             let offset = e.span().map_or(0, |s| s.start);
             let (line, column) = line_col(text, offset);
@@ -351,6 +414,22 @@ impl Scenario {
                 check_motion(&format!("variants[{i}].motion"), m)
                     .or_else(|(f, v, r)| bad(&f, v, &r))?;
             }
+        }
+        if let Err(e) =
+            surveil_world::failure::FailurePlan::new(&self.failures, self.uav.count as usize)
+        {
+            return bad(
+                "failures",
+                format!("{} entries", self.failures.len()),
+                &e.to_string(),
+            );
+        }
+        if let Some(f) = self.failures.iter().find(|f| f.tick >= self.ticks) {
+            return bad(
+                "failures.tick",
+                f.tick.to_string(),
+                &format!("is not before the end of the run ({} ticks)", self.ticks),
+            );
         }
         let names: Vec<String> = self.variants().into_iter().map(|v| v.name).collect();
         for (i, n) in names.iter().enumerate() {

@@ -241,3 +241,163 @@ mod tests {
         }
     }
 }
+
+/// What `surveil tune` tunes and how hard.
+#[derive(Clone, Debug)]
+pub struct TuneOptions {
+    /// The variant whose weights are tuned (default: the first).
+    pub variant: Option<String>,
+    /// Trials per evaluation.
+    pub trials: u64,
+    pub generations: usize,
+    pub population: usize,
+    /// One `(w0, w1)` pair per UAV instead of one shared pair (MRP).
+    pub per_uav: bool,
+    /// Seed of the ISIS sampling.
+    pub seed: u64,
+    pub progress: bool,
+}
+
+/// Tuning trials are numbered from here, so that no tuning evaluation
+/// sees the start positions of the scenario's own trials `0..trials`,
+/// on which the result is checked.
+pub const TUNING_TRIAL_OFFSET: u64 = 1_000_000;
+
+/// Why a scenario cannot be tuned.
+#[derive(Debug, thiserror::Error)]
+pub enum TuneError {
+    /// No variant of that name.
+    #[error("no variant named {0:?} (variants: {1})")]
+    NoSuchVariant(String, String),
+    /// The variant's policy has no weights to tune.
+    #[error("variant {0:?} uses policy {1:?}, which has no tunable weights (target and mrp do)")]
+    NotTunable(String, String),
+}
+
+/// Tunes a variant's weights with ISIS on the real objective (mean worst
+/// age over `trials` seeded trials per evaluation, common to every
+/// candidate of a generation), then checks the result against the
+/// analytic weights on the scenario's own trials.
+pub fn tune_scenario(
+    sc: &crate::scenario::Scenario,
+    name: &str,
+    opts: &TuneOptions,
+) -> anyhow::Result<crate::weights::WeightsFile> {
+    use crate::weights::{Tuning, WeightsFile};
+    use surveil_agents::policy::mrp::MrpWeights;
+    let variants = sc.variants();
+    let names = variants
+        .iter()
+        .map(|v| v.name.as_str())
+        .collect::<Vec<_>>()
+        .join(", ");
+    let variant = match &opts.variant {
+        Some(n) => variants
+            .iter()
+            .find(|v| &v.name == n)
+            .ok_or_else(|| TuneError::NoSuchVariant(n.clone(), names))?,
+        None => &variants[0],
+    };
+    let policy = match &variant.policy {
+        PolicySpec::Target { .. } => "target",
+        PolicySpec::Mrp { .. } => "mrp",
+        other => return Err(TuneError::NotTunable(variant.name.clone(), other.name()).into()),
+    };
+    let speed = sc.uav.speed;
+    let uavs = sc.uav.count as usize;
+    // Search box in units of 1/V: w0 in [-10, 0] (never reward distance),
+    // w1 in [-10, 20] (the analytic +1 well inside; crowding-averse
+    // weights up to 20 cells' worth of peer distance).
+    let pairs = if policy == "target" {
+        0
+    } else if opts.per_uav {
+        uavs
+    } else {
+        1
+    };
+    let (bounds, x0): (Vec<(f64, f64)>, Vec<f64>) = if policy == "target" {
+        (vec![(-10.0, 0.0)], vec![-1.0])
+    } else {
+        // Start from the variant's current weights (its weights file, if
+        // any, else the analytic ones), clamped into the box by ISIS.
+        let current: Vec<MrpWeights> = (0..pairs as u32)
+            .map(|u| variant.policy.mrp_weights(u, speed))
+            .collect();
+        (
+            (0..pairs)
+                .flat_map(|_| [(-10.0, 0.0), (-10.0, 20.0)])
+                .collect(),
+            WeightsFile::to_params(policy, &current, speed),
+        )
+    };
+    let with = |x: &[f64]| {
+        let w = WeightsFile::from_params(policy, x, speed, uavs);
+        let mut v = variant.clone();
+        v.policy = w
+            .apply(&variant.policy)
+            .expect("weights fit the policy they were made for");
+        v
+    };
+    let seed = sc.seed;
+    let build = |x: &[f64], trial: u64| sc.trial_setup(&with(x), seed, TUNING_TRIAL_OFFSET + trial);
+    let cfg = IsisConfig {
+        generations: opts.generations,
+        population: opts.population,
+        ..IsisConfig::default()
+    };
+    let bar = if opts.progress {
+        let b = indicatif::ProgressBar::new(opts.generations as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{prefix} [{bar:30}] generation {pos}/{len} ({eta} left) {msg}",
+            )
+            .expect("static template")
+            .progress_chars("=> "),
+        );
+        b.set_prefix(format!("tune {name}/{}", variant.name));
+        b
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let k = opts.trials;
+    let last_gen = std::sync::atomic::AtomicU64::new(u64::MAX);
+    let result = minimise(
+        |x, g| {
+            if last_gen.swap(g, std::sync::atomic::Ordering::Relaxed) != g {
+                bar.set_position(g);
+            }
+            mean_worst_age(&build, x, g * k..(g + 1) * k)
+        },
+        &bounds,
+        Some(&x0),
+        &cfg,
+        opts.seed,
+    );
+    bar.finish_and_clear();
+    let check = 0..sc.trials as u64;
+    let own = |v: &crate::scenario::ResolvedVariant, t: u64| sc.trial_setup(v, seed, t);
+    let tuned_v = with(&result.best);
+    let analytic_x = if policy == "target" {
+        vec![-1.0]
+    } else {
+        WeightsFile::to_params(policy, &vec![MrpWeights::analytic(speed); pairs], speed)
+    };
+    let analytic_v = with(&analytic_x);
+    let tuned = mean_worst_age(&|_: &[f64], t| own(&tuned_v, t), &[], check.clone());
+    let analytic = mean_worst_age(&|_: &[f64], t| own(&analytic_v, t), &[], check);
+    let mut file = WeightsFile::from_params(policy, &result.best, speed, uavs);
+    file.tuning = Some(Tuning {
+        scenario: name.to_owned(),
+        variant: variant.name.clone(),
+        trials_per_evaluation: k,
+        generations: opts.generations,
+        population: opts.population,
+        isis_seed: opts.seed,
+        per_uav: opts.per_uav,
+        evaluations: result.evaluations,
+        check_trials: sc.trials,
+        tuned_worst_age: tuned,
+        analytic_worst_age: analytic,
+    });
+    Ok(file)
+}

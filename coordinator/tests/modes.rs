@@ -119,6 +119,13 @@ fn space_decomposition_replans_identically_in_every_mode() {
     }
     let i = inline::run_trial(&s);
     assert_eq!(i.events.failures.len(), 1);
+    // Every live agent flew the same plan at every tick, before and after
+    // the re-plan that the crash forces, without a leader.
+    assert_eq!(
+        i.events.plan_agreement.disagreeing_ticks, 0,
+        "{:?}",
+        i.events.plan_agreement
+    );
     let reference = deterministic(&i);
     assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);
     let prefix = test_prefix("sd");

@@ -11,4 +11,8 @@ impl Distance for Euclidean {
     fn dist(&self, from: &Pose, to: Point) -> f64 {
         from.pos.dist(to)
     }
+
+    fn is_straight_line(&self) -> bool {
+        true
+    }
 }

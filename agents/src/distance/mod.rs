@@ -14,6 +14,11 @@ use surveil_world::{Point, Pose};
 /// the target policy's branch-and-bound relies on it.
 pub trait Distance: Send {
     fn dist(&self, from: &Pose, to: Point) -> f64;
+    /// Whether this is exactly the straight-line distance, so callers may
+    /// compare squared distances instead.
+    fn is_straight_line(&self) -> bool {
+        false
+    }
 }
 
 /// The distance model a scenario chooses.

@@ -205,6 +205,15 @@ impl PolicySpec {
         }
     }
 
+    /// How many per-UAV MRP weight pairs the spec holds (`None` for other
+    /// policies).
+    pub fn mrp_per_uav_len(&self) -> Option<usize> {
+        match self {
+            PolicySpec::Mrp { per_uav, .. } => Some(per_uav.len()),
+            _ => None,
+        }
+    }
+
     /// The MRP weights UAV `uav` flies with at speed `speed` (defaults for
     /// any other policy).
     pub fn mrp_weights(&self, uav: UavId, speed: f64) -> mrp::MrpWeights {

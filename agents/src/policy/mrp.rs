@@ -29,7 +29,7 @@
 use super::{Best, Context, Policy};
 use crate::distance::Distance;
 use serde::{Deserialize, Serialize};
-use surveil_world::Point;
+use surveil_world::{Point, Pose};
 
 /// One UAV's MRP weights, in ticks per unit distance.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -65,15 +65,11 @@ impl MrpPolicy {
         self.weights
     }
 
-    /// The value of cell `c` (centre `at`, age `t_j`) for this UAV.
-    fn value(&self, ctx: &Context, at: Point, t_j: f64) -> f64 {
+    /// The value of cell `c` (centre `at`, age `t_j`) for this UAV, with
+    /// `nearest_peer` the distance from the closest peer to the cell
+    /// (infinite when no peer is known: the term is then left out).
+    fn value(&self, ctx: &Context, at: Point, t_j: f64, nearest_peer: f64) -> f64 {
         let own = self.distance.dist(&ctx.pose, at);
-        let nearest_peer = ctx
-            .peers
-            .iter()
-            .filter(|(id, _)| *id != ctx.me)
-            .map(|(_, p)| self.distance.dist(p, at))
-            .fold(f64::INFINITY, f64::min);
         let peer_term = if nearest_peer.is_finite() {
             self.weights.w1 * nearest_peer
         } else {
@@ -84,10 +80,31 @@ impl MrpPolicy {
 
     /// The chosen cell and its value.
     pub fn best(&self, ctx: &Context) -> Best {
+        let peers: Vec<Pose> = ctx
+            .peers
+            .iter()
+            .filter(|(id, _)| *id != ctx.me)
+            .map(|&(_, p)| p)
+            .collect();
+        let straight = self.distance.is_straight_line();
         let mut best = Best::NONE;
         for (j, &seen) in ctx.map.as_slice().iter().enumerate() {
             let c = ctx.grid.centre(j as u32);
-            let v = self.value(ctx, c, (ctx.now - seen) as f64);
+            // The straight-line case takes one square root per cell
+            // instead of one per peer; both give the same minimum.
+            let nearest_peer = if straight {
+                peers
+                    .iter()
+                    .map(|p| p.pos.dist2(c))
+                    .fold(f64::INFINITY, f64::min)
+                    .sqrt()
+            } else {
+                peers
+                    .iter()
+                    .map(|p| self.distance.dist(p, c))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let v = self.value(ctx, c, (ctx.now - seen) as f64, nearest_peer);
             best.offer(v, j as u32, || super::heading_change(&ctx.pose, c));
         }
         best

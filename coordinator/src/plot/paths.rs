@@ -150,11 +150,14 @@ impl Figure for Paths<'_> {
         let n = self.paths.len();
         for (k, path) in self.paths.iter().enumerate() {
             let colour = series_colour(k, n);
-            // One element per segment: plotters' bitmap backend mangles a
-            // wide polyline with many collinear points into stray spikes.
+            // One element per straight run: plotters' bitmap backend
+            // mangles a wide polyline with many collinear points into stray
+            // spikes, and merging the runs keeps the SVG small.
             let style = colour.stroke_width(2);
+            let corners = straight_runs(path);
             chart.draw_series(
-                path.windows(2)
+                corners
+                    .windows(2)
                     .map(|w| PathElement::new(vec![(w[0].x, w[0].y), (w[1].x, w[1].y)], style)),
             )?;
         }
@@ -302,5 +305,54 @@ mod tests {
             assert!((sx - sy).abs() < 1e-9 * sx, "{sx} px/m on x, {sy} on y");
             assert!(xr.start < 0.0 && xr.end > w && yr.start < 0.0 && yr.end > h);
         }
+    }
+}
+
+/// The points of `path` where it changes direction (plus both ends): the
+/// same picture with one segment per straight run.
+fn straight_runs(path: &[Point]) -> Vec<Point> {
+    let mut out: Vec<Point> = Vec::with_capacity(path.len().min(1024));
+    for &p in path {
+        if out.last() == Some(&p) {
+            continue;
+        }
+        if out.len() >= 2 {
+            let (a, b) = (out[out.len() - 2], out[out.len() - 1]);
+            let cross = (b.x - a.x) * (p.y - b.y) - (b.y - a.y) * (p.x - b.x);
+            let dot = (b.x - a.x) * (p.x - b.x) + (b.y - a.y) * (p.y - b.y);
+            let scale = a.dist(b) * b.dist(p);
+            if dot > 0.0 && cross.abs() <= 1e-9 * scale.max(f64::MIN_POSITIVE) {
+                *out.last_mut().expect("two points") = p;
+                continue;
+            }
+        }
+        out.push(p);
+    }
+    out
+}
+
+#[cfg(test)]
+mod straight_run_tests {
+    use super::*;
+
+    #[test]
+    fn collinear_points_merge_and_corners_stay() {
+        let p = |x: f64, y: f64| Point::new(x, y);
+        let path = [
+            p(0.0, 0.0),
+            p(1.0, 0.0),
+            p(2.0, 0.0),
+            p(2.0, 0.0),
+            p(2.0, 1.0),
+            p(2.0, 3.0),
+            p(1.0, 3.0),
+        ];
+        assert_eq!(
+            straight_runs(&path),
+            vec![p(0.0, 0.0), p(2.0, 0.0), p(2.0, 3.0), p(1.0, 3.0)]
+        );
+        // A reversal is a corner, not a straight run.
+        let back = [p(0.0, 0.0), p(1.0, 0.0), p(0.0, 0.0)];
+        assert_eq!(straight_runs(&back).len(), 3);
     }
 }
