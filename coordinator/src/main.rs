@@ -171,19 +171,23 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// A scenario file and the name its results carry: its `name`, else the
+/// file's stem.
+fn load_named(path: &Path) -> anyhow::Result<(Scenario, String)> {
+    let sc = Scenario::load(path)?;
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("scenario")
+        .to_owned();
+    let name = sc.name.clone().unwrap_or(stem);
+    Ok((sc, name))
+}
+
 fn run(args: RunArgs) -> anyhow::Result<()> {
     args.common.apply()?;
     let (sc, name) = match &args.scenario {
-        Some(path) => {
-            let sc = Scenario::load(path)?;
-            let stem = path
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("scenario")
-                .to_owned();
-            let name = sc.name.clone().unwrap_or(stem);
-            (sc, name)
-        }
+        Some(path) => load_named(path)?,
         None => {
             let (name, text) = catalog::DEFAULT;
             (
@@ -288,7 +292,25 @@ fn retune(name: &str, quiet: bool) -> anyhow::Result<Scenario> {
             seed: t.isis_seed,
             progress: !quiet,
         };
-        let new = surveil_coordinator::tune::tune_scenario(&sc, name, &opts)?;
+        // Per-UAV weights are found in two stages, as the shipped files
+        // were: one shared pair from the analytic start, then one pair per
+        // UAV from that pair.
+        let mut start = sc.clone();
+        if opts.per_uav {
+            let shared = surveil_coordinator::tune::TuneOptions {
+                per_uav: false,
+                ..opts.clone()
+            };
+            let w = surveil_coordinator::tune::tune_scenario(&sc, name, &shared)?;
+            for sv in start
+                .variants
+                .iter_mut()
+                .filter(|sv| sv.name.as_deref() == Some(t.variant.as_str()))
+            {
+                sv.policy = w.apply(&sv.policy).map_err(anyhow::Error::msg)?;
+            }
+        }
+        let new = surveil_coordinator::tune::tune_scenario(&start, name, &opts)?;
         let out = Path::new("experiments").join(file);
         let body = format!(
             "# Written by `surveil reproduce {name} --retune`.\n{}",
@@ -304,14 +326,7 @@ fn tune(args: TuneArgs) -> anyhow::Result<()> {
     args.common.apply()?;
     let path = Path::new(&args.scenario);
     let (sc, name) = if path.exists() || catalog::find(&args.scenario).is_none() {
-        let sc = Scenario::load(path)?;
-        let stem = path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("scenario")
-            .to_owned();
-        let name = sc.name.clone().unwrap_or(stem);
-        (sc, name)
+        load_named(path)?
     } else {
         (catalog::scenario(&args.scenario)?, args.scenario.clone())
     };
