@@ -137,10 +137,19 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
         // The last stretch of the run (the settled pattern), shorter the
         // more UAVs share the picture.
         let window = (PATH_TICKS / paths.len().max(1)).max(100);
-        let len = paths.first().map_or(0, Vec::len);
+        // A UAV that failed stopped recording: its path is shorter, and
+        // one that failed before the window shows where it ended.
+        let len = paths.iter().map(Vec::len).max().unwrap_or(0);
         let from = len.saturating_sub(window + 1);
-        let cut: Vec<Vec<surveil_world::Point>> =
-            paths.iter().map(|p| p[from..].to_vec()).collect();
+        let cut: Vec<Vec<surveil_world::Point>> = paths
+            .iter()
+            .map(|p| {
+                p.get(from..)
+                    .filter(|w| !w.is_empty())
+                    .unwrap_or(&p[p.len().saturating_sub(1)..])
+                    .to_vec()
+            })
+            .collect();
         let title = format!(
             "{} / {}: paths of trial 0, ticks {from}-{}",
             s.scenario,

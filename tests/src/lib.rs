@@ -3,8 +3,9 @@
 //!
 //! `env!("CARGO_BIN_EXE_surveil")` exists only for tests of the package
 //! that owns the binary, so [`surveil_bin`] builds it instead (a no-op
-//! when up to date) with the cargo that runs the tests, for the profile
-//! the tests were built with, and returns `target/<profile>/surveil`.
+//! when up to date) with the cargo that runs the tests, with the profile
+//! the tests were built with (`test`, or `release` under `--release`), and
+//! returns `target/<profile dir>/surveil`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -31,9 +32,9 @@ pub fn surveil_bin() -> &'static Path {
             "--bin",
             "surveil",
         ]);
-        if release {
-            cmd.arg("--release");
-        }
+        // The profile the tests were built with, so the build reuses their
+        // artifacts instead of compiling every dependency again.
+        cmd.args(["--profile", if release { "release" } else { "test" }]);
         let status = cmd.status().expect("running cargo build");
         assert!(status.success(), "cargo build of surveil failed");
         profile_dir.join("surveil")
