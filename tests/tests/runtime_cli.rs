@@ -73,14 +73,18 @@ fn b_one_os_process_per_uav_plus_the_world() {
     let dir = scratch("procs");
     let sc = stalled(&dir, 3000);
     let mut child = spawn(&sc, "processes", &dir, "svit_b_");
+    // Count roles, not children: a child caught between fork and exec
+    // still shows the coordinator's command line.
+    let roles = |kids: &[(u32, String)]| {
+        let count = |r: &str| kids.iter().filter(|k| k.1.contains(r)).count();
+        (count("--role agent"), count("--role world"))
+    };
     let mut kids = vec![];
-    wait_until("4 children", || {
+    wait_until("3 agent and 1 world children", || {
         kids = children(child.id());
-        kids.len() >= 4
+        roles(&kids) == (3, 1)
     });
-    let agents = kids.iter().filter(|k| k.1.contains("--role agent")).count();
-    let worlds = kids.iter().filter(|k| k.1.contains("--role world")).count();
-    assert_eq!((agents, worlds), (3, 1), "{kids:#?}");
+    assert_eq!(kids.len(), 4, "nothing else was started: {kids:#?}");
     assert!(child.wait().unwrap().success());
 }
 
