@@ -5,10 +5,8 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;
-use surveil_agents::Agent;
+use surveil_coordinator::run::inline::Lockstep;
 use surveil_coordinator::scenario::Scenario;
-use surveil_world::World;
-use surveil_world::messages::PeerUpdate;
 
 fn scenario(side: u32, uavs: u32) -> Scenario {
     let cell = 1.0 / side as f64;
@@ -26,27 +24,9 @@ fn bench_tick(c: &mut Criterion) {
         for uavs in [1u32, 10] {
             let sc = scenario(side, uavs);
             let setup = sc.trial_setup(&sc.variants()[0], 1, 0);
-            let mut world = World::new(setup.world.clone(), &setup.starts, setup.initial.clone());
-            let mut agents: Vec<Agent> = setup.agents.iter().cloned().map(Agent::new).collect();
-            let mut inbox: Vec<PeerUpdate> = vec![];
+            let mut run = Lockstep::new(&setup).expect("no failures planned");
             let id = BenchmarkId::new(format!("{side}x{side}"), format!("{uavs}-uav"));
-            group.bench_function(id, |b| {
-                b.iter(|| {
-                    let mut outbox = vec![];
-                    let mut commands = vec![];
-                    for tick in world.tick_messages() {
-                        let agent = &mut agents[tick.uav as usize];
-                        for u in &inbox {
-                            agent.hear(u);
-                        }
-                        let (update, command) = agent.on_tick(&tick);
-                        outbox.push(update);
-                        commands.push(command);
-                    }
-                    world.step(black_box(&commands));
-                    inbox = outbox;
-                })
-            });
+            group.bench_function(id, |b| b.iter(|| black_box(&mut run).step()));
         }
     }
     group.finish();

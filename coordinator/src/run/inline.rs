@@ -10,7 +10,7 @@ use std::time::Instant;
 use surveil_agents::Agent;
 use surveil_world::World;
 use surveil_world::failure::{FailurePlan, FailurePlanError, Referee};
-use surveil_world::messages::PeerUpdate;
+use surveil_world::messages::{Command, PeerUpdate};
 
 /// Runs one trial.
 ///
@@ -25,44 +25,78 @@ pub fn run_trial(setup: &TrialSetup) -> TrialOutcome {
 /// Runs one trial; fails only on an invalid failure plan.
 pub fn try_run_trial(setup: &TrialSetup) -> Result<TrialOutcome, FailurePlanError> {
     let start = Instant::now();
-    let plan = FailurePlan::new(&setup.failures, setup.agents.len())?;
-    let mut world = World::new(setup.world.clone(), &setup.starts, setup.initial.clone());
-    if setup.record_paths {
-        world.record_paths();
+    let mut run = Lockstep::new(setup)?;
+    while !run.finished() {
+        run.step();
     }
-    let mut referee = Referee::new(plan.clone(), setup.agents.len());
-    let mut agents: Vec<Agent> = setup.agents.iter().cloned().map(Agent::new).collect();
-    let mut inbox: Vec<PeerUpdate> = vec![];
-    let mut outbox: Vec<PeerUpdate> = Vec::with_capacity(agents.len());
-    let mut commands = Vec::with_capacity(agents.len());
-    while !world.finished() {
-        commands.clear();
-        outbox.clear();
-        referee.begin_tick(&mut world);
-        for tick in world.tick_messages() {
-            if plan.silent(tick.uav, tick.t) {
+    let timing = Timing {
+        mode: "inline".into(),
+        run_ms: start.elapsed().as_secs_f64() * 1e3,
+        ..Timing::default()
+    };
+    Ok(TrialOutcome::of(
+        &run.world,
+        run.referee,
+        setup.warmup,
+        timing,
+    ))
+}
+
+/// A trial in progress, one lockstep tick per [`Lockstep::step`] (the
+/// benchmarks time exactly this).
+pub struct Lockstep {
+    world: World,
+    referee: Referee,
+    plan: FailurePlan,
+    agents: Vec<Agent>,
+    inbox: Vec<PeerUpdate>,
+    outbox: Vec<PeerUpdate>,
+    commands: Vec<Command>,
+}
+
+impl Lockstep {
+    /// The trial at tick 0; fails only on an invalid failure plan.
+    pub fn new(setup: &TrialSetup) -> Result<Self, FailurePlanError> {
+        let plan = FailurePlan::new(&setup.failures, setup.agents.len())?;
+        let mut world = World::new(setup.world.clone(), &setup.starts, setup.initial.clone());
+        if setup.record_paths {
+            world.record_paths();
+        }
+        let n = setup.agents.len();
+        Ok(Self {
+            world,
+            referee: Referee::new(plan.clone(), n),
+            plan,
+            agents: setup.agents.iter().cloned().map(Agent::new).collect(),
+            inbox: vec![],
+            outbox: Vec::with_capacity(n),
+            commands: Vec::with_capacity(n),
+        })
+    }
+
+    pub fn finished(&self) -> bool {
+        self.world.finished()
+    }
+
+    /// One tick: every live, non-silent agent hears its peers' updates of
+    /// the last tick and answers its `Tick`; the world integrates.
+    pub fn step(&mut self) {
+        self.commands.clear();
+        self.outbox.clear();
+        self.referee.begin_tick(&mut self.world);
+        for tick in self.world.tick_messages() {
+            if self.plan.silent(tick.uav, tick.t) {
                 continue;
             }
-            let agent = &mut agents[tick.uav as usize];
-            for u in &inbox {
+            let agent = &mut self.agents[tick.uav as usize];
+            for u in &self.inbox {
                 agent.hear(u);
             }
             let (update, command) = agent.on_tick(&tick);
-            outbox.push(update);
-            commands.push(command);
+            self.outbox.push(update);
+            self.commands.push(command);
         }
-        referee.end_tick(&mut world, &commands);
-        std::mem::swap(&mut inbox, &mut outbox);
+        self.referee.end_tick(&mut self.world, &self.commands);
+        std::mem::swap(&mut self.inbox, &mut self.outbox);
     }
-    Ok(TrialOutcome {
-        metrics: world.series().summarise(setup.warmup),
-        series: world.series().clone(),
-        paths: world.paths().map(|p| p.to_vec()),
-        events: referee.into_events(),
-        timing: Timing {
-            mode: "inline".into(),
-            run_ms: start.elapsed().as_secs_f64() * 1e3,
-            ..Timing::default()
-        },
-    })
 }

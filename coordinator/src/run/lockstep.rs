@@ -77,18 +77,13 @@ pub fn drive_world<L: WorldLink>(
         }
     }
     let run_ms = start.elapsed().as_secs_f64() * 1e3;
-    Ok(TrialOutcome {
-        metrics: world.series().summarise(setup.warmup),
-        series: world.series().clone(),
-        paths: world.paths().map(|p| p.to_vec()),
-        events: referee.into_events(),
-        timing: Timing {
-            mode: mode.to_string(),
-            run_ms,
-            tick_latency_us: LatencyStats::of(&mut latency),
-            detection_ms: detection,
-        },
-    })
+    let timing = Timing {
+        mode: mode.to_string(),
+        run_ms,
+        tick_latency_us: LatencyStats::of(&mut latency),
+        detection_ms: detection,
+    };
+    Ok(TrialOutcome::of(&world, referee, setup.warmup, timing))
 }
 
 /// Collects `Command(t)`s into `out` until every UAV of `pending` answered,

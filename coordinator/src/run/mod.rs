@@ -103,6 +103,25 @@ pub struct TrialOutcome {
     pub timing: Timing,
 }
 
+impl TrialOutcome {
+    /// What a finished world and its referee recorded, with the mode's
+    /// wall-clock figures: the one place every mode assembles its outcome.
+    pub fn of(
+        world: &surveil_world::World,
+        referee: surveil_world::failure::Referee,
+        warmup: i64,
+        timing: Timing,
+    ) -> Self {
+        Self {
+            metrics: world.series().summarise(warmup),
+            series: world.series().clone(),
+            paths: world.paths().map(|p| p.to_vec()),
+            events: referee.into_events(),
+            timing,
+        }
+    }
+}
+
 /// Wall-clock figures of one trial (all zero in inline mode, which has
 /// no messaging to measure except the whole run).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
