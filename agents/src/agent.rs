@@ -3,7 +3,8 @@
 //! The agent holds its own copy of the age map, built only from its own
 //! sightings and what its peers tell it.
 
-use crate::policy::{BuildArgs, Context, Policy, PolicySpec};
+use crate::decide::{BuildArgs, Context, Policy};
+use crate::spec::PolicySpec;
 use std::collections::BTreeMap;
 use surveil_world::messages::{Command, PeerUpdate, TickMsg, UavId};
 use surveil_world::rng::{Purpose, stream};

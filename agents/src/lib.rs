@@ -1,14 +1,21 @@
 //! `surveil-agents`: the mind of one UAV. The [`agent::Agent`] state
-//! machine keeps its own map copy and asks its [`policy::Policy`] where to
-//! fly; distances, optimizers and assignment algorithms live beside it.
-//! No I/O, no clock: the runtime drives it with messages.
+//! machine keeps its own map copy and asks its [`decide::Policy`] where to
+//! fly; the policies live in [`policy`], one file each, and [`spec`] is
+//! the scenario's choice among them. Distances, optimizers and assignment
+//! algorithms live beside them. No I/O, no clock: the runtime drives it
+//! with messages.
 
 pub mod agent;
 pub mod assign;
+pub mod decide;
 pub mod distance;
 pub mod optimize;
 pub mod partition;
 pub mod policy;
+pub mod spec;
+pub mod tuned;
 
 pub use agent::{Agent, AgentConfig};
-pub use policy::{Policy, PolicySpec};
+pub use decide::{Policy, default_w0};
+pub use spec::{PolicyKind, PolicySpec};
+pub use tuned::{Layout, Weights};

@@ -9,8 +9,9 @@
 //! independently of the rule, its choice must never have a higher peak of
 //! the max-age curve than the other (the paper's `M_left`, `M_right`).
 
+use surveil_agents::PolicySpec;
+use surveil_agents::decide::{BuildArgs, Context};
 use surveil_agents::distance::DistanceSpec;
-use surveil_agents::policy::{BuildArgs, Context, PolicySpec};
 use surveil_world::rng::{Purpose, stream};
 use surveil_world::{AgeMap, Grid, Point, Pose};
 

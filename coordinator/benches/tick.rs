@@ -23,7 +23,7 @@ fn bench_tick(c: &mut Criterion) {
     for side in [25u32, 1000] {
         for uavs in [1u32, 10] {
             let sc = scenario(side, uavs);
-            let setup = sc.trial_setup(&sc.variants()[0], 1, 0);
+            let setup = sc.trial(&sc.variants()[0], 1, 0);
             let mut run = Lockstep::new(&setup).expect("no failures planned");
             let id = BenchmarkId::new(format!("{side}x{side}"), format!("{uavs}-uav"));
             group.bench_function(id, |b| b.iter(|| black_box(&mut run).step()));

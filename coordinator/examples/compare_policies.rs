@@ -1,6 +1,6 @@
 //! Mean worst age of every single-UAV policy on the paper's Fig. 5/6
-//! setting (unit square, `r_sensor = 0.025`, `V = 0.03`, 20×20 cells),
-//! over random starts.
+//! setting (`experiments/fig5.toml`: unit square, `r_sensor = 0.025`,
+//! `V = 0.03`, 20×20 cells), over its random starts.
 //!
 //! `cargo run --release -p surveil-coordinator --example compare_policies -- [TRIALS] [POLICY...]`
 //!
@@ -13,8 +13,8 @@
 
 use rayon::prelude::*;
 use surveil_agents::PolicySpec;
+use surveil_coordinator::catalog;
 use surveil_coordinator::run::inline::run_trial;
-use surveil_coordinator::tune::SquareSetting;
 
 fn parse(name: &str) -> PolicySpec {
     match name {
@@ -70,10 +70,18 @@ fn main() {
         .map(String::from)
         .to_vec();
     }
-    let setting = SquareSetting::fig5();
+    let sc = catalog::scenario("fig5").expect("shipped");
+    let grid = sc.grid();
     println!(
-        "{} trials, {}x{} cells of {}, V {}, {} ticks, warm-up {}",
-        trials, setting.n, setting.n, setting.cell, setting.speed, setting.ticks, setting.warmup
+        "{} trials, {}x{} cells of {}, V {}, {} ticks, warm-up {}, lower bound {:.1}",
+        trials,
+        grid.nx,
+        grid.ny,
+        grid.cell,
+        sc.uav.speed,
+        sc.ticks,
+        sc.warmup,
+        sc.lower_bound()
     );
     println!(
         "{:<18} {:>10} {:>6} {:>6}",
@@ -81,9 +89,10 @@ fn main() {
     );
     for name in &names {
         let spec = parse(name);
+        let variant = sc.variant_with(name, &spec);
         let worst: Vec<i64> = (0..trials)
             .into_par_iter()
-            .map(|t| run_trial(&setting.setup(&spec, t)).metrics.worst_age)
+            .map(|t| run_trial(&sc.trial(&variant, sc.seed, t)).metrics.worst_age)
             .collect();
         let mean = worst.iter().sum::<i64>() as f64 / trials as f64;
         println!(

@@ -13,7 +13,12 @@
 use surveil_agents::PolicySpec;
 use surveil_agents::optimize::isis::IsisConfig;
 use surveil_agents::policy::potential_field::{DEFAULT_WEIGHTS, Weights};
-use surveil_coordinator::tune::{SquareSetting, mean_worst_age, tune};
+use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::tune::{mean_worst_age, tune};
+
+/// 10×10 cells of 0.1 (`r_sensor` 0.05), V 0.06: the Fig. 5 ratio of speed
+/// to cell side; random points as starts.
+const SETTING: &str = "seed = 7\nticks = 3000\nwarmup = 1000\n[area]\nr_sensor = 0.05\n[uav]\ncount = 1\nspeed = 0.06\nstart = \"random-point\"\n[policy]\npolicy = \"potential-field\"\n";
 
 fn weights(x: &[f64]) -> Weights {
     [[x[0], x[1], x[2], x[3]], [x[4], x[5], x[6], x[7]]]
@@ -27,29 +32,19 @@ fn main() {
     let k = args.first().copied().unwrap_or(8);
     let generations = args.get(1).copied().unwrap_or(40) as usize;
     let seed = args.get(2).copied().unwrap_or(1);
-    let setting = SquareSetting {
-        n: 10,
-        cell: 0.1,
-        speed: 0.06,
-        uavs: 1,
-        ticks: 3000,
-        warmup: 1000,
-        seed: 7,
-    };
+    let sc = Scenario::parse(SETTING, std::path::Path::new("tune_potential_field")).expect("valid");
     let build = |x: &[f64], trial: u64| {
-        setting.setup(
-            &PolicySpec::PotentialField {
-                weights: weights(x),
-            },
-            trial,
-        )
+        let policy = PolicySpec::PotentialField {
+            weights: weights(x),
+        };
+        sc.trial(&sc.variant_with("potential-field", &policy), sc.seed, trial)
     };
     let x0: Vec<f64> = DEFAULT_WEIGHTS.iter().flatten().copied().collect();
     let cfg = IsisConfig {
         generations,
         ..IsisConfig::default()
     };
-    let r = tune(build, k, &[(-1.0, 1.0); 8], Some(&x0), &cfg, seed);
+    let r = tune(build, k, &[(-1.0, 1.0); 8], Some(&x0), &cfg, seed, &|_| {});
     for h in &r.history {
         println!(
             "gen {:>3} width {:.4} incumbent {:>7.1} best candidate {:>7.1}{}",
@@ -66,7 +61,7 @@ fn main() {
     let list: Vec<String> = r.best.iter().map(|w| format!("{w:.4}")).collect();
     println!("tuned weights potential-field={}", list.join(","));
     println!(
-        "on 50 fresh trials: tuned {tuned:.1}, default {default:.1}; lower bound {}",
-        setting.n * setting.n
+        "on 50 fresh trials: tuned {tuned:.1}, default {default:.1}; lower bound {:.1}",
+        sc.lower_bound()
     );
 }

@@ -9,9 +9,10 @@
 //! 8 candidates; ISIS seed 1. The search starts from the middle of the box
 //! `[-80, -5]`, not from `-25`, so landing near `-25` is a finding.
 
-use surveil_agents::PolicySpec;
 use surveil_agents::optimize::isis::IsisConfig;
-use surveil_coordinator::tune::{SquareSetting, mean_worst_age, tune};
+use surveil_agents::{PolicySpec, default_w0};
+use surveil_coordinator::catalog;
+use surveil_coordinator::tune::{mean_worst_age, tune};
 
 fn main() {
     let args: Vec<u64> = std::env::args()
@@ -21,21 +22,19 @@ fn main() {
     let k = args.first().copied().unwrap_or(8);
     let generations = args.get(1).copied().unwrap_or(30) as usize;
     let seed = args.get(2).copied().unwrap_or(1);
-    let setting = SquareSetting::fig8();
+    let sc = catalog::scenario("fig8").expect("shipped");
     let build = |x: &[f64], trial: u64| {
-        setting.setup(
-            &PolicySpec::Target {
-                w0: Some(x[0]),
-                distance: Default::default(),
-            },
-            trial,
-        )
+        let policy = PolicySpec::Target {
+            w0: Some(x[0]),
+            distance: Default::default(),
+        };
+        sc.trial(&sc.variant_with("target", &policy), sc.seed, trial)
     };
     let cfg = IsisConfig {
         generations,
         ..IsisConfig::default()
     };
-    let r = tune(build, k, &[(-80.0, -5.0)], None, &cfg, seed);
+    let r = tune(build, k, &[(-80.0, -5.0)], None, &cfg, seed, &|_| {});
     for h in &r.history {
         println!(
             "gen {:>3} width {:.4} incumbent w0 {:>8.3} -> {:>7.1} | best candidate {:>8.3} -> {:>7.1}{}",
@@ -51,7 +50,7 @@ fn main() {
     // An independent check on 50 fresh trials (ids past every tuning trial).
     let fresh = 1_000_000..1_000_050;
     let tuned = mean_worst_age(&build, &r.best, fresh.clone());
-    let paper = mean_worst_age(&build, &[-1.0 / setting.speed], fresh.clone());
+    let paper = mean_worst_age(&build, &[default_w0(sc.uav.speed)], fresh.clone());
     // The landscape on the same fresh trials, to judge how flat it is.
     for w0 in [-200.0, -100.0, -50.0, -25.0, -12.5, -5.0, -2.0] {
         let m = mean_worst_age(&build, &[w0], fresh.clone());
@@ -62,9 +61,9 @@ fn main() {
          on 50 fresh trials: tuned {:.1}, -1/V {:.1}; lower bound {}",
         r.best[0],
         r.best_mean,
-        -1.0 / setting.speed,
+        default_w0(sc.uav.speed),
         tuned,
         paper,
-        setting.n * setting.n
+        sc.lower_bound()
     );
 }

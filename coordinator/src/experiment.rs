@@ -6,9 +6,8 @@
 //! in (variant, trial) order whatever the thread count, and every figure is
 //! a function of the scenario and seed alone.
 
-use crate::run::{TrialOutcome, TrialSetup, inline};
+use crate::run::{RunMode, TrialOutcome, TrialSetup};
 use crate::scenario::{ResolvedVariant, Scenario};
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -23,6 +22,14 @@ pub struct RunOptions {
     pub progress: bool,
     /// Keep UAV paths (for pictures) of the first trial of each variant.
     pub record_paths: bool,
+    /// How each trial runs; the results do not depend on it.
+    pub mode: RunMode,
+    /// Run even when the memory estimate exceeds what the machine has
+    /// available ([`crate::limits`]).
+    pub force: bool,
+    /// Where the scenario came from (its file), for error messages;
+    /// default: its name.
+    pub origin: Option<String>,
 }
 
 impl Default for RunOptions {
@@ -32,6 +39,9 @@ impl Default for RunOptions {
             trials: None,
             progress: true,
             record_paths: false,
+            mode: RunMode::Inline,
+            force: false,
+            origin: None,
         }
     }
 }
@@ -99,12 +109,14 @@ pub struct RunResults {
     pub timing: Vec<Vec<crate::run::Timing>>,
 }
 
-/// Runs a trial in the chosen mode; the only place that dispatches on it.
+/// Runs one trial; tests pass their own (processes mode with options).
 pub type TrialRunner<'a> = dyn Fn(&TrialSetup) -> anyhow::Result<TrialOutcome> + Sync + 'a;
 
-/// Runs every (variant, trial) of a scenario in-line, in parallel.
+/// Runs every (variant, trial) of a scenario in `opts.mode`, in parallel,
+/// after checking that the machine has the memory for it.
 pub fn run_scenario(sc: &Scenario, name: &str, opts: &RunOptions) -> anyhow::Result<RunResults> {
-    run_scenario_with(sc, name, opts, &|s| Ok(inline::run_trial(s)))
+    let mode = opts.mode;
+    run_scenario_with(sc, name, opts, &|s| Ok(crate::run::run_trial(mode, s)?))
 }
 
 /// As [`run_scenario`], with a caller-chosen way to run each trial.
@@ -116,15 +128,21 @@ pub fn run_scenario_with(
 ) -> anyhow::Result<RunResults> {
     let seed = opts.seed.unwrap_or(sc.seed);
     let trials = opts.trials.unwrap_or(sc.trials);
+    if !opts.force {
+        let available = crate::limits::available_memory();
+        let parallel = rayon::current_num_threads();
+        let origin = opts.origin.as_deref().unwrap_or(name);
+        crate::limits::check_memory(sc, origin, trials, parallel, opts.mode, available)?;
+    }
     let variants = sc.variants();
     let jobs: Vec<(usize, u64)> = (0..variants.len())
         .flat_map(|v| (0..trials as u64).map(move |t| (v, t)))
         .collect();
-    let bar = progress_bar(opts.progress, jobs.len() as u64, name);
+    let bar = crate::progress::bar(opts.progress, jobs.len() as u64, name, "trials");
     let outcomes: Vec<anyhow::Result<TrialOutcome>> = jobs
         .par_iter()
         .map(|&(v, t)| {
-            let mut setup = sc.trial_setup(&variants[v], seed, t);
+            let mut setup = sc.trial(&variants[v], seed, t);
             setup.record_paths = opts.record_paths && t == 0;
             let out = runner(&setup);
             bar.inc(1);
@@ -167,20 +185,6 @@ pub fn run_scenario_with(
         grid: sc.grid(),
         timing,
     })
-}
-
-fn progress_bar(show: bool, len: u64, name: &str) -> ProgressBar {
-    if !show {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(len);
-    bar.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} trials ({eta} left)")
-            .expect("static template")
-            .progress_chars("=> "),
-    );
-    bar.set_prefix(name.to_owned());
-    bar
 }
 
 fn summarise(variant: &ResolvedVariant, runs: &[TrialOutcome], lower_bound: f64) -> VariantSummary {

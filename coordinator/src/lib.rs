@@ -4,10 +4,25 @@
 
 pub mod catalog;
 pub mod experiment;
+pub mod limits;
 pub mod output;
 pub mod plot;
+pub mod progress;
+pub mod reproduce;
 pub mod run;
 pub mod scenario;
 pub mod transport;
 pub mod tune;
 pub mod weights;
+
+/// Whether an error is the user's input (a bad scenario, a value the
+/// machine cannot hold, an unknown name): the CLI exits with 2 for these,
+/// 1 for everything else.
+pub fn is_input_error(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.is::<scenario::ScenarioLoadError>()
+            || c.is::<limits::ResourceError>()
+            || c.is::<reproduce::UnknownExperiment>()
+            || c.is::<tune::TuneError>()
+    })
+}

@@ -49,20 +49,46 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 }
 
 /// The per-tick curves as CSV: `tick`, then for each variant its
-/// trial-averaged max age and mean age.
+/// trial-averaged max age and mean age. Written by the `csv` crate, so any
+/// field that needs quoting gets it.
 pub fn max_age_csv(results: &RunResults) -> String {
-    let mut out = String::from("tick");
+    let mut w = csv::Writer::from_writer(vec![]);
+    let mut header = vec!["tick".to_owned()];
     for v in &results.summary.variants {
-        out.push_str(&format!(",{0}_max_age,{0}_mean_age", v.name));
+        header.push(format!("{}_max_age", v.name));
+        header.push(format!("{}_mean_age", v.name));
     }
-    out.push('\n');
+    w.write_record(&header).expect("in-memory CSV");
     let len = results.curves.first().map_or(0, |c| c.0.len());
+    let mut row = Vec::with_capacity(header.len());
     for i in 0..len {
-        out.push_str(&(i + 1).to_string());
+        row.clear();
+        row.push((i + 1).to_string());
         for (max, mean) in &results.curves {
-            out.push_str(&format!(",{},{}", max[i], mean[i]));
+            row.push(max[i].to_string());
+            row.push(mean[i].to_string());
         }
-        out.push('\n');
+        w.write_record(&row).expect("in-memory CSV");
+    }
+    String::from_utf8(w.into_inner().expect("in-memory CSV")).expect("CSV of UTF-8 fields")
+}
+
+/// The summary as the table `surveil run` prints.
+pub fn table(results: &RunResults) -> String {
+    let s = &results.summary;
+    let mut out = format!(
+        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), lower bound {:.1}\n",
+        s.scenario, s.cells, s.uavs, s.trials, s.ticks, s.warmup, s.lower_bound
+    );
+    out.push_str(&format!(
+        "  {:24} {:>10} {:>8} {:>7} {:>7} {:>7}\n",
+        "variant", "worst age", "std", "min", "max", "ratio"
+    ));
+    for v in &s.variants {
+        out.push_str(&format!(
+            "  {:24} {:>10.1} {:>8.1} {:>7} {:>7} {:>7.3}\n",
+            v.name, v.worst_age_mean, v.worst_age_std, v.worst_age_min, v.worst_age_max, v.ratio
+        ));
     }
     out
 }

@@ -3,12 +3,13 @@
 //! experiment does not re-tune (paper §3: the MRP weights are found
 //! offline, for each swarm size, and may differ between UAVs).
 //!
-//! A file is TOML written by `surveil tune`; the weights, in ticks per unit
-//! distance, replace the variant's own.
+//! A file is TOML written by `surveil tune`: the policy's tunable weights
+//! ([`Weights`], in ticks per unit distance, tagged by `policy`) and a
+//! `[tuning]` record of how they were found. Applying a file replaces the
+//! variant's own weights ([`surveil_agents::PolicySpec::with_weights`]).
 
 use serde::{Deserialize, Serialize};
-use surveil_agents::PolicySpec;
-use surveil_agents::policy::mrp::MrpWeights;
+use surveil_agents::Weights;
 
 /// What `surveil tune` found and how.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -37,91 +38,42 @@ pub struct Tuning {
 
 /// A weights file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct WeightsFile {
-    /// The policy the weights are for (`target` or `mrp`).
-    pub policy: String,
-    /// Target policy: its `w0`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub w0: Option<f64>,
-    /// MRP: one pair per UAV, in id order.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub per_uav: Vec<MrpWeights>,
+    /// `policy = "target"` with `w0`, or `policy = "mrp"` with `[[per_uav]]`.
+    #[serde(flatten)]
+    pub weights: Weights,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tuning: Option<Tuning>,
 }
 
-impl WeightsFile {
-    /// The policy with these weights in place of its own, or why they do
-    /// not fit it.
-    pub fn apply(&self, policy: &PolicySpec) -> Result<PolicySpec, String> {
-        match (policy, self.policy.as_str()) {
-            (PolicySpec::Target { distance, .. }, "target") => {
-                let w0 = self.w0.ok_or("a target weights file needs w0")?;
-                Ok(PolicySpec::Target {
-                    w0: Some(w0),
-                    distance: distance.clone(),
-                })
-            }
-            (
-                PolicySpec::Mrp {
-                    w0, w1, distance, ..
-                },
-                "mrp",
-            ) => {
-                if self.per_uav.is_empty() {
-                    return Err("an mrp weights file needs per_uav entries".into());
-                }
-                Ok(PolicySpec::Mrp {
-                    w0: *w0,
-                    w1: *w1,
-                    per_uav: self.per_uav.clone(),
-                    distance: distance.clone(),
-                })
-            }
-            (p, w) => Err(format!(
-                "weights for policy {w:?} do not fit policy {:?}",
-                p.name()
-            )),
-        }
-    }
+/// The text of a weights file as `surveil tune` writes it: a comment
+/// recording the command that made it, then the TOML.
+pub fn file_text(file: &WeightsFile, command: &str) -> Result<String, toml::ser::Error> {
+    Ok(format!(
+        "# Written by `surveil {command}`; weights in ticks per unit distance.\n{}",
+        toml::to_string(file)?
+    ))
+}
 
-    /// The parameter vector ISIS searches, in units of `1/V` (so one box
-    /// suits every speed), and back.
-    pub fn to_params(policy: &str, weights: &[MrpWeights], speed: f64) -> Vec<f64> {
-        match policy {
-            "target" => vec![weights[0].w0 * speed],
-            _ => weights
-                .iter()
-                .flat_map(|w| [w.w0 * speed, w.w1 * speed])
-                .collect(),
-        }
-    }
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use surveil_agents::policy::mrp::MrpWeights;
 
-    /// Weights from an ISIS parameter vector (see [`Self::to_params`]);
-    /// `uavs` pairs for MRP, the shared pair repeated when `x` holds one.
-    pub fn from_params(policy: &str, x: &[f64], speed: f64, uavs: usize) -> Self {
-        if policy == "target" {
-            return Self {
-                policy: policy.into(),
-                w0: Some(x[0] / speed),
-                per_uav: vec![],
-                tuning: None,
-            };
-        }
-        let pairs: Vec<MrpWeights> = x
-            .chunks(2)
-            .map(|c| MrpWeights {
-                w0: c[0] / speed,
-                w1: c[1] / speed,
-            })
-            .collect();
-        let per_uav = (0..uavs).map(|i| pairs[i % pairs.len()]).collect();
-        Self {
-            policy: policy.into(),
-            w0: None,
-            per_uav,
+    #[test]
+    fn files_round_trip_and_reject_strangers() {
+        let f = WeightsFile {
+            weights: Weights::Mrp {
+                per_uav: vec![MrpWeights { w0: -1.5, w1: 2.25 }],
+            },
             tuning: None,
-        }
+        };
+        let text = toml::to_string(&f).unwrap();
+        assert!(text.contains("policy = \"mrp\""), "{text}");
+        assert_eq!(toml::from_str::<WeightsFile>(&text).unwrap(), f);
+        let t: WeightsFile = toml::from_str("policy = \"target\"\nw0 = -3.0\n").unwrap();
+        assert_eq!(t.weights, Weights::Target { w0: -3.0 });
+        assert!(toml::from_str::<WeightsFile>("policy = \"target\"\nw0 = -3.0\nw9 = 1\n").is_err());
+        assert!(toml::from_str::<WeightsFile>("policy = \"sd\"\n").is_err());
     }
 }

@@ -22,7 +22,7 @@ fn inline_threads_and_processes_agree_on_three_uavs() {
     );
     assert!(p.events.failures.is_empty());
     assert_eq!(p.events.deadline_misses, 0);
-    assert_eq!(p.timing.mode, "processes");
+    assert_eq!(p.timing.mode, surveil_coordinator::run::RunMode::Processes);
     assert!(files_with_prefix(&prefix).is_empty());
 }
 
@@ -92,7 +92,7 @@ fn two_processes_runs_at_once_do_not_interfere() {
     let prefix = test_prefix("pair");
     let a = setup(2, 600, vec![]);
     let mut b = setup(3, 500, vec![]);
-    b.agents.iter_mut().for_each(|c| c.seed = 7);
+    b.seed = 7;
     let (ra, rb) = std::thread::scope(|s| {
         let ha = s.spawn(|| processes::run_trial(&a, &options(&prefix)).unwrap());
         let hb = s.spawn(|| processes::run_trial(&b, &options(&prefix)).unwrap());
@@ -114,9 +114,7 @@ fn space_decomposition_replans_identically_in_every_mode() {
         kind: FailureKind::Crash,
     };
     let mut s = setup(3, 300, vec![crash]);
-    for a in &mut s.agents {
-        a.policy = surveil_agents::PolicySpec::Sd(Default::default());
-    }
+    s.policy = surveil_agents::PolicySpec::Sd(Default::default());
     let i = inline::run_trial(&s);
     assert_eq!(i.events.failures.len(), 1);
     // Every live agent flew the same plan at every tick, before and after

@@ -31,6 +31,22 @@ fn good_scenario_loads() {
     assert_eq!(sc.lower_bound(), 12.5);
 }
 
+/// The bound is `cells · c / (UAVs · V)`: twice the speed halves it, half
+/// the speed doubles it.
+#[test]
+fn the_lower_bound_scales_with_speed() {
+    let at = |v: &str| {
+        Scenario::parse(
+            &GOOD.replace("speed = 0.2", &format!("speed = {v}")),
+            Path::new("g.toml"),
+        )
+        .unwrap()
+        .lower_bound()
+    };
+    assert_eq!(at("0.4"), 6.25);
+    assert_eq!(at("0.1"), 25.0);
+}
+
 #[test]
 fn unknown_field_is_named() {
     let msg = err(&GOOD.replace("count = 2", "count = 2\nsped = 1"));
@@ -56,7 +72,7 @@ fn negative_speed_is_rejected() {
 fn zero_cells_is_rejected() {
     let msg = err(&GOOD.replace("r_sensor = 0.1", "r_sensor = 5.0"));
     assert!(
-        msg.contains("area.cell") && msg.contains("zero cells"),
+        msg.contains("area.r_sensor") && msg.contains("wider than the area"),
         "{msg}"
     );
 }
@@ -85,7 +101,10 @@ fn warmup_must_leave_a_window() {
 #[test]
 fn missing_field_names_its_table() {
     let msg = err(&GOOD.replace("count = 2\n", ""));
-    assert!(msg.contains("`uav`") && msg.contains("count"), "{msg}");
+    assert!(
+        msg.contains("`uav.count`") && msg.contains("missing"),
+        "{msg}"
+    );
 }
 
 #[test]

@@ -6,10 +6,13 @@
 
 pub mod age_map;
 pub mod aircraft;
+pub mod bound;
+pub mod check;
 pub mod dubins;
 pub mod failure;
 pub mod geometry;
 pub mod grid;
+pub mod initial;
 pub mod messages;
 pub mod metrics;
 pub mod motion;

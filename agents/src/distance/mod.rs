@@ -50,6 +50,17 @@ impl DistanceSpec {
         }
     }
 
+    /// A Dubins radius, if given, is a finite length of at most 1e9 (0 is
+    /// the straight line).
+    pub fn check(&self) -> surveil_world::check::Checked {
+        match self {
+            DistanceSpec::Dubins {
+                turn_radius: Some(r),
+            } => surveil_world::check::in_range("dubins.turn_radius", *r, 0.0, 1e9, ""),
+            _ => Ok(()),
+        }
+    }
+
     /// # Panics
     /// On a Dubins spec whose radius was never resolved (see
     /// [`DistanceSpec::with_turn_radius`]): guessing one would silently

@@ -61,6 +61,31 @@ impl Default for GaConfig {
     }
 }
 
+impl GaConfig {
+    /// Checks every setting: a population of at least 2, fewer elites than
+    /// individuals, a tournament no larger than the population, rates in
+    /// `[0, 1]`, widths and steps finite.
+    pub fn check(&self) -> surveil_world::check::Checked {
+        use surveil_world::check::{FieldError, in_range, int_in};
+        int_in("population", self.population, 2, 100_000)?;
+        int_in("generations", self.generations, 0, 100_000)?;
+        if self.elite >= self.population {
+            return Err(FieldError::new(
+                "elite",
+                self.elite,
+                format!("must be smaller than the population ({})", self.population),
+            ));
+        }
+        int_in("tournament", self.tournament, 1, self.population)?;
+        in_range("crossover_rate", self.crossover_rate, 0.0, 1.0, "")?;
+        in_range("blx_alpha", self.blx_alpha, 0.0, 10.0, "")?;
+        if let Some(m) = self.mutation_rate {
+            in_range("mutation_rate", m, 0.0, 1.0, "")?;
+        }
+        in_range("mutation_sigma", self.mutation_sigma, 0.0, 10.0, "")
+    }
+}
+
 /// What a run found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GaResult {

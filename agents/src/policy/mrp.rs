@@ -26,7 +26,7 @@
 //! With no peers heard the extra term is 0 and the policy is the
 //! single-UAV target policy.
 
-use super::{Best, Context, Policy};
+use crate::decide::{Best, Context, Policy};
 use crate::distance::Distance;
 use serde::{Deserialize, Serialize};
 use surveil_world::{Point, Pose};
@@ -44,9 +44,16 @@ impl MrpWeights {
     /// `w1 = +1/V` (see the module docs for the sign).
     pub fn analytic(v: f64) -> Self {
         Self {
-            w0: -1.0 / v,
+            w0: crate::decide::default_w0(v),
             w1: 1.0 / v,
         }
+    }
+
+    /// Both weights finite and at most [`crate::spec::MAX_WEIGHT`] in size.
+    pub fn check(&self) -> surveil_world::check::Checked {
+        use surveil_world::check::finite;
+        finite("w0", self.w0, crate::spec::MAX_WEIGHT)?;
+        finite("w1", self.w1, crate::spec::MAX_WEIGHT)
     }
 }
 
@@ -105,7 +112,7 @@ impl MrpPolicy {
                     .fold(f64::INFINITY, f64::min)
             };
             let v = self.value(ctx, c, (ctx.now - seen) as f64, nearest_peer);
-            best.offer(v, j as u32, || super::heading_change(&ctx.pose, c));
+            best.offer(v, j as u32, || crate::decide::heading_change(&ctx.pose, c));
         }
         best
     }
@@ -122,7 +129,7 @@ mod tests {
     use super::*;
     use crate::agent::{Agent, AgentConfig};
     use crate::distance::euclidean::Euclidean;
-    use crate::policy::PolicySpec;
+    use crate::spec::PolicySpec;
     use surveil_world::messages::UavId;
     use surveil_world::rng::{Purpose, stream, uniform};
     use surveil_world::{AgeMap, Grid, Pose, World, WorldConfig};

@@ -33,11 +33,11 @@
 //! with the sign of the objective flipped, which is exact because the
 //! bound never underestimates. The first complete
 //! path settled is a longest one; every path tying with it (relative
-//! [`super::TIE_EPS`]) is then settled too, and among those the least
+//! [`crate::decide::TIE_EPS`]) is then settled too, and among those the least
 //! heading change toward the first cell wins, then the lower cell id (the
 //! paper's tie-break). The worst case settles `O(20^h)` labels.
 
-use super::{Best, Context, Policy, heading_change};
+use crate::decide::{Best, Context, Policy, heading_change};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use surveil_world::{CellId, Point};
@@ -174,7 +174,7 @@ impl PlanningPolicy {
         }
         let mut best = Best::NONE;
         while let Some(Open { bound, label }) = self.heap.pop() {
-            if bound < best.value - super::TIE_EPS * best.value.abs().max(1.0) {
+            if bound < best.value - crate::decide::TIE_EPS * best.value.abs().max(1.0) {
                 break;
             }
             let l = self.labels[label as usize];

@@ -19,10 +19,10 @@
 //! `π/2 ≤ r ≤ π`, back-right `-π < r < -π/2`, front-right `-π/2 ≤ r < 0`.
 //! Cells whose centre is at zero distance have no bearing and are skipped;
 //! cells under the footprint have age 0 at decision time and add nothing.
-//! A zero output keeps the heading (see [`super::sum_of_value::step_along`]).
+//! A zero output keeps the heading (see [`crate::policy::sum_of_value::step_along`]).
 
 use super::sum_of_value::step_along;
-use super::{Context, Policy};
+use crate::decide::{Context, Policy};
 use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2};
 use surveil_world::Point;
 use surveil_world::geometry::wrap_angle;
@@ -40,7 +40,7 @@ pub const DEFAULT_WEIGHTS: Weights = [
     [FRAC_1_SQRT_2, FRAC_1_SQRT_2, -FRAC_1_SQRT_2, -FRAC_1_SQRT_2],
 ];
 
-/// The serde default for [`super::PolicySpec::PotentialField`].
+/// The serde default for [`crate::PolicySpec::PotentialField`].
 pub fn default_weights() -> Weights {
     DEFAULT_WEIGHTS
 }

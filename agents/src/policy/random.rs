@@ -11,7 +11,7 @@
 //! uniform distribution over the area invariant, so the random walk is not
 //! handicapped by the boundary rule.
 
-use super::{Context, Policy};
+use crate::decide::{Context, Policy};
 use rand_chacha::ChaCha8Rng;
 use surveil_world::Point;
 use surveil_world::rng::uniform;

@@ -26,8 +26,8 @@
 
 pub mod estimate;
 
-use super::{Context, Policy};
 use crate::assign::bottleneck;
+use crate::decide::{Context, Policy};
 use crate::optimize::pcga::{self, GaConfig};
 use crate::partition::{self, Rect};
 use estimate::{Estimator, choose_in_rect};
@@ -155,7 +155,8 @@ pub fn greedy(grid: &surveil_world::Grid, rects: &[Rect], uavs: &[(UavId, Pose)]
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SdSettings {
-    /// Weight of the in-partition target policy; `None` means `-1/V`.
+    /// Weight of the in-partition target policy; `None` means
+    /// [`crate::decide::default_w0`].
     pub w0: Option<f64>,
     pub objective: estimate::SdObjective,
     /// Tours the simulated estimate measures. 2: the first tour after
@@ -180,13 +181,23 @@ impl Default for SdSettings {
 }
 
 impl SdSettings {
+    /// Checks every setting; field paths are relative to the policy table.
+    pub fn check(&self) -> surveil_world::check::Checked {
+        use surveil_world::check::{finite, int_in};
+        if let Some(w0) = self.w0 {
+            finite("w0", w0, crate::spec::MAX_WEIGHT)?;
+        }
+        int_in("sim_cycles", self.sim_cycles, 1, 100)?;
+        self.ga.check().map_err(|e| e.within("ga"))
+    }
+
     /// The estimator for a scenario's geometry.
     pub fn estimator(&self, grid: surveil_world::Grid, speed: f64, r_sensor: f64) -> Estimator {
         Estimator {
             grid,
             speed,
             r_sensor,
-            w0: self.w0.unwrap_or(-1.0 / speed),
+            w0: self.w0.unwrap_or_else(|| crate::decide::default_w0(speed)),
             objective: self.objective,
             sim_cycles: self.sim_cycles,
         }
@@ -260,7 +271,10 @@ impl Policy for SdPolicy {
             .filter(|r| !r.is_empty());
         // A UAV without cells of its own patrols the whole area.
         let rect = rect.unwrap_or_else(|| Rect::of_grid(ctx.grid));
-        let w0 = self.settings.w0.unwrap_or(-1.0 / ctx.speed);
+        let w0 = self
+            .settings
+            .w0
+            .unwrap_or_else(|| crate::decide::default_w0(ctx.speed));
         let cell = choose_in_rect(ctx.grid, &rect, &ctx.pose, w0, |c| ctx.map.age(c, ctx.now));
         ctx.grid.centre(cell)
     }

@@ -20,7 +20,7 @@
 //! clamped into the area, so a UAV facing a wall slides along it and one
 //! facing out of a corner waits there until some cell gains value.
 
-use super::{Context, Policy};
+use crate::decide::{Context, Policy};
 use crate::distance::Distance;
 use surveil_world::{Point, Pose};
 
@@ -35,7 +35,7 @@ pub struct SumOfValuePolicy {
 
 impl SumOfValuePolicy {
     /// `w0` in ticks per unit distance (the paper's `-1/V` by default, see
-    /// [`super::PolicySpec::SumOfValue`]); `distance` weighs the value.
+    /// [`crate::PolicySpec::SumOfValue`]); `distance` weighs the value.
     /// The vector direction is always the straight line to the cell.
     pub fn new(w0: f64, distance: Box<dyn Distance>) -> Self {
         Self { w0, distance }

@@ -10,7 +10,7 @@
 //! first and the search stops once no remaining tile can beat the best
 //! cell. Small grids, and `w0 > 0`, are scanned cell by cell.
 
-use super::{Best, Context, Policy, TIE_EPS};
+use crate::decide::{Best, Context, Policy, TIE_EPS};
 use crate::distance::Distance;
 use surveil_world::{Grid, Point, Pose};
 
@@ -57,7 +57,7 @@ impl TargetPolicy {
         for j in 0..ctx.grid.len() as u32 {
             let c = ctx.grid.centre(j);
             best.offer(self.value(ctx, j, c), j, || {
-                super::heading_change(&ctx.pose, c)
+                crate::decide::heading_change(&ctx.pose, c)
             });
         }
         best
@@ -87,7 +87,7 @@ impl TargetPolicy {
                     let j = g.id(ix, iy);
                     let c = g.centre_of(ix, iy);
                     best.offer(self.value(ctx, j, c), j, || {
-                        super::heading_change(&ctx.pose, c)
+                        crate::decide::heading_change(&ctx.pose, c)
                     });
                 }
             }

@@ -30,7 +30,7 @@ pub fn try_run_trial(setup: &TrialSetup) -> Result<TrialOutcome, FailurePlanErro
         run.step();
     }
     let timing = Timing {
-        mode: "inline".into(),
+        mode: super::RunMode::Inline,
         run_ms: start.elapsed().as_secs_f64() * 1e3,
         ..Timing::default()
     };
@@ -57,17 +57,13 @@ pub struct Lockstep {
 impl Lockstep {
     /// The trial at tick 0; fails only on an invalid failure plan.
     pub fn new(setup: &TrialSetup) -> Result<Self, FailurePlanError> {
-        let plan = FailurePlan::new(&setup.failures, setup.agents.len())?;
-        let mut world = World::new(setup.world.clone(), &setup.starts, setup.initial.clone());
-        if setup.record_paths {
-            world.record_paths();
-        }
-        let n = setup.agents.len();
+        let n = setup.uavs();
+        let plan = FailurePlan::new(&setup.failures, n)?;
         Ok(Self {
-            world,
+            world: setup.new_world(),
             referee: Referee::new(plan.clone(), n),
             plan,
-            agents: setup.agents.iter().cloned().map(Agent::new).collect(),
+            agents: (0..n as u32).map(|u| Agent::new(setup.agent(u))).collect(),
             inbox: vec![],
             outbox: Vec::with_capacity(n),
             commands: Vec::with_capacity(n),

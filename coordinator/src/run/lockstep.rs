@@ -9,7 +9,6 @@ use super::{LatencyStats, RunError, Timing, TrialOutcome, TrialSetup};
 use crate::transport::{AgentLink, TransportError, WorldLink};
 use std::time::{Duration, Instant};
 use surveil_agents::{Agent, AgentConfig};
-use surveil_world::World;
 use surveil_world::failure::{FailurePlan, Referee};
 use surveil_world::messages::codec::{decode, encode};
 use surveil_world::messages::{Command, PeerUpdate, TickMsg, UavId};
@@ -39,14 +38,11 @@ fn decode_as<T: serde::de::DeserializeOwned>(what: &'static str, b: &[u8]) -> Re
 pub fn drive_world<L: WorldLink>(
     setup: &TrialSetup,
     link: &mut L,
-    mode: &str,
+    mode: super::RunMode,
 ) -> Result<TrialOutcome, RunError> {
-    let n = setup.agents.len();
+    let n = setup.uavs();
     let plan = FailurePlan::new(&setup.failures, n)?;
-    let mut world = World::new(setup.world.clone(), &setup.starts, setup.initial.clone());
-    if setup.record_paths {
-        world.record_paths();
-    }
+    let mut world = setup.new_world();
     let mut referee = Referee::new(plan, n);
     link.wait_ready(READY_TIMEOUT)?;
     let deadline = Duration::from_millis(setup.deadline_ms);
@@ -78,7 +74,7 @@ pub fn drive_world<L: WorldLink>(
     }
     let run_ms = start.elapsed().as_secs_f64() * 1e3;
     let timing = Timing {
-        mode: mode.to_string(),
+        mode,
         run_ms,
         tick_latency_us: LatencyStats::of(&mut latency),
         detection_ms: detection,

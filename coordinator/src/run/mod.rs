@@ -14,12 +14,15 @@ pub mod processes;
 pub mod threads;
 
 use serde::{Deserialize, Serialize};
-use surveil_agents::AgentConfig;
+use surveil_agents::{AgentConfig, PolicySpec};
 use surveil_world::failure::{FailureSpec, RunEvents};
+use surveil_world::initial::InitialAges;
+use surveil_world::messages::UavId;
 use surveil_world::{AgeMap, Pose, WorldConfig};
 
 /// How a trial's world and agents run (`--mode`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum RunMode {
     /// One thread, no transport: the fastest, and the reference.
     #[default]
@@ -40,25 +43,70 @@ pub fn run_trial(mode: RunMode, setup: &TrialSetup) -> Result<TrialOutcome, RunE
 }
 
 /// Everything one trial needs, fully resolved from a scenario and a seed:
-/// the same value drives every run mode.
+/// the same value drives every run mode, and processes mode hands it to
+/// each child as is. What the world and every agent share is stored once;
+/// each agent's own configuration is derived from it ([`TrialSetup::agent`]),
+/// and the maps are built from the [`InitialAges`] recipe where they live.
+///
+/// Made only by `Scenario::trial` (hence `non_exhaustive`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct TrialSetup {
+    /// Scenario seed and trial index: every random stream of the trial
+    /// derives from them.
+    pub seed: u64,
     pub trial: u64,
     pub world: WorldConfig,
+    /// One start pose per UAV, in id order.
     pub starts: Vec<Pose>,
-    pub initial: AgeMap,
-    pub agents: Vec<AgentConfig>,
+    pub initial: InitialAges,
+    /// The policy every agent flies (per-UAV weights inside it).
+    pub policy: PolicySpec,
     /// Ticks excluded from the worst-age window.
     pub warmup: i64,
     /// Keep the UAV paths for pictures.
     pub record_paths: bool,
     /// Planned failures (scenario `[[failures]]`).
-    #[serde(default)]
     pub failures: Vec<FailureSpec>,
     /// How long the world waits for each tick's commands, in ms
     /// (scenario `[runtime] deadline_ms`).
-    #[serde(default = "default_deadline_ms")]
     pub deadline_ms: u64,
+}
+
+impl TrialSetup {
+    /// Number of UAVs.
+    pub fn uavs(&self) -> usize {
+        self.starts.len()
+    }
+
+    /// The initial map (every agent and the world build their own).
+    pub fn initial_map(&self) -> AgeMap {
+        self.initial.map(&self.world.grid, self.seed, self.trial)
+    }
+
+    /// The configuration of UAV `uav`'s agent.
+    pub fn agent(&self, uav: UavId) -> AgentConfig {
+        AgentConfig {
+            uav,
+            grid: self.world.grid,
+            r_sensor: self.world.r_sensor,
+            speed: self.world.speed,
+            policy: self.policy.clone(),
+            initial: self.initial_map(),
+            seed: self.seed,
+            trial: self.trial,
+        }
+    }
+
+    /// The world at tick 0.
+    pub fn new_world(&self) -> surveil_world::World {
+        let mut world =
+            surveil_world::World::new(self.world.clone(), &self.starts, self.initial_map());
+        if self.record_paths {
+            world.record_paths();
+        }
+        world
+    }
 }
 
 /// 1000 ms: a healthy agent answers in well under a millisecond, so a
@@ -67,12 +115,18 @@ pub struct TrialSetup {
 /// planned failure, paid once since a declared UAV is not awaited again.
 pub const DEFAULT_DEADLINE_MS: u64 = 1000;
 
+/// The shortest deadline accepted: below 100 ms a loaded machine misses
+/// ticks of healthy agents, which would then be declared failed.
+pub const MIN_DEADLINE_MS: u64 = 100;
+
 fn default_deadline_ms() -> u64 {
     DEFAULT_DEADLINE_MS
 }
 
 /// A scenario's `[runtime]` table: how the concurrent modes behave.
-/// Nothing here may change a result, only whether a run can keep up.
+/// It changes no result as long as healthy agents meet the deadline; an
+/// agent that misses it is declared failed and recorded as an unplanned
+/// failure in the summary, so a deadline too short for the machine shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RuntimeSpec {
@@ -86,6 +140,13 @@ impl Default for RuntimeSpec {
         Self {
             deadline_ms: DEFAULT_DEADLINE_MS,
         }
+    }
+}
+
+impl RuntimeSpec {
+    /// `deadline_ms` from [`MIN_DEADLINE_MS`] to one hour.
+    pub fn check(&self) -> surveil_world::check::Checked {
+        surveil_world::check::int_in("deadline_ms", self.deadline_ms, MIN_DEADLINE_MS, 3_600_000)
     }
 }
 
@@ -126,8 +187,8 @@ impl TrialOutcome {
 /// no messaging to measure except the whole run).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Timing {
-    /// The mode that measured them (`inline`, `threads`, `processes`).
-    pub mode: String,
+    /// The mode that measured them.
+    pub mode: RunMode,
     /// Wall time of the lockstep loop, tick 0 to the end, in ms.
     pub run_ms: f64,
     /// Time from publishing `Tick(t)` to holding every awaited
@@ -195,4 +256,22 @@ pub enum RunError {
     /// Something did not happen within its bound.
     #[error("timed out after {ms} ms waiting for {what}")]
     Timeout { what: String, ms: u64 },
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::Scenario;
+
+    /// What a processes-mode child reads holds no map: its size does not
+    /// grow with the grid (a million cells here) or with the swarm.
+    #[test]
+    fn a_setup_carries_no_map_copy() {
+        let text = "ticks = 10\n[area]\nr_sensor = 0.0005\n[uav]\ncount = 20\nspeed = 0.001\n[ages]\ninitial = \"random\"\nmax = 99\n[policy]\npolicy = \"target\"\n";
+        let sc = Scenario::parse(text, std::path::Path::new("big.toml")).unwrap();
+        assert_eq!(sc.grid().len(), 1_000_000);
+        let setup = sc.trial(&sc.variants()[0], 1, 0);
+        let json = serde_json::to_vec(&setup).unwrap();
+        assert!(json.len() < 10_000, "{} bytes", json.len());
+        assert_eq!(setup.agent(3).initial, setup.initial_map());
+    }
 }

@@ -135,10 +135,10 @@ impl Drop for Children {
 
 /// Runs one trial in processes mode.
 pub fn run_trial(setup: &TrialSetup, opts: &ProcessOptions) -> Result<TrialOutcome, RunError> {
-    FailurePlan::new(&setup.failures, setup.agents.len())?;
+    FailurePlan::new(&setup.failures, setup.uavs())?;
     iceoryx::quiet_logs();
     iceoryx::cleanup_dead_nodes(&opts.prefix)?;
-    let run = IoxRun::new(setup.agents.len(), &opts.prefix);
+    let run = IoxRun::new(setup.uavs(), &opts.prefix);
     let services = IoxServices::create(&run)?;
     let dir = opts.run_root.join(format!("surveil-run-{}", run.run_id));
     std::fs::create_dir_all(&dir).map_err(io(&dir))?;
@@ -182,7 +182,7 @@ fn run_in(
         world: None,
         agents: vec![],
     };
-    for k in 0..setup.agents.len() {
+    for k in 0..setup.uavs() {
         kids.agents
             .push(Some(spawn("agent", vec!["--uav".into(), k.to_string()])?));
     }
@@ -259,19 +259,18 @@ pub fn child_main(args: &ChildArgs) -> anyhow::Result<()> {
             // Every port of the run exists: tell watchers the run is on.
             let ready = args.run_dir.join(READY_FILE);
             std::fs::write(&ready, b"").with_context(|| ready.display().to_string())?;
-            let outcome = drive_world(&setup, &mut link, "processes")?;
+            let outcome = drive_world(&setup, &mut link, super::RunMode::Processes)?;
             let tmp = args.run_dir.join("outcome.json.tmp");
             std::fs::write(&tmp, serde_json::to_vec(&outcome)?).context("outcome.json.tmp")?;
             std::fs::rename(&tmp, args.run_dir.join("outcome.json")).context("outcome.json")?;
         }
         ChildRole::Agent => {
             let uav = args.uav.context("--uav is required for an agent")?;
-            let cfg = setup
-                .agents
-                .get(uav as usize)
-                .with_context(|| format!("no agent {uav} in the setup"))?
-                .clone();
-            let plan = FailurePlan::new(&setup.failures, setup.agents.len())?;
+            if uav as usize >= setup.uavs() {
+                anyhow::bail!("no agent {uav} in the setup");
+            }
+            let cfg = setup.agent(uav);
+            let plan = FailurePlan::new(&setup.failures, setup.uavs())?;
             let mut link = IoxAgent::open(&run, uav)?;
             drive_agent(cfg, &plan, &mut link, agent_idle_bound(&setup))?;
         }

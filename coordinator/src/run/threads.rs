@@ -10,22 +10,23 @@ use surveil_world::failure::FailurePlan;
 
 /// Runs one trial in threads mode.
 pub fn run_trial(setup: &TrialSetup) -> Result<TrialOutcome, RunError> {
-    let plan = FailurePlan::new(&setup.failures, setup.agents.len())?;
-    let (mut world_link, agent_links) = channel::link(setup.agents.len());
+    let plan = FailurePlan::new(&setup.failures, setup.uavs())?;
+    let (mut world_link, agent_links) = channel::link(setup.uavs());
     let idle = agent_idle_bound(setup);
     std::thread::scope(|s| {
         let handles: Vec<_> = agent_links
             .into_iter()
-            .zip(&setup.agents)
-            .map(|(mut link, cfg)| {
+            .enumerate()
+            .map(|(uav, mut link)| {
                 let plan = &plan;
+                let cfg = setup.agent(uav as u32);
                 std::thread::Builder::new()
-                    .name(format!("agent-{}", cfg.uav))
-                    .spawn_scoped(s, move || drive_agent(cfg.clone(), plan, &mut link, idle))
+                    .name(format!("agent-{uav}"))
+                    .spawn_scoped(s, move || drive_agent(cfg, plan, &mut link, idle))
                     .expect("spawning an agent thread")
             })
             .collect();
-        let outcome = drive_world(setup, &mut world_link, "threads");
+        let outcome = drive_world(setup, &mut world_link, super::RunMode::Threads);
         // Closing the world's end lets agents that never saw their last
         // tick (silent, declared, or after an error) end.
         drop(world_link);

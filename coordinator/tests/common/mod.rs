@@ -5,57 +5,46 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use surveil_agents::{AgentConfig, PolicySpec};
 use surveil_coordinator::run::processes::ProcessOptions;
 use surveil_coordinator::run::{TrialOutcome, TrialSetup};
-use surveil_world::failure::FailureSpec;
-use surveil_world::rng::{Purpose, stream, uniform};
-use surveil_world::{AgeMap, Grid, Point, Pose, WorldConfig};
+use surveil_coordinator::scenario::Scenario;
+use surveil_world::failure::{FailureKind, FailureSpec};
 
-/// `uavs` target-policy UAVs at seeded random starts on a 12×12 grid.
+/// A 12×12 scenario of `uavs` target-policy UAVs at seeded random points,
+/// one cell per tick, `ticks` long (a quarter of it warm-up), with `extra`
+/// TOML appended (more tables, or `[policy]` fields).
+pub fn scenario(uavs: u32, ticks: i64, extra: &str) -> Scenario {
+    let text = format!(
+        "seed = 42\nticks = {ticks}\nwarmup = {}\n[area]\nr_sensor = {}\n[uav]\ncount = {uavs}\nspeed = {}\nstart = \"random-point\"\n{extra}\n",
+        ticks / 4,
+        0.5 / 12.0,
+        1.0 / 12.0,
+    );
+    Scenario::parse(&text, Path::new("common.toml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Trial 0 of [`scenario`] with the target policy and `failures`, paths
+/// recorded.
 pub fn setup(uavs: u32, ticks: i64, failures: Vec<FailureSpec>) -> TrialSetup {
-    let grid = Grid::new(12, 12, 1.0 / 12.0);
-    let speed = grid.cell;
-    let r_sensor = grid.cell / 2.0;
-    let mut rng = stream(42, 0, 0, Purpose::Starts);
-    let starts: Vec<Pose> = (0..uavs)
-        .map(|_| Pose {
-            pos: Point::new(uniform(&mut rng, 0.0, 1.0), uniform(&mut rng, 0.0, 1.0)),
-            heading: uniform(&mut rng, -3.0, 3.0),
-        })
-        .collect();
-    let initial = AgeMap::for_grid(&grid);
-    TrialSetup {
-        trial: 0,
-        world: WorldConfig {
-            grid,
-            r_sensor,
-            speed,
-            motion: Default::default(),
-            ticks,
-        },
-        starts,
-        initial: initial.clone(),
-        agents: (0..uavs)
-            .map(|uav| AgentConfig {
-                uav,
-                grid,
-                r_sensor,
-                speed,
-                policy: PolicySpec::Target {
-                    w0: None,
-                    distance: Default::default(),
-                },
-                initial: initial.clone(),
-                seed: 42,
-                trial: 0,
-            })
-            .collect(),
-        warmup: ticks / 4,
-        record_paths: true,
-        failures,
-        deadline_ms: 1000,
+    let mut extra = String::from("[policy]\npolicy = \"target\"\n");
+    for f in failures {
+        let kind = match f.kind {
+            FailureKind::Crash => "crash",
+            FailureKind::Silent => "silent",
+        };
+        extra.push_str(&format!(
+            "[[failures]]\nuav = {}\ntick = {}\nkind = \"{kind}\"\n",
+            f.uav, f.tick
+        ));
     }
+    built(&scenario(uavs, ticks, &extra))
+}
+
+/// Trial 0 of the first variant of `sc`, paths recorded.
+pub fn built(sc: &Scenario) -> TrialSetup {
+    let mut s = sc.trial(&sc.variants()[0], sc.seed, 0);
+    s.record_paths = true;
+    s
 }
 
 /// Everything of an outcome that must not depend on the mode, as JSON.

@@ -14,6 +14,7 @@
 //! 1 s, the paper's time step), so the scenario's speed per tick is
 //! `V·tick_seconds`.
 
+pub mod check;
 pub mod kinematic;
 pub mod lqr;
 pub mod point_mass;

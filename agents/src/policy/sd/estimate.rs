@@ -22,8 +22,8 @@
 //! sightings reset the cells they cover. The estimators ignore the other
 //! UAVs (each partition is watched by its own UAV alone).
 
+use crate::decide::{Best, heading_change};
 use crate::partition::Rect;
-use crate::policy::{Best, heading_change};
 use serde::{Deserialize, Serialize};
 use surveil_world::motion::Motion;
 use surveil_world::motion::kinematic::Kinematic;

@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::agent::{Agent, AgentConfig};
-use crate::policy::PolicySpec;
+use crate::spec::PolicySpec;
 use surveil_world::{AgeMap, Grid, World, WorldConfig};
 
 const V: f64 = 0.04;

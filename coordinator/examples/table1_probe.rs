@@ -1,75 +1,25 @@
-//! Paper Table 1: worst age of MRP and SD with 3, 5 and 10 UAVs on the
-//! unit square (25 × 25 cells of 0.04, `r_sensor` 0.02, `V` 0.04), random
-//! start positions and headings, averaged over trials. A measurement, not
-//! a check: run it with
-//! `cargo test --release -p surveil-coordinator --test table1 -- --ignored --nocapture`.
-//! `TABLE1_TRIALS` (default 50), `TABLE1_TICKS` (default 3000) and
-//! `TABLE1_WARMUP` (default 1000) override the run length, and
-//! `TABLE1_POLICIES` (comma list of `mrp`, `mrp-neg`, `mrp:K` for `w1 = K/V`, `mrp2:A:B` for
-//! `w0 = A/V, w1 = B/V`, `mrp-het[:K]`, `sd`,
-//! `sd-sim`) the
-//! rows.
+//! Probes of paper Table 1 (worst age of MRP and SD with 3, 5 and 10
+//! UAVs on the shipped `table1-N` scenarios: unit square, 25 × 25 cells,
+//! V one cell per tick) with policies the shipped scenarios do not carry:
+//! the analytic MRP weights, other signs and sizes of `w1`, heterogeneous
+//! per-UAV weights, SD with the simulated objective.
+//!
+//! `cargo run --release -p surveil-coordinator --example table1_probe -- [POLICY,...] [TRIALS]`
+//!
+//! Policies (comma list, default `mrp,mrp-neg,sd`): `mrp` (analytic
+//! weights), `mrp-neg` (`w1 = −1/V`), `mrp:K` (`w1 = K/V`), `mrp2:A:B`
+//! (`w0 = A/V, w1 = B/V`), `mrp-het[:K]`, `sd`, `sd-sim`. `TRIALS`
+//! defaults to each scenario's own (50).
 
 use std::time::Instant;
+use surveil_agents::PolicySpec;
 use surveil_agents::policy::mrp::MrpWeights;
 use surveil_agents::policy::sd::SdSettings;
 use surveil_agents::policy::sd::estimate::SdObjective;
-use surveil_agents::{AgentConfig, PolicySpec};
-use surveil_coordinator::run::{TrialSetup, inline::run_trial};
-use surveil_world::rng::{Purpose, stream, uniform};
-use surveil_world::{AgeMap, Grid, Point, Pose, WorldConfig};
+use surveil_coordinator::catalog;
+use surveil_coordinator::run::inline::run_trial;
 
 const V: f64 = 0.04;
-
-fn env_or(name: &str, default: u64) -> u64 {
-    std::env::var(name)
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
-
-/// One trial of `m` UAVs flying `policy`; start poses from the trial's
-/// `Starts` stream.
-fn setup(m: usize, policy: &PolicySpec, trial: u64, ticks: i64, warmup: i64) -> TrialSetup {
-    let seed = 1;
-    let grid = Grid::new(25, 25, V);
-    let mut r = stream(seed, trial, 0, Purpose::Starts);
-    let starts: Vec<Pose> = (0..m)
-        .map(|_| Pose {
-            pos: Point::new(uniform(&mut r, 0.0, 1.0), uniform(&mut r, 0.0, 1.0)),
-            heading: uniform(&mut r, -std::f64::consts::PI, std::f64::consts::PI),
-        })
-        .collect();
-    let agents = (0..m as u32)
-        .map(|uav| AgentConfig {
-            uav,
-            grid,
-            r_sensor: V / 2.0,
-            speed: V,
-            policy: policy.clone(),
-            initial: AgeMap::for_grid(&grid),
-            seed,
-            trial,
-        })
-        .collect();
-    TrialSetup {
-        trial,
-        world: WorldConfig {
-            grid,
-            r_sensor: V / 2.0,
-            speed: V,
-            motion: Default::default(),
-            ticks,
-        },
-        starts,
-        initial: AgeMap::for_grid(&grid),
-        agents,
-        warmup,
-        record_paths: false,
-        failures: vec![],
-        deadline_ms: surveil_coordinator::run::DEFAULT_DEADLINE_MS,
-    }
-}
 
 fn policy(name: &str) -> PolicySpec {
     match name {
@@ -132,22 +82,19 @@ fn policy(name: &str) -> PolicySpec {
     }
 }
 
-#[test]
-#[ignore = "measurement; minutes in release"]
-fn table1() {
-    let trials = env_or("TABLE1_TRIALS", 50);
-    let ticks = env_or("TABLE1_TICKS", 3000) as i64;
-    let warmup = env_or("TABLE1_WARMUP", 1000) as i64;
-    let names = std::env::var("TABLE1_POLICIES").unwrap_or_else(|_| "mrp,mrp-neg,sd".into());
-    println!("trials {trials}, ticks {ticks}, warmup {warmup}");
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let names = args.next().unwrap_or_else(|| "mrp,mrp-neg,sd".into());
+    let trials: Option<u64> = args.next().map(|t| t.parse().expect("TRIALS is a number"));
     println!("policy   m  worst(mean) worst(min..max) mean-max  bound  ratio  secs");
     for name in names.split(',') {
         for m in [3usize, 5, 10] {
-            let spec = policy(name);
+            let sc = catalog::scenario(&format!("table1-{m}")).expect("shipped");
+            let variant = sc.variant_with(name, &policy(name));
             let start = Instant::now();
             let (mut worst, mut mean_max) = (vec![], vec![]);
-            for trial in 0..trials {
-                let out = run_trial(&setup(m, &spec, trial, ticks, warmup));
+            for trial in 0..trials.unwrap_or(sc.trials as u64) {
+                let out = run_trial(&sc.trial(&variant, sc.seed, trial));
                 worst.push(out.metrics.worst_age as f64);
                 mean_max.push(out.metrics.mean_max_age);
             }
@@ -156,7 +103,7 @@ fn table1() {
             let mm = mean_max.iter().sum::<f64>() / n;
             let lo = worst.iter().copied().fold(f64::MAX, f64::min);
             let hi = worst.iter().copied().fold(0.0, f64::max);
-            let bound = 625.0 / m as f64;
+            let bound = sc.lower_bound();
             println!(
                 "{name:8} {m:2} {w:10.1} {lo:7.0}..{hi:<7.0} {mm:8.1} {bound:6.1} {:6.2} {:5.1}",
                 w / bound,

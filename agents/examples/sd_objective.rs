@@ -2,8 +2,8 @@
 //! analytic estimate (flight + tour length) and the short simulated one
 //! (2 tours after settling) as predictors of the *long* simulated worst
 //! age (12 tours after settling) of candidate partitions, and the quality
-//! of the plans the GA finds with each. A measurement, not a check:
-//! `cargo test --release -p surveil-coordinator --test sd_objective -- --ignored --nocapture`.
+//! of the plans the GA finds with each (about a minute in release):
+//! `cargo run --release -p surveil-agents --example sd_objective`.
 
 use std::time::Instant;
 use surveil_agents::optimize::pcga::GaConfig;
@@ -79,9 +79,7 @@ fn worst(
         .unwrap_or(0) as f64
 }
 
-#[test]
-#[ignore = "measurement; about a minute in release"]
-fn analytic_versus_simulated_objective() {
+fn main() {
     let (ea, es) = (
         estimator(SdObjective::Analytic),
         estimator(SdObjective::Simulated),

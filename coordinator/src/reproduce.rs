@@ -1,0 +1,149 @@
+//! `surveil reproduce`: regenerate the shipped experiments into a results
+//! folder, one sub-folder each, optionally re-tuning the weights files
+//! they use first.
+
+use crate::experiment::{RunOptions, RunResults, run_scenario};
+use crate::scenario::Scenario;
+use crate::tune::{TuneOptions, tune_scenario};
+use crate::{catalog, output};
+use std::path::{Path, PathBuf};
+
+/// A name on the command line that names no shipped experiment.
+#[derive(Debug, thiserror::Error)]
+#[error("no experiment named {name:?}; known: {known}")]
+pub struct UnknownExperiment {
+    pub name: String,
+    pub known: String,
+}
+
+/// The experiments `name` stands for: `all`, one experiment, or a group
+/// (`table1` is every `table1-*`).
+pub fn select(name: &str) -> Result<Vec<&'static str>, UnknownExperiment> {
+    let all = catalog::EXPERIMENTS.iter().map(|(n, _)| *n);
+    if name == "all" {
+        return Ok(all.collect());
+    }
+    if let Some((n, _)) = catalog::EXPERIMENTS.iter().find(|(n, _)| *n == name) {
+        return Ok(vec![*n]);
+    }
+    let group: Vec<&str> = all
+        .clone()
+        .filter(|n| n.starts_with(&format!("{name}-")))
+        .collect();
+    if group.is_empty() {
+        return Err(UnknownExperiment {
+            name: name.to_owned(),
+            known: all.chain(["all"]).collect::<Vec<_>>().join(", "),
+        });
+    }
+    Ok(group)
+}
+
+/// How to reproduce.
+#[derive(Clone, Debug)]
+pub struct ReproduceOptions {
+    /// Folder for the results (one sub-folder per experiment).
+    pub out: PathBuf,
+    /// Override of every experiment's trial count.
+    pub trials: Option<u32>,
+    /// Re-tune each weights file an experiment uses, with the settings it
+    /// records, writing it under `experiments/`, before running.
+    pub retune: bool,
+    pub progress: bool,
+    pub force: bool,
+}
+
+/// Runs one shipped experiment and writes its results; returns them and
+/// the wall time in seconds.
+pub fn reproduce_one(name: &str, opts: &ReproduceOptions) -> anyhow::Result<(RunResults, f64)> {
+    let sc = if opts.retune {
+        retune(name, opts.progress)?
+    } else {
+        catalog::scenario(name)?
+    };
+    let run = RunOptions {
+        trials: opts.trials,
+        progress: opts.progress,
+        record_paths: true,
+        force: opts.force,
+        ..RunOptions::default()
+    };
+    let started = std::time::Instant::now();
+    let results = run_scenario(&sc, name, &run)?;
+    output::write_all(&results, &opts.out.join(name))?;
+    Ok((results, started.elapsed().as_secs_f64()))
+}
+
+/// Tunes again every weights file experiment `name` references, with the
+/// settings recorded in it, writes them under `experiments/`, and returns
+/// the scenario with the new weights.
+///
+/// Per-UAV weights are found in two stages, as the shipped files were: one
+/// shared set from the analytic start, then one set per UAV from it.
+pub fn retune(name: &str, progress: bool) -> anyhow::Result<Scenario> {
+    use anyhow::Context;
+    let text = catalog::find(name).context("not a shipped experiment")?;
+    let path = PathBuf::from(format!("experiments/{name}.toml"));
+    let sc = Scenario::parse_without_weights(text, &path)?;
+    for v in &sc.variants {
+        let Some(file) = &v.weights else { continue };
+        let (_, body) = catalog::weights(file).map_err(anyhow::Error::msg)?;
+        let old: crate::weights::WeightsFile = toml::from_str(&body)?;
+        let t = old
+            .tuning
+            .context("weights file without a [tuning] record")?;
+        let opts = TuneOptions {
+            variant: Some(t.variant.clone()),
+            trials: t.trials_per_evaluation,
+            generations: t.generations,
+            population: t.population,
+            per_uav: t.per_uav,
+            seed: t.isis_seed,
+            progress,
+        };
+        let mut start = sc.clone();
+        if opts.per_uav {
+            let shared = TuneOptions {
+                per_uav: false,
+                ..opts.clone()
+            };
+            let w = tune_scenario(&sc, name, &shared)?;
+            for sv in start
+                .variants
+                .iter_mut()
+                .filter(|sv| sv.name.as_deref() == Some(t.variant.as_str()))
+            {
+                sv.policy = sv
+                    .policy
+                    .with_weights(&w.weights)
+                    .map_err(anyhow::Error::msg)?;
+            }
+        }
+        let new = tune_scenario(&start, name, &opts)?;
+        let out = Path::new("experiments").join(file);
+        let body = format!(
+            "# Written by `surveil reproduce {name} --retune`.\n{}",
+            toml::to_string(&new)?
+        );
+        output::write_atomic(&out, body.as_bytes())?;
+        eprintln!("{name}: retuned {} into {}", t.variant, out.display());
+    }
+    Ok(Scenario::load(&path)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn groups_expand_and_unknown_names_list_the_known() {
+        assert_eq!(
+            select("table1").unwrap(),
+            ["table1-3", "table1-5", "table1-10"]
+        );
+        assert_eq!(select("fig8").unwrap(), ["fig8"]);
+        assert!(select("all").unwrap().len() >= 20);
+        let e = select("fig99").unwrap_err().to_string();
+        assert!(e.contains("fig99") && e.contains("fig8"), "{e}");
+    }
+}

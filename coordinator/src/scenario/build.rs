@@ -1,0 +1,157 @@
+//! What a checked scenario turns into: its grid, its variants, and one
+//! [`TrialSetup`] per (variant, trial). [`Scenario::trial`] is the only
+//! place a `TrialSetup` is made; tuning, the examples, the benches and the
+//! tests all build their trials through it.
+
+use super::{AgesKind, Scenario, StartKind};
+use crate::run::TrialSetup;
+use serde::Serialize;
+use surveil_agents::PolicySpec;
+use surveil_world::initial::InitialAges;
+use surveil_world::motion::MotionSpec;
+use surveil_world::rng::{Purpose, below, stream, uniform};
+use surveil_world::{Grid, Point, Pose, WorldConfig};
+
+/// A variant resolved: its name, policy (distance models completed with
+/// the vehicle's turn radius) and motion model.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ResolvedVariant {
+    pub name: String,
+    pub policy: PolicySpec,
+    pub motion: MotionSpec,
+}
+
+impl Scenario {
+    /// Cell side: `area.cell`, or `2·r_sensor` (they must agree).
+    pub fn cell_side(&self) -> f64 {
+        self.area.cell.unwrap_or(2.0 * self.area.r_sensor)
+    }
+
+    /// Cells across and up: the area is a whole number of cells (within
+    /// [`super::check::WHOLE_CELLS_TOL`] of one, which rounding absorbs).
+    pub fn grid_dims(&self) -> (u32, u32) {
+        let c = self.cell_side();
+        let n = |len: f64| (len / c).round().clamp(1.0, u32::MAX as f64) as u32;
+        (n(self.area.width), n(self.area.height))
+    }
+
+    pub fn grid(&self) -> Grid {
+        let (nx, ny) = self.grid_dims();
+        Grid::new(nx, ny, self.cell_side())
+    }
+
+    /// The lower bound on the worst age: `cells · c / (UAVs · V)` ticks
+    /// (see `surveil_world::bound`).
+    pub fn lower_bound(&self) -> f64 {
+        let speeds = vec![self.uav.speed; self.uav.count as usize];
+        surveil_world::bound::lower_bound(self.grid().len(), self.cell_side(), &speeds)
+    }
+
+    /// The variants in file order (the single `[policy]` as one variant).
+    pub fn variants(&self) -> Vec<ResolvedVariant> {
+        if let Some(p) = &self.policy {
+            return vec![self.resolve(None, p, &self.motion)];
+        }
+        self.variants
+            .iter()
+            .map(|v| {
+                self.resolve(
+                    v.name.clone(),
+                    &v.policy,
+                    v.motion.as_ref().unwrap_or(&self.motion),
+                )
+            })
+            .collect()
+    }
+
+    /// A variant flying `policy` with the scenario's own motion model
+    /// (for tuning and the examples).
+    pub fn variant_with(&self, name: &str, policy: &PolicySpec) -> ResolvedVariant {
+        self.resolve(Some(name.to_owned()), policy, &self.motion)
+    }
+
+    fn resolve(
+        &self,
+        name: Option<String>,
+        policy: &PolicySpec,
+        motion: &MotionSpec,
+    ) -> ResolvedVariant {
+        let radius = motion.turn_radius(self.uav.speed);
+        ResolvedVariant {
+            name: name.unwrap_or_else(|| policy.name()),
+            policy: policy.clone().with_turn_radius(radius),
+            motion: motion.clone(),
+        }
+    }
+
+    /// Start poses of trial `trial` (the same for every variant).
+    pub fn starts(&self, seed: u64, trial: u64) -> Vec<Pose> {
+        let grid = self.grid();
+        let mut rng = stream(seed, trial, 0, Purpose::Starts);
+        let turn = std::f64::consts::PI;
+        (0..self.uav.count as usize)
+            .map(|i| match self.uav.start {
+                StartKind::Random => {
+                    let cell = below(&mut rng, grid.len() as u64) as u32;
+                    let heading = uniform(&mut rng, -turn, turn);
+                    Pose {
+                        pos: grid.centre(cell),
+                        heading,
+                    }
+                }
+                StartKind::RandomPoint => {
+                    let pos = Point::new(
+                        uniform(&mut rng, 0.0, grid.width()),
+                        uniform(&mut rng, 0.0, grid.height()),
+                    );
+                    let heading = uniform(&mut rng, -turn, turn);
+                    Pose { pos, heading }
+                }
+                StartKind::Corner => Pose {
+                    pos: grid.centre(0),
+                    heading: 0.0,
+                },
+                StartKind::Explicit => {
+                    let p = &self.uav.positions[i];
+                    Pose {
+                        pos: grid.clamp(Point::new(p[0], p[1])),
+                        heading: 0.0,
+                    }
+                }
+            })
+            .collect()
+    }
+
+    /// The initial ages, as a recipe each map is built from.
+    pub fn initial_ages(&self) -> InitialAges {
+        match self.ages.initial {
+            AgesKind::Zero => InitialAges::Zero,
+            AgesKind::Random => InitialAges::Random {
+                max: self.ages.max.unwrap_or(0).clamp(0, u32::MAX as i64) as u32,
+            },
+        }
+    }
+
+    /// Everything trial `trial` of `variant` needs, for seed `seed`: the
+    /// only constructor of [`TrialSetup`].
+    pub fn trial(&self, variant: &ResolvedVariant, seed: u64, trial: u64) -> TrialSetup {
+        TrialSetup {
+            seed,
+            trial,
+            world: WorldConfig {
+                grid: self.grid(),
+                r_sensor: self.area.r_sensor,
+                speed: self.uav.speed,
+                motion: variant.motion.clone(),
+                ticks: self.ticks,
+            },
+            starts: self.starts(seed, trial),
+            initial: self.initial_ages(),
+            policy: variant.policy.clone(),
+            warmup: self.warmup,
+            record_paths: false,
+            failures: self.failures.clone(),
+            deadline_ms: self.runtime.deadline_ms,
+        }
+    }
+}

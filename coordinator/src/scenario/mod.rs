@@ -1,0 +1,17 @@
+//! Scenario files: what a user writes to describe a run.
+//! - [`schema`]: the serde types, as written;
+//! - [`load`]: TOML text to a checked [`Scenario`], errors located by file,
+//!   line and field;
+//! - [`check`]: what every value may be (each spec's own `check()` plus
+//!   the rules that span tables and the size limits);
+//! - [`build`]: the grid, the variants and the one constructor of a
+//!   trial's setup.
+
+pub mod build;
+pub mod check;
+pub mod load;
+pub mod schema;
+
+pub use build::ResolvedVariant;
+pub use load::ScenarioLoadError;
+pub use schema::{Ages, AgesKind, Area, Scenario, StartKind, Uav, Variant};
