@@ -77,6 +77,9 @@ fn cases() -> Vec<(&'static str, String, Vec<&'static str>)> {
         ("failure after the end", format!("{GOOD}[[failures]]\nuav = 0\ntick = 500\nkind = \"crash\"\n"), vec!["failures[0].tick", "500"]),
         ("failure of no such uav", format!("{GOOD}[[failures]]\nuav = 7\ntick = 50\nkind = \"crash\"\n"), vec!["failures[0].uav", "7"]),
         ("not toml", "ticks = = 3\n".into(), vec!["bad.toml:1"]),
+        ("loss rate above 1", format!("{GOOD}[comms]\nloss = {{ model = \"iid\", rate = 1.5 }}\n"), vec!["comms.loss.rate", "1.5"]),
+        ("delay beyond suspicion", format!("{GOOD}[comms]\nsuspect_after = 3\ndelay = 3\n"), vec!["comms.delay", "3"]),
+        ("partition of no such uav", format!("{GOOD}[[comms.partitions]]\nfrom = 10\nto = 20\ngroups = [[0], [5]]\n"), vec!["comms.partitions[0].groups[1][0]", "5"]),
     ]
 }
 

@@ -8,6 +8,7 @@ pub mod age_map;
 pub mod aircraft;
 pub mod bound;
 pub mod check;
+pub mod comms;
 pub mod dubins;
 pub mod failure;
 pub mod geometry;

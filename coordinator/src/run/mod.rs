@@ -68,6 +68,8 @@ pub struct TrialSetup {
     pub record_paths: bool,
     /// Planned failures (scenario `[[failures]]`).
     pub failures: Vec<FailureSpec>,
+    /// Links between agents (scenario `[comms]`).
+    pub comms: surveil_world::comms::CommsSpec,
     /// How long the world waits for each tick's commands, in ms
     /// (scenario `[runtime] deadline_ms`).
     pub deadline_ms: u64,

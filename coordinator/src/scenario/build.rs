@@ -151,6 +151,7 @@ impl Scenario {
             warmup: self.warmup,
             record_paths: false,
             failures: self.failures.clone(),
+            comms: self.comms.clone(),
             deadline_ms: self.runtime.deadline_ms,
         }
     }

@@ -41,6 +41,9 @@ impl Scenario {
         self.check_uavs()?;
         self.check_policies()?;
         self.runtime.check().map_err(|e| e.within("runtime"))?;
+        self.comms
+            .check(self.uav.count as usize, self.ticks)
+            .map_err(|e| e.within("comms"))?;
         self.check_failures()
     }
 

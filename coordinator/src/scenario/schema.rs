@@ -5,6 +5,7 @@
 use crate::run::RuntimeSpec;
 use serde::{Deserialize, Serialize};
 use surveil_agents::PolicySpec;
+use surveil_world::comms::CommsSpec;
 use surveil_world::failure::FailureSpec;
 use surveil_world::motion::MotionSpec;
 
@@ -137,6 +138,10 @@ pub struct Scenario {
     /// `[[failures]]`: planned UAV failures.
     #[serde(default)]
     pub failures: Vec<FailureSpec>,
+    /// `[comms]`: failure detection by the agents, lost and late messages,
+    /// partitions.
+    #[serde(default)]
+    pub comms: CommsSpec,
 }
 
 fn one() -> f64 {
