@@ -74,6 +74,10 @@ pub struct VariantSummary {
     /// trial order; left out when no trial had any.
     #[serde(skip_serializing_if = "all_quiet")]
     pub events: Vec<surveil_world::failure::RunEvents>,
+    /// Recovery after each planned failure and partition heal
+    /// ([`crate::recovery`]); left out when the scenario plans none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub recovery: Vec<crate::recovery::EventRecovery>,
 }
 
 fn all_quiet(events: &[surveil_world::failure::RunEvents]) -> bool {
@@ -107,6 +111,9 @@ pub struct RunResults {
     /// Wall-clock figures per variant and trial: kept out of the summary,
     /// which must not depend on the machine.
     pub timing: Vec<Vec<crate::run::Timing>>,
+    /// The scenario's planned events (failures, partitions), for the
+    /// markers on the max-age plot.
+    pub events: Vec<crate::recovery::Event>,
 }
 
 /// Runs one trial; tests pass their own (processes mode with options).
@@ -152,12 +159,13 @@ pub fn run_scenario_with(
     bar.finish_and_clear();
     let outcomes = outcomes.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
     let lower_bound = sc.lower_bound();
+    let events = crate::recovery::events(sc);
     let mut summaries = vec![];
     let mut curves = vec![];
     let mut paths = vec![];
     for (v, variant) in variants.iter().enumerate() {
         let runs = &outcomes[v * trials as usize..(v + 1) * trials as usize];
-        summaries.push(summarise(variant, runs, lower_bound));
+        summaries.push(summarise(variant, runs, lower_bound, &events));
         curves.push(mean_curves(runs));
         paths.push(runs[0].paths.clone());
     }
@@ -184,10 +192,16 @@ pub fn run_scenario_with(
         paths,
         grid: sc.grid(),
         timing,
+        events,
     })
 }
 
-fn summarise(variant: &ResolvedVariant, runs: &[TrialOutcome], lower_bound: f64) -> VariantSummary {
+fn summarise(
+    variant: &ResolvedVariant,
+    runs: &[TrialOutcome],
+    lower_bound: f64,
+    events: &[crate::recovery::Event],
+) -> VariantSummary {
     let worst: Vec<i64> = runs.iter().map(|r| r.metrics.worst_age).collect();
     let n = worst.len() as f64;
     let mean = worst.iter().map(|&w| w as f64).sum::<f64>() / n;
@@ -213,6 +227,13 @@ fn summarise(variant: &ResolvedVariant, runs: &[TrialOutcome], lower_bound: f64)
             .map(|r| r.events.plan_agreement.disagreeing_ticks)
             .sum(),
         events: runs.iter().map(|r| r.events.clone()).collect(),
+        recovery: crate::recovery::summarise(
+            events,
+            &runs
+                .iter()
+                .map(|r| &r.series.max_age[..])
+                .collect::<Vec<_>>(),
+        ),
     }
 }
 

@@ -8,9 +8,11 @@ pub mod limits;
 pub mod output;
 pub mod plot;
 pub mod progress;
+pub mod recovery;
 pub mod reproduce;
 pub mod run;
 pub mod scenario;
+pub mod sweep;
 pub mod transport;
 pub mod tune;
 pub mod weights;
@@ -24,5 +26,7 @@ pub fn is_input_error(e: &anyhow::Error) -> bool {
             || c.is::<limits::ResourceError>()
             || c.is::<reproduce::UnknownExperiment>()
             || c.is::<tune::TuneError>()
+            || c.is::<sweep::SweepError>()
+            || c.is::<sweep::set::SetError>()
     })
 }

@@ -5,9 +5,13 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use surveil_coordinator::experiment::{RunOptions, run_scenario};
-use surveil_coordinator::reproduce::{ReproduceOptions, reproduce_one, select};
+use surveil_coordinator::reproduce::{
+    ReproduceOptions, Reproducible, reproduce_one, reproduce_study, select,
+};
 use surveil_coordinator::run::RunMode;
 use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::sweep::study::{self, Study};
+use surveil_coordinator::sweep::{self, Source, SweepError, SweepOptions};
 use surveil_coordinator::tune::{TuneOptions, tune_scenario};
 use surveil_coordinator::{catalog, output};
 
@@ -26,11 +30,13 @@ struct Cli {
 enum Command {
     /// Run a scenario file (or the embedded default, the paper's Fig. 8 setting).
     Run(RunArgs),
-    /// Regenerate the paper's experiments shipped in `experiments/`.
+    /// Regenerate the paper's experiments and the studies shipped in `experiments/`.
     Reproduce(ReproduceArgs),
+    /// Run a scenario over the grid of values given by --set (or a study file).
+    Sweep(SweepArgs),
     /// Tune a variant's weights (target w0, MRP w0/w1) with ISIS and write a weights file.
     Tune(TuneArgs),
-    /// List the shipped experiments.
+    /// List the shipped experiments and studies.
     List,
     /// One world or agent process of a processes-mode run (internal).
     #[command(hide = true)]
@@ -62,7 +68,9 @@ struct RunArgs {
 
 #[derive(clap::Args)]
 struct ReproduceArgs {
-    /// Experiment name (see `surveil list`), a group such as `table1`, or `all`.
+    /// Experiment or study name (see `surveil list`), a group such as
+    /// `table1`, `paper` (the paper's experiments), `studies`, or `all`
+    /// (both).
     #[arg(default_value = "all")]
     name: String,
     /// Folder for the results (one sub-folder per experiment).
@@ -76,6 +84,35 @@ struct ReproduceArgs {
     /// each file records), writing them under `experiments/`, before running.
     #[arg(long)]
     retune: bool,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(clap::Args)]
+struct SweepArgs {
+    /// Scenario TOML file, a shipped experiment's name, or a study file
+    /// (`NAME.sweep.toml`, which carries its own --set).
+    scenario: String,
+    /// A parameter and its values, PATH=V1,V2,...: PATH is a dotted path
+    /// into the scenario file, array entries by index (`uav.count`,
+    /// `failures.0.tick`, `comms.loss.rate`); values are TOML values
+    /// (numbers, "strings" or bare words, booleans, inline tables such as
+    /// {model="iid",rate=0.1}). Repeat for a grid; the first is the x axis.
+    #[arg(long = "set", value_name = "PATH=V1,V2,...")]
+    set: Vec<String>,
+    /// Override every point's number of trials.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    trials: Option<u32>,
+    /// How world and agents run; the results do not depend on it.
+    #[arg(long, value_enum, default_value = "inline")]
+    mode: RunMode,
+    /// Folder for the points, sweep.json, sweep.csv and the plot.
+    #[arg(long)]
+    out: PathBuf,
+    /// Continue the interrupted sweep in --out: run only the points it
+    /// has not saved (refused if it was another sweep).
+    #[arg(long)]
+    resume: bool,
     #[command(flatten)]
     common: Common,
 }
@@ -153,10 +190,12 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(args) => run(args),
         Command::Reproduce(args) => reproduce(args),
+        Command::Sweep(args) => run_sweep(args),
         Command::Child(args) => surveil_coordinator::run::processes::child_main(&args),
         Command::Tune(args) => tune(args),
         Command::List => {
             print!("{}", catalog::listing()?);
+            print!("{}", study::listing()?);
             Ok(())
         }
     }
@@ -198,14 +237,58 @@ fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
         progress: !args.common.quiet,
         force: args.common.force,
     };
-    for name in select(&args.name)? {
-        let (results, secs) = reproduce_one(name, &opts)?;
-        eprintln!(
-            "{name}: {secs:.1} s, results in {}",
-            opts.out.join(name).display()
-        );
-        print!("{}", output::table(&results));
+    for item in select(&args.name)? {
+        match item {
+            Reproducible::Experiment(name) => {
+                let (results, secs) = reproduce_one(name, &opts)?;
+                let dir = opts.out.join(name);
+                eprintln!("{name}: {secs:.1} s, results in {}", dir.display());
+                print!("{}", output::table(&results));
+            }
+            Reproducible::Study(name) => {
+                let (results, secs) = reproduce_study(name, &opts)?;
+                let dir = opts.out.join("studies").join(name);
+                eprintln!("{name}: {secs:.1} s, results in {}", dir.display());
+                print!("{}", sweep::output::table(&results));
+            }
+        }
     }
+    Ok(())
+}
+
+fn run_sweep(args: SweepArgs) -> anyhow::Result<()> {
+    args.common.apply()?;
+    let prepared = if study::is_study_file(&args.scenario) {
+        if !args.set.is_empty() {
+            return Err(SweepError::Study {
+                path: args.scenario.into(),
+                reason: "a study file carries its own parameters; give no --set".into(),
+            }
+            .into());
+        }
+        Study::load(std::path::Path::new(&args.scenario))?.prepare(args.trials)?
+    } else {
+        let source = Source::file_or_shipped(&args.scenario)?;
+        sweep::prepare(&source, &args.set, args.trials)?
+    };
+    let opts = SweepOptions {
+        out: args.out,
+        resume: args.resume,
+        mode: args.mode,
+        progress: !args.common.quiet,
+        force: args.common.force,
+    };
+    let started = std::time::Instant::now();
+    let results = sweep::run_sweep(&prepared, &opts)?;
+    eprintln!(
+        "{}: {} point(s) ({} resumed) in {:.1} s, results in {}",
+        results.scenario,
+        results.points.len(),
+        results.resumed,
+        started.elapsed().as_secs_f64(),
+        opts.out.display()
+    );
+    print!("{}", sweep::output::table(&results));
     Ok(())
 }
 

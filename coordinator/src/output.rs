@@ -109,7 +109,8 @@ const PATH_TICKS: usize = 2000;
 const CURVE_POINTS: usize = 1500;
 
 /// Writes the run's pictures: the trial-averaged max-age curves against the
-/// lower bound, every trial's worst age, and the first trial's paths.
+/// lower bound (with a marker at each planned failure and partition),
+/// every trial's worst age, and the first trial's paths.
 pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     use crate::plot;
     let s = &results.summary;
@@ -133,13 +134,20 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
         })
         .collect();
     let title = format!("{}: max age, mean of {} trial(s)", s.scenario, s.trials);
-    plot::curves(
+    // Planned failures and partitions, where the curve is expected to move.
+    let marks: Vec<plot::VLine> = results
+        .events
+        .iter()
+        .map(|e| (e.label(), e.tick as f64))
+        .collect();
+    plot::curves_marked(
         dir.join("max_age"),
         &title,
         "tick",
         "max age (ticks)",
         &curves,
         &bound,
+        &marks,
     )?;
     if s.trials > 1 {
         let per: Vec<(String, Vec<f64>)> = s

@@ -1,5 +1,5 @@
 //! Figures of a run or an experiment, each written as `<stem>.png` and
-//! `<stem>.svg`. There are four kinds, one file each:
+//! `<stem>.svg`. There are five kinds, one file each:
 //! - [`curves`]: lines against a continuous x (max age against tick,
 //!   averaged over trials, one line per policy), with dashed horizontal
 //!   reference lines such as a lower bound (the paper's Figs 8, 12-15);
@@ -8,7 +8,10 @@
 //! - [`paths`]: the UAV tracks over the grid, optionally with the
 //!   rectangles of a space decomposition (Figs 7, 11);
 //! - [`bars`]: grouped bars, one group per swarm size and one bar per
-//!   policy (Tables 1, 2 and Figs 17-19).
+//!   policy (Tables 1, 2 and Figs 17-19);
+//! - [`errorbars`]: a figure against a swept parameter, mean ± spread per
+//!   series, with reference curves such as a lower bound that moves with
+//!   it (`surveil sweep`).
 //!
 //! The functions take plain data, so they can plot anything an experiment
 //! summarises. Text is drawn with DejaVu Sans, shipped in `assets/fonts`
@@ -17,12 +20,14 @@
 
 mod bars;
 mod curves;
+mod errorbars;
 mod marks;
 mod paths;
 mod per_trial;
 
 pub use bars::bars;
-pub use curves::curves;
+pub use curves::{curves, curves_marked};
+pub use errorbars::{Bar, errorbars};
 pub use paths::{PATHS_SIZE, Rect, paths};
 pub use per_trial::per_trial;
 
@@ -32,6 +37,14 @@ use plotters::style::{FontDesc, FontFamily, FontStyle, register_font};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
+
+/// How every figure, table and summary names a UAV: by the id the
+/// scenario gives it (`[[failures]] uav = 2` is "UAV 2"), ids counting
+/// from 0 as in the scenario file, so a picture and the file that made it
+/// agree.
+pub fn uav_label(id: surveil_world::messages::UavId) -> String {
+    format!("UAV {id}")
+}
 
 /// Pixel size of the line, per-trial and bar charts. 960 × 600 (16:10)
 /// leaves room for 50 trials along x and stays legible when a page or a
@@ -45,6 +58,9 @@ pub type Series<T> = (String, Vec<T>);
 
 /// A horizontal reference line: its legend label and its height.
 pub type HLine = (String, f64);
+
+/// A vertical event marker: its label and its x (the tick of a crash).
+pub type VLine = (String, f64);
 
 /// Why a figure could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -306,7 +322,7 @@ fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>
 }
 
 #[cfg(test)]
-mod test_support;
+pub(crate) mod test_support;
 
 #[cfg(test)]
 mod tests {

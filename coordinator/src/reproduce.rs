@@ -1,9 +1,12 @@
 //! `surveil reproduce`: regenerate the shipped experiments into a results
 //! folder, one sub-folder each, optionally re-tuning the weights files
-//! they use first.
+//! they use first; and the shipped studies (sweeps, [`crate::sweep::study`])
+//! into `studies/NAME/` of the same folder.
 
 use crate::experiment::{RunOptions, RunResults, run_scenario};
 use crate::scenario::Scenario;
+use crate::sweep::study::{self, Study};
+use crate::sweep::{SweepOptions, SweepResults, run_sweep};
 use crate::tune::{TuneOptions, tune_scenario};
 use crate::{catalog, output};
 use std::path::{Path, PathBuf};
@@ -16,24 +19,48 @@ pub struct UnknownExperiment {
     pub known: String,
 }
 
-/// The experiments `name` stands for: `all`, one experiment, or a group
-/// (`table1` is every `table1-*`).
-pub fn select(name: &str) -> Result<Vec<&'static str>, UnknownExperiment> {
-    let all = catalog::EXPERIMENTS.iter().map(|(n, _)| *n);
-    if name == "all" {
-        return Ok(all.collect());
+/// One thing `surveil reproduce` regenerates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reproducible {
+    /// One of the paper's experiments ([`catalog::EXPERIMENTS`]).
+    Experiment(&'static str),
+    /// A study ([`study::STUDIES`]).
+    Study(&'static str),
+}
+
+/// What `name` stands for: `all` (the paper's experiments, then the
+/// studies), `paper`, `studies`, one experiment or study, or a group of
+/// experiments (`table1` is every `table1-*`).
+pub fn select(name: &str) -> Result<Vec<Reproducible>, UnknownExperiment> {
+    let paper = catalog::EXPERIMENTS
+        .iter()
+        .map(|(n, _)| Reproducible::Experiment(n));
+    let studies = study::names().map(Reproducible::Study);
+    match name {
+        "all" => return Ok(paper.chain(studies).collect()),
+        "paper" => return Ok(paper.collect()),
+        "studies" => return Ok(studies.collect()),
+        _ => {}
     }
     if let Some((n, _)) = catalog::EXPERIMENTS.iter().find(|(n, _)| *n == name) {
-        return Ok(vec![*n]);
+        return Ok(vec![Reproducible::Experiment(n)]);
     }
-    let group: Vec<&str> = all
-        .clone()
-        .filter(|n| n.starts_with(&format!("{name}-")))
+    if let Some(n) = study::names().find(|n| *n == name) {
+        return Ok(vec![Reproducible::Study(n)]);
+    }
+    let group: Vec<Reproducible> = catalog::EXPERIMENTS
+        .iter()
+        .filter(|(n, _)| n.starts_with(&format!("{name}-")))
+        .map(|(n, _)| Reproducible::Experiment(n))
         .collect();
     if group.is_empty() {
+        let names = catalog::EXPERIMENTS.iter().map(|(n, _)| *n);
+        let known = names
+            .chain(study::names())
+            .chain(["paper", "studies", "all"]);
         return Err(UnknownExperiment {
             name: name.to_owned(),
-            known: all.chain(["all"]).collect::<Vec<_>>().join(", "),
+            known: known.collect::<Vec<_>>().join(", "),
         });
     }
     Ok(group)
@@ -71,6 +98,28 @@ pub fn reproduce_one(name: &str, opts: &ReproduceOptions) -> anyhow::Result<(Run
     let started = std::time::Instant::now();
     let results = run_scenario(&sc, name, &run)?;
     output::write_all(&results, &opts.out.join(name))?;
+    Ok((results, started.elapsed().as_secs_f64()))
+}
+
+/// Runs one shipped study from scratch into `opts.out/studies/NAME/`
+/// (`opts.trials` replaces the study's trials, `retune` does not apply:
+/// studies use the weights compiled into the binary); returns its results
+/// and the wall time in seconds.
+pub fn reproduce_study(name: &str, opts: &ReproduceOptions) -> anyhow::Result<(SweepResults, f64)> {
+    let study = Study::shipped(name).ok_or_else(|| UnknownExperiment {
+        name: name.to_owned(),
+        known: study::names().collect::<Vec<_>>().join(", "),
+    })??;
+    let sweep = study.prepare(opts.trials)?;
+    let run = SweepOptions {
+        out: opts.out.join("studies").join(name),
+        resume: false,
+        mode: crate::run::RunMode::Inline,
+        progress: opts.progress,
+        force: opts.force,
+    };
+    let started = std::time::Instant::now();
+    let results = run_sweep(&sweep, &run)?;
     Ok((results, started.elapsed().as_secs_f64()))
 }
 
@@ -137,13 +186,31 @@ mod tests {
 
     #[test]
     fn groups_expand_and_unknown_names_list_the_known() {
+        use Reproducible::{Experiment as E, Study as S};
         assert_eq!(
             select("table1").unwrap(),
-            ["table1-3", "table1-5", "table1-10"]
+            [E("table1-3"), E("table1-5"), E("table1-10")]
         );
-        assert_eq!(select("fig8").unwrap(), ["fig8"]);
-        assert!(select("all").unwrap().len() >= 20);
+        assert_eq!(select("fig8").unwrap(), [E("fig8")]);
+        assert_eq!(select("run-length").unwrap(), [S("run-length")]);
         let e = select("fig99").unwrap_err().to_string();
         assert!(e.contains("fig99") && e.contains("fig8"), "{e}");
+        assert!(e.contains("run-length") && e.contains("studies"), "{e}");
+    }
+
+    #[test]
+    fn all_is_the_paper_then_the_studies() {
+        let all = select("all").unwrap();
+        let paper = select("paper").unwrap();
+        let studies = select("studies").unwrap();
+        assert_eq!(paper.len(), catalog::EXPERIMENTS.len());
+        assert!(
+            paper
+                .iter()
+                .all(|r| matches!(r, Reproducible::Experiment(_)))
+        );
+        assert!(!studies.is_empty());
+        assert!(studies.iter().all(|r| matches!(r, Reproducible::Study(_))));
+        assert_eq!(all, [paper, studies].concat());
     }
 }

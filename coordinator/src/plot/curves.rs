@@ -1,12 +1,13 @@
 //! Line charts: one line per series against a continuous x, plus dashed
 //! horizontal reference lines (the paper's max-age-against-tick figures
-//! with their lower bound, Figs 8 and 12-15).
+//! with their lower bound, Figs 8 and 12-15) and labelled vertical
+//! markers at events (a UAV's crash, a partition's heal).
 
 use super::marks::{DashSample, dash, hline_colour};
 use super::{
     CHART_SIZE, DESC_PX, Figure, HLine, LABEL_PX, LEGEND_SAMPLE, LIGHT_GREY, PlotError, Series,
-    chart_builder, draw_legend, extent, legend_height, plot_dims, render, series_colour, text,
-    tick_label, y_axis,
+    VLine, chart_builder, draw_legend, extent, legend_height, plot_dims, render, series_colour,
+    text, tick_label, y_axis,
 };
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -29,6 +30,23 @@ pub fn curves(
     y_label: &str,
     series: &[Series<(f64, f64)>],
     hlines: &[HLine],
+) -> Result<(), PlotError> {
+    curves_marked(path_stem, title, x_label, y_label, series, hlines, &[])
+}
+
+/// As [`curves`], with a dotted vertical marker at each of `marks`
+/// (`(label, x)`), its label written beside it near the bottom of the
+/// plot, where max-age curves leave room once the first sweep is over.
+/// Labels of neighbouring markers go on three staggered rows so that
+/// close events stay readable; a mark outside the x range is not drawn.
+pub fn curves_marked(
+    path_stem: impl AsRef<Path>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series<(f64, f64)>],
+    hlines: &[HLine],
+    marks: &[VLine],
 ) -> Result<(), PlotError> {
     let stem = path_stem.as_ref();
     let finite = |&(x, y): &(f64, f64)| x.is_finite() && y.is_finite();
@@ -56,6 +74,7 @@ pub fn curves(
         y_label,
         series,
         hlines,
+        marks,
         x_range,
         y_data: (y_lo, y_hi),
     };
@@ -68,6 +87,7 @@ struct Curves<'a> {
     y_label: &'a str,
     series: &'a [Series<(f64, f64)>],
     hlines: &'a [HLine],
+    marks: &'a [VLine],
     x_range: std::ops::Range<f64>,
     y_data: (f64, f64),
 }
@@ -120,6 +140,7 @@ impl Figure for Curves<'_> {
                 });
         }
 
+        draw_marks(&mut chart, self.marks)?;
         let (x0, x1) = (self.x_range.start, self.x_range.end);
         for (i, (label, y)) in self.hlines.iter().enumerate() {
             if !y.is_finite() {
@@ -142,6 +163,39 @@ impl Figure for Curves<'_> {
         }
         draw_legend(&mut chart)
     }
+}
+
+/// Grey of the event markers: visible across the curves, not a series.
+const MARK_GREY: RGBColor = RGBColor(110, 110, 110);
+
+/// Draws the vertical markers and their labels (see [`curves_marked`]).
+fn draw_marks<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    marks: &[VLine],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (xr, yr) = (chart.x_range(), chart.y_range());
+    let span = yr.end - yr.start;
+    let label = text(LABEL_PX).color(&MARK_GREY);
+    let inside = marks
+        .iter()
+        .filter(|(_, x)| x.is_finite() && xr.contains(x));
+    for (row, (name, x)) in inside.enumerate() {
+        let x = *x;
+        chart.draw_series(DashedLineSeries::new(
+            [(x, yr.start), (x, yr.end)],
+            3,
+            3,
+            MARK_GREY.stroke_width(1),
+        ))?;
+        let y = yr.start + span * (0.04 + 0.06 * (row % 3) as f64);
+        let at = EmptyElement::at((x, y)) + Text::new(name.clone(), (4, -8), label.clone());
+        chart.draw_series([at])?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -198,6 +252,30 @@ mod tests {
             "{err}"
         );
         assert!(!stem.with_extension("png").exists());
+    }
+
+    #[test]
+    fn event_markers_are_drawn_with_their_labels() {
+        let dir = Scratch::new("curves-marks");
+        let stem = dir.stem("marked");
+        let (series, hlines) = fig12_like();
+        let marks = vec![
+            ("UAV 2 crash".to_string(), 500.0),
+            ("partition heals".to_string(), 900.0),
+            ("after the end".to_string(), 5000.0),
+        ];
+        let title = "Marked";
+        curves_marked(&stem, title, "tick", "max age", &series, &hlines, &marks).unwrap();
+        check_outputs(
+            &stem,
+            CHART_SIZE,
+            &[title, "UAV 2 crash", "partition heals"],
+        );
+        let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
+        assert!(!svg.contains("after the end"), "a mark beyond the x range");
+        if let Some(eyes) = keep_for_eyes("curves_marked") {
+            curves_marked(eyes, title, "tick", "max age", &series, &hlines, &marks).unwrap();
+        }
     }
 
     #[test]

@@ -37,7 +37,8 @@ pub type Rect = (f64, f64, f64, f64);
 /// Writes a picture of `paths` over `grid` to `<path_stem>.png` and
 /// `<path_stem>.svg` ([`PATHS_SIZE`] pixels).
 ///
-/// `paths[k]` is UAV `k`'s positions in order; its first point is marked
+/// `paths[k]` is the positions of the UAV with id `k`, in order (the
+/// legend names it by that id, [`super::uav_label`]); its first point is marked
 /// with a filled circle and its last with a cross. Each of `partitions`
 /// is outlined in dark grey; corners given in the wrong order are
 /// swapped. The legend lists UAVs while they fit in the strip, then "+n
@@ -204,7 +205,7 @@ fn draw_key<DB: DrawingBackend>(
             colour.stroke_width(3),
         ))?;
         area.draw(&Text::new(
-            format!("UAV {}", k + 1),
+            super::uav_label(k as surveil_world::messages::UavId),
             (text_x, y),
             label.clone(),
         ))?;
@@ -271,7 +272,16 @@ mod tests {
         let title = "Paths of 2 UAVs with space decomposition";
         let tracks = two_sweeps(&grid);
         paths(&stem, title, &grid, &tracks, Some(&halves)).unwrap();
-        check_outputs(&stem, PATHS_SIZE, &[title, "UAV 2", "start", "partition"]);
+        check_outputs(
+            &stem,
+            PATHS_SIZE,
+            &[title, "UAV 0", "UAV 1", "start", "partition"],
+        );
+        // UAVs are named by their scenario ids, which start at 0: two UAVs
+        // are 0 and 1, and no "UAV 2" (a failure of `uav = 2` would then
+        // be drawn as someone else).
+        let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
+        assert!(!svg.contains("UAV 2"), "a third UAV in the legend");
         if let Some(eyes) = keep_for_eyes("paths") {
             paths(eyes, title, &grid, &tracks, Some(&halves)).unwrap();
         }
@@ -286,7 +296,7 @@ mod tests {
             .map(|k| vec![Point::new(f64::from(k % 40), 1.0), Point::new(20.0, 9.0)])
             .collect();
         paths(&stem, "sixty", &grid, &tracks, None).unwrap();
-        check_outputs(&stem, PATHS_SIZE, &["sixty", "more", "UAV 1"]);
+        check_outputs(&stem, PATHS_SIZE, &["sixty", "more", "UAV 0", "UAV 1"]);
         if let Some(eyes) = keep_for_eyes("paths_many") {
             paths(eyes, "sixty", &grid, &tracks, None).unwrap();
         }
