@@ -180,46 +180,39 @@ fn resume_takes_saved_points_as_they_are_and_refuses_another_sweep() {
     let file = scenario(&dir, 200, "");
     let out = dir.join("out");
     let (file, out_s) = (file.to_str().unwrap(), out.to_str().unwrap());
-    let args = [
-        "sweep",
-        file,
-        "--set",
-        "ticks=150,200",
-        "--quiet",
-        "--out",
-        out_s,
-    ];
-    ok(&surveil(&args));
-    // A saved point is reused, not run again: an edit of it shows.
+    let sweep = |ticks: &str, resume: bool| {
+        let mut a = vec!["sweep", file, "--set", ticks, "--quiet", "--out", out_s];
+        if resume {
+            a.push("--resume");
+        }
+        surveil(&a)
+    };
+    ok(&sweep("ticks=150,200,250", false));
+    let whole = read(&out.join("sweep.json"));
+    // A missing point before saved ones is run again and takes its place.
     let p0 = out.join("points/000.json");
+    std::fs::remove_file(&p0).unwrap();
+    let o = sweep("ticks=150,200,250", true);
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("(2 resumed)"));
+    assert_eq!(read(&out.join("sweep.json")), whole, "resumed out of order");
+    // A saved point is reused, not run again: an edit of it shows.
     let text = String::from_utf8(read(&p0)).unwrap();
     let edited = text.replacen("\"worst_age_mean\": ", "\"worst_age_mean\": 1234", 1);
     std::fs::write(&p0, edited).unwrap();
-    let o = surveil(&[&args[..], &["--resume"]].concat());
+    let o = sweep("ticks=150,200,250", true);
     ok(&o);
-    assert!(String::from_utf8_lossy(&o.stderr).contains("(2 resumed)"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("(3 resumed)"));
     let json = String::from_utf8(read(&out.join("sweep.json"))).unwrap();
     assert!(json.contains("\"worst_age_mean\": 1234"), "{json}");
 
     let before = read(&out.join("sweep.json"));
-    let other = [
-        "sweep",
-        file,
-        "--set",
-        "ticks=150,300",
-        "--quiet",
-        "--out",
-        out_s,
-        "--resume",
-    ];
-    let o = surveil(&other);
+    let o = sweep("ticks=150,300,250", true);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    assert!(
-        err.contains("--resume") && err.contains("ticks=150,200"),
-        "{err}"
-    );
+    let named = err.contains("--resume") && err.contains("ticks=150,200,250");
+    assert!(named, "{err}");
     assert_eq!(
         read(&out.join("sweep.json")),
         before,
