@@ -7,7 +7,8 @@
 //! copy and the world's true map (8 bytes a cell each), the per-tick
 //! series of every trial (kept until the summary is written: 16 bytes a
 //! tick), the recorded paths of each variant's first trial (16 bytes per
-//! UAV per tick), and in processes mode the fixed cost of each process.
+//! UAV per tick), the latency samples of the concurrent modes (8 bytes a
+//! tick) and in processes mode the fixed cost of each process.
 
 use crate::run::RunMode;
 use crate::scenario::Scenario;
@@ -16,6 +17,9 @@ use crate::scenario::Scenario;
 pub const MAP_BYTES_PER_CELL: u64 = 8;
 /// Bytes per tick of one trial's series (max age and mean age).
 pub const SERIES_BYTES_PER_TICK: u64 = 16;
+/// Bytes per tick of the latency samples the concurrent modes keep while
+/// a trial runs.
+pub const LATENCY_BYTES_PER_TICK: u64 = 8;
 /// Resident memory of one child process before its map: the binary, the
 /// iceoryx2 segments it maps, its stacks. About 16 MB was measured for an
 /// agent of a 25×25 run.
@@ -82,7 +86,8 @@ pub fn estimate(sc: &Scenario, trials: u32, parallel: usize, mode: RunMode) -> E
         bytes: maps
             .saturating_add(series)
             .saturating_add(paths)
-            .saturating_add(processes),
+            .saturating_add(processes)
+            .saturating_add(latency),
         maps,
     }
 }

@@ -46,7 +46,9 @@ pub fn drive_world<L: WorldLink>(
     let mut referee = Referee::new(plan, n);
     link.wait_ready(READY_TIMEOUT)?;
     let deadline = Duration::from_millis(setup.deadline_ms);
-    let mut latency = Vec::with_capacity(setup.world.ticks.max(0) as usize);
+    // One sample per tick, grown as needed: reserving `ticks` up front would
+    // take 800 MB before tick 0 of a 100-million-tick run.
+    let mut latency = Vec::with_capacity(setup.world.ticks.clamp(0, 1 << 16) as usize);
     let mut detection = vec![];
     let mut injected: Vec<Option<Instant>> = vec![None; n];
     let mut commands: Vec<Command> = Vec::with_capacity(n);
