@@ -82,6 +82,12 @@ pub fn estimate(sc: &Scenario, trials: u32, parallel: usize, mode: RunMode) -> E
             .saturating_mul(PROCESS_BYTES),
         _ => 0,
     };
+    let latency = match mode {
+        RunMode::Inline => 0,
+        _ => at_once
+            .saturating_mul(ticks)
+            .saturating_mul(LATENCY_BYTES_PER_TICK),
+    };
     Estimate {
         bytes: maps
             .saturating_add(series)
