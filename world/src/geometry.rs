@@ -37,6 +37,23 @@ pub struct Pose {
     pub heading: f64,
 }
 
+/// A position at an instant of a tick, as motion models report their
+/// flight: `at` is the fraction of the tick elapsed (0 = its start, 1 = its
+/// end). Between two consecutive timed points a vehicle is taken to fly
+/// the straight segment at uniform speed, which is what lets the sensor
+/// measure how long it stayed in a cell.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct TimedPoint {
+    pub at: f64,
+    pub pos: Point,
+}
+
+impl TimedPoint {
+    pub const fn new(at: f64, pos: Point) -> Self {
+        Self { at, pos }
+    }
+}
+
 /// Wraps an angle into (-π, π].
 pub fn wrap_angle(a: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;

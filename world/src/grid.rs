@@ -63,6 +63,17 @@ impl Grid {
         self.id(ix, iy)
     }
 
+    /// The square holding `p`, or `None` outside the (closed) target area.
+    /// Squares are half-open, `[ix·c, (ix+1)·c) × [iy·c, (iy+1)·c)`, as
+    /// [`Grid::cell_at`]'s floor says, except that the far edges belong to
+    /// the last column and row: so every point of the area lies in exactly
+    /// one square, and a point on a shared edge or corner deterministically
+    /// in the square above/right of it.
+    pub fn square_at(&self, p: Point) -> Option<CellId> {
+        let inside = (0.0..=self.width()).contains(&p.x) && (0.0..=self.height()).contains(&p.y);
+        inside.then(|| self.cell_at(p))
+    }
+
     /// Clamps a point into the target area.
     pub fn clamp(&self, p: Point) -> Point {
         Point::new(p.x.clamp(0.0, self.width()), p.y.clamp(0.0, self.height()))
@@ -103,6 +114,17 @@ mod tests {
             assert_eq!(g.id(ix, iy), id);
             assert_eq!(g.cell_at(g.centre(id)), id);
         }
+    }
+
+    #[test]
+    fn shared_edges_belong_to_the_square_above_and_right() {
+        let g = Grid::new(3, 2, 1.0);
+        assert_eq!(g.square_at(Point::new(1.0, 1.0)), Some(g.id(1, 1)));
+        assert_eq!(g.square_at(Point::new(0.5, 1.0)), Some(g.id(0, 1)));
+        assert_eq!(g.square_at(Point::new(3.0, 2.0)), Some(g.id(2, 1)));
+        assert_eq!(g.square_at(Point::new(0.0, 0.0)), Some(0));
+        assert_eq!(g.square_at(Point::new(-1e-12, 0.5)), None);
+        assert_eq!(g.square_at(Point::new(1.0, 2.0 + 1e-12)), None);
     }
 
     #[test]

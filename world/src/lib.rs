@@ -6,6 +6,7 @@
 
 pub mod age_map;
 pub mod aircraft;
+pub mod bound;
 pub mod dubins;
 pub mod failure;
 pub mod geometry;
@@ -18,6 +19,7 @@ pub mod sensor;
 pub mod world;
 
 pub use age_map::{AgeMap, Tick};
-pub use geometry::{Point, Pose};
+pub use bound::lower_bound;
+pub use geometry::{Point, Pose, TimedPoint};
 pub use grid::{CellId, Grid};
 pub use world::{World, WorldConfig};

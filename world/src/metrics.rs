@@ -1,11 +1,14 @@
 //! What a run measures.
 //!
-//! **Max age at tick t** is the largest age any cell has at `t`, taken
-//! *before* the sightings of tick `t` reset the cells they cover: a cell
-//! seen again after exactly `N` ticks counts as age `N`. A UAV that senses
-//! one new cell per tick over a cycle of `N` cells therefore peaks at
-//! exactly `N`, which is the paper's lower bound `cells / UAVs`.
-//! The mean age is taken at the same instant.
+//! **Max age at tick t** is the largest age any cell has just before the
+//! instant `t`, counting every sighting strictly before it, in whole ticks
+//! rounded up: a sighting at instant `τ` counts for tick `⌊τ⌋`
+//! ([`crate::sensor`]), so the world takes it after the credits of tick
+//! `t − 1` and before those falling exactly on `t`. A cell seen again
+//! after exactly `N` ticks counts as age `N`, and a UAV that senses one new
+//! cell per tick over a cycle of `N` cells peaks at exactly `N`, the
+//! lower bound of [`crate::bound`]. The mean age is taken at the same
+//! instant.
 
 use crate::age_map::Tick;
 use serde::{Deserialize, Serialize};

@@ -2,26 +2,31 @@
 //!
 //! One tick: [`World::tick_messages`] gives every live UAV its `Tick(t)`;
 //! the runtime collects their `Command(t)`s and hands them to
-//! [`World::step`], which flies every vehicle one tick, marks the swept
-//! cells in the true map at `t + 1`, records the metrics and advances.
-//! The world never reads a clock and does no I/O.
+//! [`World::step`], which flies every vehicle one tick, senses its flight
+//! by the dwell rule of [`crate::sensor`] (one sensing state per vehicle,
+//! since a visit spans ticks), marks the credits in the true map, records
+//! the metrics and advances. The world never reads a clock and does no I/O.
 
 use crate::age_map::{AgeMap, Tick};
-use crate::geometry::{Point, Pose};
+use crate::geometry::{Point, Pose, TimedPoint};
 use crate::grid::Grid;
 use crate::messages::{Command, TickMsg, UavId};
 use crate::metrics::Series;
 use crate::motion::{Motion, MotionSpec};
-use crate::sensor::Sweep;
+use crate::sensor::{DwellSensor, Sweep};
 use serde::{Deserialize, Serialize};
 
 /// The physical setting of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WorldConfig {
     pub grid: Grid,
-    /// Radius of the sensor footprint disc.
+    /// Radius of the paper's sensor footprint. The world's sensing does not
+    /// use it (the footprint is the cell, see [`crate::sensor`]); it is
+    /// kept because scenarios and agents carry it, and it sets the default
+    /// cell side `2·r_sensor`.
     pub r_sensor: f64,
-    /// Speed in length units per tick.
+    /// Speed in length units per tick; with the cell side it sets the
+    /// dwell a sighting needs, `cell / speed` ticks.
     pub speed: f64,
     pub motion: MotionSpec,
     /// Number of ticks to run.
@@ -33,7 +38,9 @@ struct Vehicle {
     alive: bool,
     /// Last commanded target; held when a command is missing.
     target: Point,
-    /// Cells swept during the last integration (sent in the next Tick).
+    /// Dwell state of the vehicle's current visit.
+    sensor: DwellSensor,
+    /// Credits of the last integration (sent in the next Tick).
     sweep: Sweep,
 }
 
@@ -45,12 +52,13 @@ pub struct World {
     series: Series,
     /// End-of-tick positions per UAV, when recording.
     paths: Option<Vec<Vec<Point>>>,
-    scratch: Vec<Point>,
+    scratch: Vec<TimedPoint>,
 }
 
 impl World {
-    /// A world at tick 0 with the UAVs at `starts`; the cells under each
-    /// start position are seen at tick 0.
+    /// A world at tick 0 with the UAVs at `starts`; the cell under each
+    /// start position is seen at tick 0, and the dwell of that first visit
+    /// starts from zero (see [`crate::sensor`]).
     pub fn new(cfg: WorldConfig, starts: &[Pose], initial: AgeMap) -> Self {
         assert_eq!(
             initial.len(),
@@ -61,7 +69,11 @@ impl World {
         let vehicles = starts
             .iter()
             .map(|&p| {
-                let sweep = Sweep::of_path(&cfg.grid, &[p.pos], cfg.r_sensor);
+                let sensor = DwellSensor::new(&cfg.grid, cfg.speed, p.pos);
+                let sweep = Sweep {
+                    end: sensor.cell().into_iter().collect(),
+                    passed: vec![],
+                };
                 for &c in &sweep.end {
                     truth.see(c, 0);
                 }
@@ -69,6 +81,7 @@ impl World {
                     motion: cfg.motion.build(p, cfg.speed),
                     alive: true,
                     target: p.pos,
+                    sensor,
                     sweep,
                 }
             })
@@ -181,18 +194,14 @@ impl World {
             }
         }
         let next = self.now + 1;
-        // Ages seen by this tick's sightings are measured before they reset.
-        self.series
-            .push(self.truth.max_age(next), self.truth.mean_age(next));
         for (i, v) in self.vehicles.iter_mut().enumerate() {
             if !v.alive {
-                v.sweep = Sweep::default();
+                v.sweep.clear();
                 continue;
             }
             self.scratch.clear();
             v.motion.advance(v.target, &mut self.scratch);
-            v.sweep
-                .fill(&self.cfg.grid, &self.scratch, self.cfg.r_sensor);
+            v.sensor.sense(&self.cfg.grid, &self.scratch, &mut v.sweep);
             if let Some(paths) = &mut self.paths {
                 paths[i].push(v.motion.pose().pos);
             }
@@ -201,6 +210,13 @@ impl World {
             for &c in &v.sweep.passed {
                 self.truth.see(c, self.now);
             }
+        }
+        // The max age of tick `next` is the age just before instant `next`
+        // of everything seen strictly before it: after this tick's `passed`
+        // credits (instants in [now, next)), before its `end` ones.
+        self.series
+            .push(self.truth.max_age(next), self.truth.mean_age(next));
+        for v in &self.vehicles {
             for &c in &v.sweep.end {
                 self.truth.see(c, next);
             }
@@ -214,19 +230,80 @@ mod tests {
     use super::*;
 
     fn world(n: u32) -> World {
-        let grid = Grid::new(n, 1, 1.0);
+        world_on(Grid::new(n, 1, 1.0), 1.0, 100)
+    }
+
+    fn world_on(grid: Grid, speed: f64, ticks: Tick) -> World {
         let cfg = WorldConfig {
             grid,
             r_sensor: 0.5,
-            speed: 1.0,
+            speed,
             motion: MotionSpec::Kinematic,
-            ticks: 100,
+            ticks,
         };
         let start = Pose {
             pos: grid.centre(0),
             heading: 0.0,
         };
         World::new(cfg, &[start], AgeMap::for_grid(&grid))
+    }
+
+    /// The cells of a 4×4 grid in a closed tour (a Hamiltonian cycle from
+    /// cell 0): along row 0, serpentine over columns 1–3 of rows 1–3, and
+    /// back down column 0.
+    fn cycle_4x4() -> Vec<(u32, u32)> {
+        let mut c = vec![];
+        for ix in 0..4 {
+            c.push((ix, 0));
+        }
+        for iy in 1..4 {
+            let row: Vec<u32> = if iy % 2 == 1 {
+                (1..4).rev().collect()
+            } else {
+                (1..4).collect()
+            };
+            c.extend(row.into_iter().map(|ix| (ix, iy)));
+        }
+        for iy in (1..4).rev() {
+            c.push((0, iy));
+        }
+        c
+    }
+
+    /// Flies the 4×4 tour centre to centre at `speed` (cells per tick),
+    /// commanding each centre until it is reached; returns the worst age
+    /// after a warm-up of two tours.
+    fn cycle_worst_age(speed: f64) -> Tick {
+        let grid = Grid::new(4, 4, 1.0);
+        let tour = cycle_4x4();
+        let mut w = world_on(grid, speed, 400);
+        let mut k = 1;
+        while !w.finished() {
+            let (ix, iy) = tour[k % tour.len()];
+            let target = grid.centre_of(ix, iy);
+            if w.pose(0).pos == target {
+                k += 1;
+            }
+            let (ix, iy) = tour[k % tour.len()];
+            w.step(&[Command {
+                t: w.now(),
+                uav: 0,
+                target: grid.centre_of(ix, iy),
+                plan_hash: 0,
+            }]);
+        }
+        w.series().summarise(100).worst_age
+    }
+
+    /// A perfect cycle of N = 16 cells at one cell per tick peaks at
+    /// exactly N (the bound), and at half a cell per tick at 2N: each
+    /// cell is credited the instant the UAV leaves it, one tour apart, and
+    /// the max age is read just before the instant that credits it.
+    #[test]
+    fn perfect_cycle_peaks_at_exactly_the_bound() {
+        assert_eq!(cycle_4x4().len(), 16);
+        assert_eq!(cycle_worst_age(1.0), 16);
+        assert_eq!(cycle_worst_age(0.5), 32);
     }
 
     /// Sweeping a row of N cells back and forth: the far cells wait
@@ -267,7 +344,9 @@ mod tests {
         }]);
         w.step(&[]);
         assert_eq!(w.pose(0).pos, w.grid().centre(2));
-        assert_eq!(w.tick_message(0).seen, vec![2]);
+        // Cell 1 was left at 1.5 after a full crossing; cell 2, entered at
+        // 1.5, is only half crossed at tick 2.
+        assert_eq!(w.tick_message(0).seen, Vec::<u32>::new());
         assert_eq!(w.tick_message(0).passed, vec![1]);
     }
 }

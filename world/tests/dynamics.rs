@@ -150,7 +150,7 @@ fn lqr_tracker_reaches_targets_all_around() {
                 m.advance(target, &mut path);
                 let d = path
                     .windows(2)
-                    .map(|w| dist_point_segment(target, w[0], w[1]))
+                    .map(|w| dist_point_segment(target, w[0].pos, w[1].pos))
                     .fold(f64::INFINITY, f64::min);
                 best = best.min(d);
             }
@@ -180,7 +180,7 @@ fn lqr_tracker_holds_trim_and_respects_the_turn_limit() {
     }
     // Curvature from consecutive sub-step points never beats R_min by 1 %.
     for w in path.windows(3) {
-        let (a, b, c) = (w[0], w[1], w[2]);
+        let (a, b, c) = (w[0].pos, w[1].pos, w[2].pos);
         let area2 = ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)).abs();
         if area2 > 1e-12 {
             let r = a.dist(b) * b.dist(c) * c.dist(a) / (2.0 * area2);
@@ -203,7 +203,7 @@ fn lqr_tracker_reaches_a_target_inside_its_turn_circle() {
     }
     let best = path
         .windows(2)
-        .map(|w| dist_point_segment(target, w[0], w[1]))
+        .map(|w| dist_point_segment(target, w[0].pos, w[1].pos))
         .fold(f64::INFINITY, f64::min);
     assert!(best < 0.5, "closest {best:.2} m");
 }

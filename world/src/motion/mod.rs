@@ -21,7 +21,7 @@ pub mod rk4;
 pub mod side_force;
 
 use crate::aircraft::isa_density;
-use crate::geometry::{Point, Pose};
+use crate::geometry::{Point, Pose, TimedPoint};
 use serde::{Deserialize, Serialize};
 
 pub use side_force::Controller;
@@ -30,10 +30,15 @@ pub use side_force::Controller;
 pub trait Motion: Send {
     /// Current pose.
     fn pose(&self) -> Pose;
-    /// Flies one tick toward `target`, appending to `path` the positions
-    /// along the way (the first is the start, the last the end) so the
-    /// sensor can sweep the flown path.
-    fn advance(&mut self, target: Point, path: &mut Vec<Point>);
+    /// Flies one tick toward `target`, appending to `path` the timed
+    /// positions along the way: the first at `at = 0` (the start), the last
+    /// at `at = 1` (the end), `at` never decreasing, and between two
+    /// consecutive points the straight segment flown at uniform speed. The
+    /// sensor credits a cell by the time spent in it
+    /// ([`crate::sensor`]), so the instants matter as much as the places:
+    /// a vehicle that stops on its target mid-tick reports when it
+    /// arrived and that it stayed there until the end.
+    fn advance(&mut self, target: Point, path: &mut Vec<TimedPoint>);
 }
 
 /// One second per tick: the paper's time step.

@@ -22,7 +22,7 @@ use super::Motion;
 use super::lqr;
 use super::rk4;
 use crate::aircraft::{Airframe, G, isa_density};
-use crate::geometry::{Point, Pose, wrap_angle};
+use crate::geometry::{Point, Pose, TimedPoint, wrap_angle};
 use nalgebra::{Matrix3, Matrix3x6, Matrix6, Matrix6x3, Vector3, Vector6};
 use std::f64::consts::FRAC_PI_2;
 
@@ -354,9 +354,12 @@ impl Motion for PointMass {
         }
     }
 
-    fn advance(&mut self, target: Point, path: &mut Vec<Point>) {
+    /// Reports the position after every RK4 sub-step, at its instant
+    /// `(k+1)/substeps`: the integrator's points are exact in time, and
+    /// between them the sensor takes the chord.
+    fn advance(&mut self, target: Point, path: &mut Vec<TimedPoint>) {
         let start = self.pose();
-        path.push(start.pos);
+        path.push(TimedPoint::new(0.0, start.pos));
         let err = tracked_bearing(&start, target, self.r_turn, self.capture);
         let dir = start.heading + err;
         let (sd, cd) = dir.sin_cos();
@@ -375,7 +378,7 @@ impl Motion for PointMass {
                 .tracker
                 .controls(&self.params, k, &self.state, &reference, dir);
             self.step_open_loop(&c);
-            path.push(self.pose().pos);
+            path.push(TimedPoint::new((k + 1) as f64 / n as f64, self.pose().pos));
         }
     }
 }

@@ -22,7 +22,7 @@
 
 use super::Motion;
 use crate::dubins::{self, Kind};
-use crate::geometry::{Point, Pose, wrap_angle};
+use crate::geometry::{Point, Pose, TimedPoint, wrap_angle};
 use serde::{Deserialize, Serialize};
 
 /// How the side-force vehicle chooses its turn.
@@ -59,6 +59,9 @@ pub struct SideForce {
     controller: Controller,
     /// Largest |F_y| ever commanded, N (for tests and diagnostics).
     peak_side_force: f64,
+    /// Seconds flown since the start of the current tick, to time the
+    /// reported points.
+    clock: f64,
 }
 
 impl SideForce {
@@ -83,6 +86,7 @@ impl SideForce {
             substeps: substeps.max(1),
             controller,
             peak_side_force: 0.0,
+            clock: 0.0,
         }
     }
 
@@ -103,8 +107,9 @@ impl SideForce {
 
     /// Flies for `t` seconds at turn rate `rate` (rad/s, not checked
     /// against the limit: the controllers never exceed it), appending the
-    /// points along the way to `path`.
-    pub fn fly(&mut self, rate: f64, t: f64, path: &mut Vec<Point>) {
+    /// points along the way to `path`, timed as fractions of the tick since
+    /// its start (capped at 1: [`Motion::advance`] ends every tick on 1).
+    pub fn fly(&mut self, rate: f64, t: f64, path: &mut Vec<TimedPoint>) {
         if t <= 0.0 {
             return;
         }
@@ -124,12 +129,14 @@ impl SideForce {
                 )
             };
             self.pose.heading = wrap_angle(psi1);
-            path.push(self.pose.pos);
+            self.clock += dt;
+            let at = (self.clock / self.tick_seconds).min(1.0);
+            path.push(TimedPoint::new(at, self.pose.pos));
         }
     }
 
     /// One control sub-step of `h` seconds toward `target`.
-    fn substep(&mut self, target: Point, h: f64, path: &mut Vec<Point>) {
+    fn substep(&mut self, target: Point, h: f64, path: &mut Vec<TimedPoint>) {
         let mut left = h;
         let mut rate = 0.0;
         // A sub-step normally holds at most three segments (first arc,
@@ -186,11 +193,24 @@ impl Motion for SideForce {
         self.pose
     }
 
-    fn advance(&mut self, target: Point, path: &mut Vec<Point>) {
-        path.push(self.pose.pos);
+    /// The points are exact positions at exact instants; an arc is
+    /// reported every [`MAX_ARC_PER_POINT`] and the sensor takes the chord
+    /// between points (flown at uniform speed). The sub-steps' rounding
+    /// remainders (at most 1e-12 s each) are folded into the last point,
+    /// which is put at the tick's end.
+    fn advance(&mut self, target: Point, path: &mut Vec<TimedPoint>) {
+        self.clock = 0.0;
+        let first = path.len();
+        path.push(TimedPoint::new(0.0, self.pose.pos));
         let h = self.tick_seconds / self.substeps as f64;
         for _ in 0..self.substeps {
             self.substep(target, h, path);
+        }
+        if path.len() == first + 1 {
+            path.push(TimedPoint::new(1.0, self.pose.pos));
+        }
+        if let Some(last) = path.last_mut() {
+            last.at = 1.0;
         }
     }
 }
@@ -206,9 +226,9 @@ mod tests {
         SideForce::new(start, 5.0, 1.0, 5.0, controller, 1.0, 20)
     }
 
-    fn min_dist_to(path: &[Point], t: Point) -> f64 {
+    fn min_dist_to(path: &[TimedPoint], t: Point) -> f64 {
         path.windows(2)
-            .map(|w| dist_point_segment(t, w[0], w[1]))
+            .map(|w| dist_point_segment(t, w[0].pos, w[1].pos))
             .fold(f64::INFINITY, f64::min)
     }
 
@@ -221,7 +241,7 @@ mod tests {
         m.fly(m.rate_max, std::f64::consts::TAU, &mut path);
         let centre = Point::new(0.0, 5.0);
         for p in &path {
-            assert!((p.dist(centre) - 5.0).abs() < 1e-9);
+            assert!((p.pos.dist(centre) - 5.0).abs() < 1e-9);
         }
         assert!(m.pose().pos.dist(Point::default()) < 1e-9);
         assert!((m.peak_side_force() - 5.0).abs() < 1e-12);
@@ -232,9 +252,20 @@ mod tests {
         let mut m = table_two(Controller::MinDistance, Pose::default());
         let mut path = vec![];
         m.advance(Point::new(-20.0, 3.0), &mut path);
-        let flown: f64 = path.windows(2).map(|w| w[0].dist(w[1])).sum();
+        let flown: f64 = path.windows(2).map(|w| w[0].pos.dist(w[1].pos)).sum();
         // Chords of arcs are a little shorter than the arcs (≤ 0.2 %).
         assert!(flown <= 5.0 + 1e-9 && flown > 5.0 * 0.998, "{flown}");
+        // Timed from 0 to 1 at the constant speed: each chord's length
+        // over its duration is V, up to the chord/arc ratio.
+        assert_eq!((path[0].at, path.last().unwrap().at), (0.0, 1.0));
+        for w in path.windows(2) {
+            let dt = w[1].at - w[0].at;
+            assert!(dt >= 0.0);
+            if dt > 1e-9 {
+                let v = w[0].pos.dist(w[1].pos) / dt;
+                assert!(v <= 5.0 + 1e-6 && v > 5.0 * 0.998, "speed {v}");
+            }
+        }
     }
 
     proptest! {

@@ -18,16 +18,20 @@
 //!   the reactive policy actually covers this shape) at a cost of
 //!   `O(ticks × cells)` per rectangle.
 //!
-//! Ages are measured as `surveil_world::metrics` does: before the tick's
-//! sightings reset the cells they cover. The estimators ignore the other
-//! UAVs (each partition is watched by its own UAV alone).
+//! The simulation senses by the world's own dwell rule
+//! ([`surveil_world::sensor`]), chooses as the agents do (counting the
+//! square it is in as seen, see [`crate::agent`]), and measures ages as
+//! `surveil_world::metrics` does: the max age of tick `t + 1` after the
+//! credits counted for `t` and before those falling exactly on `t + 1`.
+//! The estimators ignore the other UAVs (each partition is watched by its
+//! own UAV alone).
 
 use crate::partition::Rect;
 use crate::policy::{Best, heading_change};
 use serde::{Deserialize, Serialize};
 use surveil_world::motion::Motion;
 use surveil_world::motion::kinematic::Kinematic;
-use surveil_world::sensor::Sweep;
+use surveil_world::sensor::{DwellSensor, Sweep};
 use surveil_world::{CellId, Grid, Point, Pose, Tick};
 
 /// Which estimate the partition optimizer minimises.
@@ -53,6 +57,8 @@ pub struct Estimator {
     pub grid: Grid,
     /// Length units per tick.
     pub speed: f64,
+    /// Carried for the policies; the simulated estimate senses by the
+    /// dwell rule, which does not use it.
     pub r_sensor: f64,
     /// Weight of the in-partition target policy, ticks per unit distance.
     pub w0: f64,
@@ -114,33 +120,36 @@ impl Estimator {
                 .then(|| ((iy - rect.y0) * rect.w + (ix - rect.x0)) as usize)
         };
         let mut last_seen = vec![0 as Tick; rect.len()];
-        let mut sweep = Sweep::of_path(g, &[from.pos], self.r_sensor);
+        let mut sensor = DwellSensor::new(g, self.speed, from.pos);
         let mut motion = Kinematic::new(from, self.speed);
+        let mut sweep = Sweep::default();
         let mut path = Vec::with_capacity(4);
         let mut worst = 0;
+        let see = |cells: &[CellId], at: Tick, last_seen: &mut [Tick]| {
+            for &c in cells {
+                if let Some(k) = local(c) {
+                    last_seen[k] = last_seen[k].max(at);
+                }
+            }
+        };
         for t in 0..horizon {
-            // Sightings of the last integration (at t = 0: the start).
-            for &c in &sweep.passed {
-                if let Some(k) = local(c) {
-                    last_seen[k] = last_seen[k].max(t - 1);
-                }
-            }
-            for &c in &sweep.end {
-                if let Some(k) = local(c) {
-                    last_seen[k] = t;
-                }
-            }
             let pose = motion.pose();
+            // The agents count the square they are in as seen now (see
+            // `crate::agent`); only the choice does here, not the measure.
+            let here = g.square_at(pose.pos);
             let target = choose_in_rect(g, rect, &pose, self.w0, |c| {
-                t - local(c).map_or(t, |k| last_seen[k])
+                let seen = if Some(c) == here { Some(t) } else { None };
+                t - seen.unwrap_or_else(|| local(c).map_or(t, |k| last_seen[k]))
             });
             path.clear();
             motion.advance(g.centre(target), &mut path);
-            sweep.fill(g, &path, self.r_sensor);
+            sensor.sense(g, &path, &mut sweep);
+            see(&sweep.passed, t, &mut last_seen);
             if t + 1 > settle {
                 let oldest = last_seen.iter().copied().min().unwrap_or(t + 1);
                 worst = worst.max(t + 1 - oldest);
             }
+            see(&sweep.end, t + 1, &mut last_seen);
         }
         worst
     }

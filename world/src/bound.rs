@@ -1,0 +1,97 @@
+//! The honest lower bound on the worst age.
+//!
+//! Under the dwell rule ([`crate::sensor`]) every sighting costs its UAV
+//! `c/V` ticks of time inside one square, and squares are disjoint: a UAV
+//! of speed `V` earns at most `V/c` sightings per tick, whatever path it
+//! flies. Every one of `N` cells needs a sighting in every stretch of `W`
+//! ticks if the worst age is `W`, so `N/W ≤ ΣV_i/c` over a long run:
+//! [`lower_bound`] `= N·c/ΣV_i`, the paper's `cells / UAVs` at one cell
+//! per tick.
+//!
+//! What is proven (argued in full in [`crate::sensor`]): for one UAV, real
+//! gaps of `N·c/V` between two sightings of some cell, in every stretch of
+//! `N − 1` sightings; for any number `m` of UAVs only the counting bound
+//! [`windowed_bound`], `(N − m/k)·c/ΣV_i` when the measured max age
+//! stays at most `W` over `k` windows of `W` ticks. One window (`k = 1`)
+//! gives just `(N − m)·c/ΣV_i`; a long run, many windows, gives
+//! [`lower_bound`] in the limit, and rounded up to whole ticks as soon as
+//! the shortfall `m·c/(k·ΣV_i)` is smaller than the bound's distance to
+//! the whole tick below it. Nothing says the bound can be reached.
+
+use crate::age_map::Tick;
+use crate::sensor::SLACK;
+
+/// `cells · cell / Σ speeds`, in ticks: no swarm with these speeds
+/// (length per tick) keeps every cell's age below it in a long run.
+pub fn lower_bound(cells: usize, cell: f64, speeds: &[f64]) -> f64 {
+    cells as f64 * cell / speeds.iter().sum::<f64>()
+}
+
+/// The bound that `windows` windows of the measured worst age prove:
+/// `(N − m/k)·c·(1 − 2·SLACK)/ΣV`, with `m = speeds.len()` and
+/// `k = windows` (see [`windows`]); 0 (no claim) without a window. The
+/// factor `1 − 2·SLACK` is the rounding allowance of the dwell rule.
+pub fn windowed_bound(cells: usize, cell: f64, speeds: &[f64], windows: u64) -> f64 {
+    if windows == 0 {
+        return 0.0;
+    }
+    let m = speeds.len() as f64;
+    let n = cells as f64 - m / windows as f64;
+    (n * lower_bound(1, cell, speeds) * (1.0 - 2.0 * SLACK)).max(0.0)
+}
+
+/// How many windows of `worst` ticks a run measured over ticks
+/// `first..=last` holds for [`windowed_bound`]: the largest `k` with the
+/// ticks `last, last − W, …, last − (k−1)·W` all measured and
+/// `last − k·W ≥ 1` (no window reaches back to the initial map at tick 0).
+pub fn windows(first: Tick, last: Tick, worst: Tick) -> u64 {
+    if worst <= 0 || last < first || last < 1 {
+        return 0;
+    }
+    let measured = (last - first) / worst + 1;
+    let after_start = (last - 1) / worst;
+    measured.min(after_start).max(0) as u64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shipped settings: Fig. 5/6 (400 cells of 0.05 at 0.03), Fig. 8
+    /// (625 of 0.04 at 0.04), Table 1 with five UAVs.
+    #[test]
+    fn bound_is_cells_times_side_over_total_speed() {
+        assert!((lower_bound(400, 0.05, &[0.03]) - 2000.0 / 3.0).abs() < 1e-9);
+        assert!((lower_bound(625, 0.04, &[0.04]) - 625.0).abs() < 1e-9);
+        assert!((lower_bound(625, 0.04, &[0.04; 5]) - 125.0).abs() < 1e-9);
+        assert!((lower_bound(10, 1.0, &[1.0, 0.5, 0.5]) - 5.0).abs() < 1e-12);
+    }
+
+    /// One window gives `(N − m)·c/ΣV`; more windows approach the bound
+    /// from below and never pass it.
+    #[test]
+    fn windowed_bound_grows_toward_the_bound() {
+        let (n, c, v) = (16, 1.0, [0.6, 0.6]);
+        let full = lower_bound(n, c, &v);
+        let one = windowed_bound(n, c, &v, 1);
+        assert!((one - 14.0 / 1.2).abs() < 1e-6, "{one}");
+        let mut last = 0.0;
+        for k in [1, 2, 10, 1000, 1_000_000] {
+            let b = windowed_bound(n, c, &v, k);
+            assert!(b > last && b < full, "k {k}: {b}");
+            last = b;
+        }
+        assert!(full - last < 1e-5);
+        assert_eq!(windowed_bound(n, c, &v, 0), 0.0);
+    }
+
+    #[test]
+    fn windows_fit_the_measured_ticks_and_skip_tick_zero() {
+        // Ticks 201..=2000, worst 27: 2000, 1973, … down to ≥ 201.
+        assert_eq!(windows(201, 2000, 27), (2000 - 201) / 27 + 1);
+        // Measured from tick 1: the last window must end at tick ≥ 1.
+        assert_eq!(windows(1, 100, 10), 9);
+        assert_eq!(windows(1, 100, 0), 0);
+        assert_eq!(windows(50, 40, 5), 0);
+    }
+}
