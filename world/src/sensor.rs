@@ -169,6 +169,31 @@ impl DwellSensor {
         self.cell
     }
 
+    /// The square whose credit is already certain with the vehicle at
+    /// `pos` (its position at the end of the last sensed tick): the dwell
+    /// so far plus the shortest time to leave the square, at speed `V`,
+    /// reaches `c/V`. True after any pass through the centre, so a UAV
+    /// that has just reached a centre knows its cell is as good as seen,
+    /// as the old footprint told it; it is never true of a clipped corner.
+    /// Exact for vehicles that fly at most `V` (kinematic, side-force); a
+    /// point-mass vehicle above its nominal speed may leave sooner.
+    pub fn committed(&self, grid: &Grid, pos: Point) -> Option<CellId> {
+        let c = self.cell?;
+        if grid.square_at(pos) != Some(c) {
+            return None;
+        }
+        let (ix, iy) = grid.coords(c);
+        let (x0, y0) = (ix as f64 * grid.cell, iy as f64 * grid.cell);
+        let edge = (pos.x - x0)
+            .min(x0 + grid.cell - pos.x)
+            .min(pos.y - y0)
+            .min(y0 + grid.cell - pos.y)
+            .max(0.0);
+        let dwelt = -self.since;
+        let leaving = edge / grid.cell * self.need;
+        (dwelt + leaving >= self.need * (1.0 - SLACK)).then_some(c)
+    }
+
     /// Senses one tick's flight `path` (timed points from `at = 0` to
     /// `at = 1`, see [`crate::motion::Motion::advance`]) into `out`.
     pub fn sense(&mut self, grid: &Grid, path: &[TimedPoint], out: &mut Sweep) {

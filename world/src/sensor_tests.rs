@@ -164,3 +164,62 @@ proptest! {
         }
     }
 }
+
+/// Reaching a centre makes the cell's credit certain (and so the agent
+/// is told at once, as the old footprint did); the clipped corner of the
+/// chord test never is.
+#[test]
+fn a_reached_centre_is_committed_and_a_clipped_corner_is_not() {
+    let g = Grid::new(3, 3, 1.0);
+    let mut s = DwellSensor::new(&g, 1.0, g.centre_of(0, 1));
+    let mut sweep = Sweep::default();
+    let path = [
+        TimedPoint::new(0.0, g.centre_of(0, 1)),
+        TimedPoint::new(1.0, g.centre_of(1, 1)),
+    ];
+    s.sense(&g, &path, &mut sweep);
+    assert_eq!(s.committed(&g, g.centre_of(1, 1)), Some(g.id(1, 1)));
+    let (a, b) = (Point::new(0.7, 1.5), Point::new(1.5, 0.7));
+    let mut s = DwellSensor::new(&g, 1.0, a);
+    for k in 1..=8 {
+        let p = lerp(a, b, k as f64 / 8.0);
+        let q = lerp(a, b, (k - 1) as f64 / 8.0);
+        s.sense(
+            &g,
+            &[TimedPoint::new(0.0, q), TimedPoint::new(1.0, p)],
+            &mut sweep,
+        );
+        assert_ne!(s.committed(&g, p), Some(g.id(1, 1)), "at {p:?}");
+    }
+}
+
+proptest! {
+    /// A committed cell is credited before the UAV leaves it, whatever
+    /// it is commanded to do next (kinematic, so never faster than `V`).
+    #[test]
+    fn a_committed_cell_is_always_credited(
+        v in prop::sample::select(vec![0.3, 0.5, 0.6, 1.0, 2.0]),
+        start in (0.0..4.0f64, 0.0..4.0f64),
+        targets in prop::collection::vec((0.0..4.0f64, 0.0..4.0f64), 1..60),
+    ) {
+        let g = Grid::new(4, 4, 1.0);
+        let start = Point::new(start.0, start.1);
+        let mut m = Kinematic::new(Pose { pos: start, heading: 0.0 }, v);
+        let mut s = DwellSensor::new(&g, v, start);
+        let (mut path, mut sweep) = (vec![], Sweep::default());
+        let mut promised: Option<CellId> = None;
+        for &(x, y) in &targets {
+            path.clear();
+            m.advance(Point::new(x, y), &mut path);
+            s.sense(&g, &path, &mut sweep);
+            if let Some(c) = promised {
+                if sweep.passed.contains(&c) || sweep.end.contains(&c) {
+                    promised = None;
+                } else {
+                    prop_assert_eq!(s.cell(), Some(c), "left a committed cell uncredited");
+                }
+            }
+            promised = promised.or(s.committed(&g, m.pose().pos));
+        }
+    }
+}

@@ -44,6 +44,27 @@ struct Vehicle {
     sweep: Sweep,
 }
 
+impl Vehicle {
+    /// What `Tick(t)` reports as seen at `t`: the credits falling on `t`
+    /// and the square whose credit is already certain
+    /// ([`DwellSensor::committed`]). Without the latter an agent would
+    /// learn of the cell it has just reached only after leaving it, and a
+    /// policy ranking cells by age would pick the cell it is in and hover.
+    /// It only informs the agents; the true map takes the credit when it
+    /// is earned.
+    fn seen(&self, grid: &Grid) -> Vec<crate::grid::CellId> {
+        let mut seen = self.sweep.end.clone();
+        if self.alive
+            && let Some(c) = self.sensor.committed(grid, self.motion.pose().pos)
+            && !seen.contains(&c)
+        {
+            seen.push(c);
+            seen.sort_unstable();
+        }
+        seen
+    }
+}
+
 pub struct World {
     cfg: WorldConfig,
     truth: AgeMap,
@@ -159,6 +180,12 @@ impl World {
         self.vehicles[uav as usize].alive = false;
     }
 
+    /// The credits of one UAV's last integration, as the true map took
+    /// them (`Tick(now)` reports them too, with the certain one ahead).
+    pub fn sweep(&self, uav: UavId) -> &Sweep {
+        &self.vehicles[uav as usize].sweep
+    }
+
     /// `Tick(now)` for one live UAV.
     pub fn tick_message(&self, uav: UavId) -> TickMsg {
         let v = &self.vehicles[uav as usize];
@@ -166,7 +193,7 @@ impl World {
             t: self.now,
             uav,
             pose: v.motion.pose(),
-            seen: v.sweep.end.clone(),
+            seen: v.seen(&self.cfg.grid),
             passed: v.sweep.passed.clone(),
             last: self.now + 1 >= self.cfg.ticks,
         }
@@ -345,8 +372,8 @@ mod tests {
         w.step(&[]);
         assert_eq!(w.pose(0).pos, w.grid().centre(2));
         // Cell 1 was left at 1.5 after a full crossing; cell 2, entered at
-        // 1.5, is only half crossed at tick 2.
-        assert_eq!(w.tick_message(0).seen, Vec::<u32>::new());
+        // 1.5 and reached at its centre, is certain to be credited.
+        assert_eq!(w.tick_message(0).seen, vec![2]);
         assert_eq!(w.tick_message(0).passed, vec![1]);
     }
 }

@@ -7,15 +7,17 @@ use crate::grid::CellId;
 use serde::{Deserialize, Serialize};
 
 /// Tick `t` for one UAV: its true pose after the last integration and the
-/// cells its footprint swept during it (at `t = 0`: the cells under its
-/// start position), split as [`crate::sensor::Sweep`] credits them. The
-/// agent decides its `Command(t)` from this.
+/// cells it saw during it (at `t = 0`: the cell under its start
+/// position), split by the tick they count for as [`crate::sensor::Sweep`]
+/// credits them. The agent decides its `Command(t)` from this.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Tick {
     pub t: TickNo,
     pub uav: UavId,
     pub pose: Pose,
-    /// Seen at `t` (under the UAV now).
+    /// Seen at `t`: credited on the tick's end, plus the cell the UAV is
+    /// in when its credit is already certain (it will count for `t` or
+    /// later, see [`crate::sensor::DwellSensor::committed`]).
     pub seen: Vec<CellId>,
     /// Seen at `t - 1` (passed over during the last integration).
     pub passed: Vec<CellId>,

@@ -217,8 +217,8 @@ pub struct Flight {
     /// Worst age after the warm-up: dwell rule (the real world).
     pub dwell: Tick,
     /// Each cell's own worst age after the warm-up under the dwell rule,
-    /// rebuilt from the UAV's `Tick` messages exactly as the world
-    /// measures (checked against the world's series every tick).
+    /// rebuilt from the UAV's credits exactly as the world measures
+    /// (checked against the world's series every tick).
     pub cell_worst: Vec<Tick>,
     /// The same under the disc rule, measured as the old world did
     /// (before the tick's sightings; the cells under the end at `t + 1`,
@@ -261,7 +261,7 @@ pub fn fly(g: Grid, v: f64, mut pilot: Pilot, disc: Disc, ticks: Tick, warmup: T
             target,
             plan_hash: 0,
         }]);
-        let msg = world.tick_message(0);
+        let msg = world.sweep(0).clone();
         for &c in &msg.passed {
             last_seen[c as usize] = last_seen[c as usize].max(t);
         }
@@ -272,7 +272,7 @@ pub fn fly(g: Grid, v: f64, mut pilot: Pilot, disc: Disc, ticks: Tick, warmup: T
                 *w = (*w).max(a);
             }
         }
-        for &c in &msg.seen {
+        for &c in &msg.end {
             last_seen[c as usize] = last_seen[c as usize].max(t + 1);
         }
         path.clear();

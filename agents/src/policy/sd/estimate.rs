@@ -19,8 +19,8 @@
 //!   `O(ticks × cells)` per rectangle.
 //!
 //! The simulation senses by the world's own dwell rule
-//! ([`surveil_world::sensor`]), chooses as the agents do (counting the
-//! square it is in as seen, see [`crate::agent`]), and measures ages as
+//! ([`surveil_world::sensor`]), chooses as the agents do (knowing of the
+//! cell whose credit is already certain), and measures ages as
 //! `surveil_world::metrics` does: the max age of tick `t + 1` after the
 //! credits counted for `t` and before those falling exactly on `t + 1`.
 //! The estimators ignore the other UAVs (each partition is watched by its
@@ -134,9 +134,10 @@ impl Estimator {
         };
         for t in 0..horizon {
             let pose = motion.pose();
-            // The agents count the square they are in as seen now (see
-            // `crate::agent`); only the choice does here, not the measure.
-            let here = g.square_at(pose.pos);
+            // The agents are told of a cell whose credit is certain (see
+            // `surveil_world::sensor::DwellSensor::committed`); here only
+            // the choice knows, not the measure.
+            let here = sensor.committed(g, pose.pos);
             let target = choose_in_rect(g, rect, &pose, self.w0, |c| {
                 let seen = if Some(c) == here { Some(t) } else { None };
                 t - seen.unwrap_or_else(|| local(c).map_or(t, |k| last_seen[k]))
