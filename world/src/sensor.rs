@@ -20,8 +20,8 @@
 //! of centres keeps both lines inside its open strip of width `c` (√2
 //! cells per `c` flown), and a path along a row boundary that wiggles
 //! across it at every column sees both rows (2 per `c`).
-//! `world/tests/sensing_bound.rs` flies both and shows them beat the bound
-//! under a strict disc and not under this rule.
+//! `world/tests/disc_exploits.rs` flies both and shows them beat the
+//! bound under a strict disc and not under this rule.
 //!
 //! **Why no path beats the bound.** The squares tile the area and are
 //! disjoint, so a UAV is in one square at a time, and a credit at instant
@@ -35,8 +35,8 @@
 //!    `τ_{p'} − τ_p ≥ (p' − p)·T`. Take any credit `i` after every cell
 //!    has been credited once. The `N − 1` credits `i+1 … i+N−1` cannot
 //!    cover `N` cells, so some cell, last credited at `p ≤ i`, is next
-//!    credited at `p' ≥ i + N`: a gap of at least `N·T = N·c/V`. Every
-//!    stretch of `N − 1` credits holds such a gap.
+//!    credited at `p' ≥ i + N`: a gap of at least `N·T = N·c/V`, and
+//!    one opens in every stretch of `N − 1` credits.
 //! 2. *Any `m` UAVs, measured whole ticks.* If the measured max age is at
 //!    most `W` at ticks `n, n − W, …, n − (k−1)·W` (with `n − k·W > 0`, so
 //!    that no window holds the initial map's sightings at or before 0),
@@ -44,7 +44,9 @@
 //!    `[n − i·W, n − (i−1)·W)` (see *When*: a measured age `≤ W` at tick
 //!    `n` means a credit in `[n − W, n)`). That is at least `k·N`
 //!    credits in `[n − k·W, n)`, where the UAVs can earn at most
-//!    `k·W·ΣV_u/c + m`. So `W ≥ (N − m/k)·c/ΣV_u`.
+//!    `k·W·ΣV_u/c + m`. So `W ≥ (N − m/k)·c/ΣV_u`. The same holds for
+//!    any `s` of the cells in place of all `N`, with `W` their worst age
+//!    (`world/tests/sensing_bound.rs` checks every `s`).
 //!
 //! What is proven: for one UAV, real-time gaps of `N·c/V` (1.), and a
 //! measured worst age of at least `⌈N·c/V⌉ − 1` ticks from such a gap
@@ -67,9 +69,17 @@
 //! flies through, at the instant it leaves it; the paper's row sweep at
 //! `V` = one cell per tick credits cell `k` at `t + ½`, i.e. at tick `t`,
 //! exactly the old credit. A chord that cuts a cell's corner is shorter
-//! than `c` and credits nothing. (A point-mass vehicle flying faster than
-//! its nominal `V` can cross a centre in less than `T`: the rule counts
-//! time, not distance.)
+//! than `c` and credits nothing. The rule counts time, not distance: a
+//! vehicle faster than its nominal `V` would cross a centre in less than
+//! `T` (the point-mass tracker was measured at or below `V`).
+//!
+//! **What the agents are told.** A cell is credited when the UAV leaves
+//! it, so a UAV that has just reached a centre would hear of that cell a
+//! tick late and, ranking cells by age, pick the cell it is in. The world
+//! therefore adds to `Tick(t)`'s `seen` the square whose credit is already
+//! certain ([`DwellSensor::committed`]: dwell so far plus the shortest way
+//! out at `V` reaches `T`), which after a pass through the centre is
+//! always so. The true map takes the credit only when it is earned.
 //!
 //! **Where.** A point belongs to one square, by [`Grid::square_at`]: the
 //! floor convention of [`Grid::cell_at`], so a path along a shared edge is
@@ -159,11 +169,6 @@ impl DwellSensor {
         }
     }
 
-    /// Dwell time a credit needs, ticks.
-    pub fn dwell_needed(&self) -> f64 {
-        self.need
-    }
-
     /// The square the vehicle is in, `None` outside the area.
     pub fn cell(&self) -> Option<CellId> {
         self.cell
@@ -175,8 +180,8 @@ impl DwellSensor {
     /// reaches `c/V`. True after any pass through the centre, so a UAV
     /// that has just reached a centre knows its cell is as good as seen,
     /// as the old footprint told it; it is never true of a clipped corner.
-    /// Exact for vehicles that fly at most `V` (kinematic, side-force); a
-    /// point-mass vehicle above its nominal speed may leave sooner.
+    /// Exact for vehicles that fly at most `V` (kinematic, side-force, and
+    /// the point mass as measured); one above it could leave sooner.
     pub fn committed(&self, grid: &Grid, pos: Point) -> Option<CellId> {
         let c = self.cell?;
         if grid.square_at(pos) != Some(c) {
