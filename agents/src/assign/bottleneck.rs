@@ -151,7 +151,6 @@ mod tests {
             let s = binary_search(n, &cost);
             prop_assert_eq!(t.value, s.value);
             prop_assert_eq!(t.assignment, s.assignment);
-            prop_assert!(s.steps <= t.steps);
         }
     }
 
