@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use surveil_coordinator::experiment::{RunOptions, run_scenario};
 use surveil_coordinator::reproduce::{ReproduceOptions, reproduce_one, select};
-use surveil_coordinator::run::RunMode;
+use surveil_coordinator::run::{RunMode, processes};
 use surveil_coordinator::scenario::Scenario;
 use surveil_coordinator::tune::{TuneOptions, tune_scenario};
 use surveil_coordinator::{catalog, output};
@@ -34,7 +34,7 @@ enum Command {
     List,
     /// One world or agent process of a processes-mode run (internal).
     #[command(hide = true)]
-    Child(surveil_coordinator::run::processes::ChildArgs),
+    Child(processes::ChildArgs),
 }
 
 #[derive(clap::Args)]
@@ -136,10 +136,13 @@ impl Common {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Command::Child(args) = &cli.command {
+        return child(args);
+    }
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("surveil: error: {e:#}");
+            eprintln!("surveil: error: {}", one_line(&e));
             ExitCode::from(if surveil_coordinator::is_input_error(&e) {
                 2
             } else {
@@ -149,11 +152,43 @@ fn main() -> ExitCode {
     }
 }
 
+/// An error and its causes on one line, each said once. `{:#}` would
+/// repeat a cause its wrapper already shows: thiserror's
+/// `#[error("transport: {0}")]` over a `#[from]` source printed
+/// `transport: X: X`.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut line = e.to_string();
+    for cause in e.chain().skip(1) {
+        let text = cause.to_string();
+        if !line.contains(&text) {
+            line = format!("{line}: {text}");
+        }
+    }
+    line
+}
+
+/// A processes-mode child: its failure goes to the coordinator, which
+/// reports it once, naming the child; printed here only if no
+/// coordinator is left to do so.
+fn child(args: &processes::ChildArgs) -> ExitCode {
+    match processes::child_main(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let line = one_line(&e);
+            if !processes::hand_to_coordinator(args, &line) {
+                eprintln!("surveil: error: {line}");
+            }
+            ExitCode::FAILURE
+        }
+    }
+}
+
 fn dispatch(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Run(args) => run(args),
         Command::Reproduce(args) => reproduce(args),
-        Command::Child(args) => surveil_coordinator::run::processes::child_main(&args),
+        // Handled by `child` before dispatch; kept total for the match.
+        Command::Child(args) => processes::child_main(&args),
         Command::Tune(args) => tune(args),
         Command::List => {
             print!("{}", catalog::listing()?);

@@ -103,6 +103,63 @@ pub fn iox_files(prefix: &str) -> Vec<PathBuf> {
     out
 }
 
+/// Every file of a run under `prefix`: like [`iox_files`], but with the
+/// node counters of the runs (each run has a prefix of its own under the
+/// test's, `<prefix>p…s…n…_`), so that nothing of a finished or removed
+/// run may remain at all. Only the counter of `prefix` itself, made by
+/// runs from before per-run prefixes, is left out.
+pub fn run_files(prefix: &str) -> Vec<PathBuf> {
+    fn walk(dir: &Path, prefix: &str, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+            let p = e.path();
+            let name = e.file_name().to_string_lossy().into_owned();
+            if let Some(rest) = name.strip_prefix(prefix) {
+                let own_counter = rest.ends_with(".global_mgmt")
+                    && rest.starts_with(|c: char| c.is_ascii_hexdigit());
+                if !own_counter {
+                    out.push(p.clone());
+                }
+            }
+            if p.is_dir() {
+                walk(&p, prefix, out);
+            }
+        }
+    }
+    let mut out = vec![];
+    walk(Path::new("/dev/shm"), prefix, &mut out);
+    walk(Path::new("/tmp/iceoryx2"), prefix, &mut out);
+    out
+}
+
+/// The run folders (`surveil-run-*`) in `dir`.
+pub fn run_folders(dir: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with("surveil-run-"))
+        .map(|e| e.path())
+        .collect()
+}
+
+/// Every process on the machine whose command line mentions `marker`
+/// (children of a killed coordinator belong to no one we know).
+pub fn processes_mentioning(marker: &str) -> Vec<u32> {
+    let mut out = vec![];
+    for e in std::fs::read_dir("/proc").into_iter().flatten().flatten() {
+        let Ok(pid) = e.file_name().to_string_lossy().parse::<u32>() else {
+            continue;
+        };
+        let line = std::fs::read(e.path().join("cmdline"))
+            .map(|b| String::from_utf8_lossy(&b).replace('\0', " "))
+            .unwrap_or_default();
+        if line.contains(marker) {
+            out.push(pid);
+        }
+    }
+    out
+}
+
 /// Child pids of `pid` (all its threads), with their command lines.
 pub fn children(pid: u32) -> Vec<(u32, String)> {
     let mut out = vec![];

@@ -122,6 +122,8 @@ fn d_two_runs_at_once_do_not_interfere() {
     assert!(iox_files("svit_d_").is_empty());
 }
 
+/// Regression: after a `kill -9` the next run removed the iceoryx2 files
+/// but not the run folder, so folders piled up in the temp folder.
 #[test]
 fn e_after_a_killed_coordinator_the_next_run_starts_and_cleans() {
     let dir = scratch("killed");
@@ -143,11 +145,83 @@ fn e_after_a_killed_coordinator_the_next_run_starts_and_cleans() {
         !iox_files("svit_e_").is_empty(),
         "a killed run leaves files"
     );
+    assert_eq!(run_folders(&dir).len(), 1, "and its run folder");
     let sc2 = scenario(&dir, 100, "");
     run(&sc2, "processes", &dir, "svit_e_");
-    assert!(
-        iox_files("svit_e_").is_empty(),
-        "{:?}",
-        iox_files("svit_e_")
-    );
+    assert_eq!(run_files("svit_e_"), Vec::<PathBuf>::new());
+    assert_eq!(run_folders(&dir), Vec::<PathBuf>::new());
+}
+
+/// Regression: a child's error was printed twice, its causes repeated
+/// (`transport: X: X`), and by the child rather than by the coordinator
+/// naming it. The
+/// child fails through the fault-injection hook `SURVEIL_TEST_CHILD_EXIT`
+/// (see `coordinator/src/run/processes_child.rs`).
+#[test]
+fn f_the_error_of_a_failing_child_is_printed_once() {
+    let dir = scratch("once");
+    let sc = scenario(&dir, 100, "");
+    for (who, named) in [
+        ("world", "world process"),
+        ("agent-1", "UAV 1 agent process"),
+    ] {
+        let out = command(&sc, "processes", &dir.join("out"), "svit_f_", &dir)
+            .env("SURVEIL_TEST_CHILD_EXIT", who)
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{who}: {err}");
+        let said = err.matches("InterruptSignal (injected").count();
+        assert_eq!(said, 1, "{who}: the error, once:\n{err}");
+        // By the coordinator: the line that says it names the child.
+        let line = err.lines().find(|l| l.contains("(injected")).unwrap();
+        assert!(
+            line.contains(named),
+            "{who}: not by the coordinator:\n{err}"
+        );
+    }
+    assert_eq!(run_files("svit_f_"), Vec::<PathBuf>::new());
+    assert_eq!(run_folders(&dir), Vec::<PathBuf>::new());
+}
+
+/// Regression: a coordinator killed in its first ~50 ms, while iceoryx2
+/// was still creating nodes, services and ports, left files that no
+/// later run removed (tags and configs in their "being created" state).
+/// Each kill, at a fixed early moment or a random one, is followed by one
+/// more run with the same prefix and temp folder; then nothing of either
+/// run may remain.
+#[test]
+fn g_after_a_kill_at_an_early_moment_the_next_run_removes_everything() {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .subsec_nanos() as u64;
+    // `None`: as soon as the run folder exists (services made, children
+    // starting), whatever the load.
+    let mut moments: Vec<Option<u64>> = [0, 5, 10, 15, 20, 25, 30, 40, 50, 80]
+        .into_iter()
+        .map(Some)
+        .collect();
+    moments.extend([Some(nanos % 50), Some(50 + nanos / 7 % 250), None]);
+    for (i, moment) in moments.into_iter().enumerate() {
+        let dir = scratch(&format!("early{i}"));
+        let sc = stalled(&dir, 60_000);
+        let mut child = spawn(&sc, "processes", &dir, "svit_g_");
+        match moment {
+            Some(ms) => std::thread::sleep(Duration::from_millis(ms)),
+            None => wait_until("a run folder", || !run_folders(&dir).is_empty()),
+        }
+        let at = moment.map_or("the run folder's creation".into(), |ms| format!("{ms} ms"));
+        child.kill().unwrap();
+        child.wait().unwrap();
+        let marker = dir.display().to_string();
+        wait_until("the killed run's children to die", || {
+            processes_mentioning(&marker).into_iter().all(is_dead)
+        });
+        let sc2 = scenario(&dir, 100, "");
+        run(&sc2, "processes", &dir, "svit_g_");
+        assert_eq!(run_files("svit_g_"), Vec::<PathBuf>::new(), "kill at {at}");
+        assert_eq!(run_folders(&dir), Vec::<PathBuf>::new(), "kill at {at}");
+    }
 }

@@ -1,31 +1,39 @@
 //! Processes mode: the coordinator (the calling process) creates the run's
 //! iceoryx2 services, then starts one agent process per UAV and one world
-//! process, all the same executable run as `surveil child ...`. Each agent
-//! process holds its own [`surveil_agents::Agent`] and map copy and sees
-//! its peers only through `PeerUpdate`s.
+//! process, all the same executable run as `surveil child ...` (the child
+//! side is in `processes_child.rs`). Each agent process holds its own
+//! [`surveil_agents::Agent`] and map copy and sees its peers only through
+//! `PeerUpdate`s.
 //!
-//! The run directory (one per trial, removed at the end) holds
-//! `setup.json` (the [`TrialSetup`]), `run.json` (the [`IoxRun`]),
-//! [`READY_FILE`] once all are connected and, once the world is done,
-//! `outcome.json`. JSON rather than the message
-//! codec because policy specs are internally tagged enums, which bincode
-//! cannot read back; serde_json's `float_roundtrip` keeps floats exact.
+//! The run directory (one per trial, `surveil-run-<run id>`, removed at
+//! the end) holds `setup.json` (the [`TrialSetup`]), `run.json` (the
+//! [`IoxRun`]), [`READY_FILE`] once all are connected, `outcome.json` once
+//! the world is done, and `error-<child>` from a child that failed. JSON
+//! rather than the message codec because policy specs are internally
+//! tagged enums, which bincode cannot read back; serde_json's
+//! `float_roundtrip` keeps floats exact.
 //!
 //! A crash is a real `SIGKILL` sent by the world process at the start of
 //! the planned tick; the world sees the agent's node dead in iceoryx2 and
-//! stops waiting for it. Children ask the kernel to `SIGKILL` them if the
-//! coordinator dies, so a killed coordinator leaves no process behind;
-//! its files are removed by the next run, which cleans every dead node
-//! under the same prefix before it starts.
+//! stops waiting for it. A child that ends before the world is ready (a
+//! start-up failure) fails the run at once, naming it; one that fails
+//! later is declared failed by the world (as a crash would be) and
+//! reported once by the coordinator. Children ask the kernel to `SIGKILL`
+//! them if the coordinator dies, so a killed coordinator leaves no process
+//! behind; its files and its run folder name it (pid and start time, see
+//! [`sweep::RunId`]), and the next run removes them once it is gone.
 
-use super::lockstep::{READY_TIMEOUT, agent_idle_bound, drive_agent, drive_world};
+#[path = "processes_child.rs"]
+mod child;
+
+use super::lockstep::READY_TIMEOUT;
 use super::{RunError, TrialOutcome, TrialSetup};
-use crate::transport::WorldLink;
-use crate::transport::iceoryx::{self, IoxAgent, IoxRun, IoxServices, IoxWorld};
+use crate::transport::iceoryx::{self, IoxRun, IoxServices, sweep};
+pub use child::{CHILD_EXIT_ENV, ChildArgs, ChildRole, child_main, hand_to_coordinator};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
-use surveil_world::failure::FailurePlan;
+use surveil_world::failure::{FailureKind, FailurePlan};
 
 /// Environment variable naming the iceoryx2 file prefix of runs started
 /// from this process (and inherited by its children), so that tests can
@@ -35,6 +43,9 @@ pub const PREFIX_ENV: &str = "SURVEIL_IOX_PREFIX";
 /// Written into the run directory by the world once every agent is
 /// connected, just before tick 0.
 pub const READY_FILE: &str = "ready";
+
+/// Run folders are `surveil-run-<run id>` under [`ProcessOptions::run_root`].
+pub const RUN_DIR_PREFIX: &str = "surveil-run-";
 
 /// How a processes-mode trial is started.
 #[derive(Clone, Debug)]
@@ -49,6 +60,9 @@ pub struct ProcessOptions {
     /// How long agents get to exit on their own after the world is done
     /// before they are killed. 5 s: they exit right after their last tick.
     pub exit_grace: Duration,
+    /// Extra environment of every child: fault-injection hooks in tests
+    /// ([`CHILD_EXIT_ENV`]); empty otherwise.
+    pub child_env: Vec<(String, String)>,
 }
 
 impl Default for ProcessOptions {
@@ -58,34 +72,14 @@ impl Default for ProcessOptions {
             run_root: std::env::temp_dir(),
             prefix: std::env::var(PREFIX_ENV).unwrap_or_else(|_| iceoryx::DEFAULT_PREFIX.into()),
             exit_grace: Duration::from_secs(5),
+            child_env: vec![],
         }
     }
 }
 
-/// Which child this process is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum ChildRole {
-    World,
-    Agent,
-}
-
-/// Arguments of the hidden `surveil child` subcommand.
-#[derive(Clone, Debug, clap::Args)]
-pub struct ChildArgs {
-    #[arg(long, value_enum)]
-    pub role: ChildRole,
-    /// The trial's run directory.
-    #[arg(long)]
-    pub run_dir: PathBuf,
-    /// The UAV, for an agent.
-    #[arg(long)]
-    pub uav: Option<u32>,
-    /// The coordinator's pid: a child whose parent is already gone exits.
-    #[arg(long)]
-    pub parent: u32,
-    /// For the world: agent process ids, in UAV order.
-    #[arg(long, value_delimiter = ',')]
-    pub agent_pids: Vec<i32>,
+/// Where a child's error line is handed to the coordinator.
+fn error_file(run_dir: &Path, tag: &str) -> PathBuf {
+    run_dir.join(format!("error-{tag}"))
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
@@ -95,40 +89,59 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     }
 }
 
-fn child_err(role: impl Into<String>, detail: impl Into<String>) -> RunError {
-    RunError::Child {
-        role: role.into(),
-        detail: detail.into(),
+/// One child of a trial, and how it ended once reaped.
+struct Kid {
+    /// `None` for the world, else the UAV.
+    uav: Option<u32>,
+    child: Child,
+    ended: Option<ExitStatus>,
+}
+
+impl Kid {
+    fn tag(&self) -> String {
+        self.uav.map_or("world".into(), |k| format!("agent-{k}"))
+    }
+
+    fn role(&self) -> String {
+        self.uav
+            .map_or("world".into(), |k| format!("UAV {k} agent"))
+    }
+
+    fn reap(&mut self) -> Option<ExitStatus> {
+        if self.ended.is_none() {
+            self.ended = self.child.try_wait().ok().flatten();
+        }
+        self.ended
+    }
+
+    /// The run error of this child having ended with `status` (`what`
+    /// says when), with the error line it handed over, if any.
+    fn failure(&self, dir: &Path, what: &str, status: ExitStatus) -> RunError {
+        let pid = self.child.id();
+        let mut detail = format!("pid {pid} {what} with {status}");
+        if let Ok(line) = std::fs::read_to_string(error_file(dir, &self.tag())) {
+            detail = format!("{detail}: {line}");
+        }
+        RunError::Child {
+            role: self.role(),
+            detail,
+        }
     }
 }
 
 /// Children of one trial; dropping it kills and reaps whatever still runs.
 struct Children {
-    world: Option<Child>,
-    agents: Vec<Option<Child>>,
-}
-
-impl Children {
-    fn reap_agents(&mut self) {
-        for slot in &mut self.agents {
-            if let Some(c) = slot
-                && matches!(c.try_wait(), Ok(Some(_)))
-            {
-                *slot = None;
-            }
-        }
-    }
+    world: Option<Kid>,
+    agents: Vec<Kid>,
 }
 
 impl Drop for Children {
     fn drop(&mut self) {
-        for c in self
-            .world
-            .iter_mut()
-            .chain(self.agents.iter_mut().flatten())
-        {
-            let _ = c.kill();
-            let _ = c.wait();
+        for k in self.world.iter_mut().chain(self.agents.iter_mut()) {
+            if k.ended.is_none() {
+                let _ = k.child.kill();
+                let _ = k.child.wait();
+            }
         }
     }
 }
@@ -137,18 +150,59 @@ impl Drop for Children {
 pub fn run_trial(setup: &TrialSetup, opts: &ProcessOptions) -> Result<TrialOutcome, RunError> {
     FailurePlan::new(&setup.failures, setup.uavs())?;
     iceoryx::quiet_logs();
-    iceoryx::cleanup_dead_nodes(&opts.prefix)?;
+    sweep_run_dirs(&opts.run_root);
     let run = IoxRun::new(setup.uavs(), &opts.prefix);
-    let services = IoxServices::create(&run)?;
-    let dir = opts.run_root.join(format!("surveil-run-{}", run.run_id));
-    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-    let result = run_in(setup, opts, &run, &dir);
-    // Whatever happened, the children are reaped by now: clean what the
-    // killed ones left, then let go of the services.
-    services.cleanup_dead_nodes();
-    drop(services);
+    let services = match IoxServices::create(&run) {
+        Ok(s) => s,
+        Err(e) => {
+            sweep::remove_run_files(&run.prefix, &run.run_id);
+            return Err(e.into());
+        }
+    };
+    let dir = opts
+        .run_root
+        .join(format!("{RUN_DIR_PREFIX}{}", run.run_id));
+    let result = std::fs::create_dir_all(&dir)
+        .map_err(io(&dir))
+        .and_then(|()| run_in(setup, opts, &run, &dir));
+    // Whatever happened, the children are reaped by now: nothing uses the
+    // run's files any more.
+    services.remove(&run);
     let _ = std::fs::remove_dir_all(&dir);
     result
+}
+
+/// Removes this user's run folders under `root` whose coordinator is
+/// gone (a killed run's; see [`sweep::RunId::owner_dead`]). Folders of
+/// older runs, `<pid>-<n>-<hex>`, name no start time: they go when no
+/// process has their pid, and a reused pid keeps them, the safe side.
+fn sweep_run_dirs(root: &Path) {
+    for e in std::fs::read_dir(root).into_iter().flatten().flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(id) = name.strip_prefix(RUN_DIR_PREFIX) else {
+            continue;
+        };
+        if !sweep::owned_by_me(&e.path()) {
+            continue;
+        }
+        let dead = match sweep::RunId::parse(id) {
+            Some(run) => run.owner_dead(),
+            None => legacy_owner_dead(id),
+        };
+        if dead {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
+fn legacy_owner_dead(id: &str) -> bool {
+    let parts: Vec<&str> = id.split('-').collect();
+    let Some(Ok(pid)) = parts.first().map(|p| p.parse::<u32>()) else {
+        return false;
+    };
+    parts.len() == 3
+        && sweep::start_time(std::process::id()).is_some()
+        && sweep::start_time(pid).is_none()
 }
 
 fn run_in(
@@ -168,112 +222,117 @@ fn run_in(
         None => std::env::current_exe().map_err(io(Path::new("current_exe")))?,
     };
     let me = std::process::id().to_string();
-    let spawn = |role: &str, extra: Vec<String>| -> Result<Child, RunError> {
-        Command::new(&exe)
+    let spawn = |uav: Option<u32>, extra: Vec<String>| -> Result<Kid, RunError> {
+        let role = if uav.is_some() { "agent" } else { "world" };
+        let child = Command::new(&exe)
             .args(["child", "--role", role, "--parent", &me, "--run-dir"])
             .arg(dir)
             .args(extra)
             .env(PREFIX_ENV, &run.prefix)
+            .envs(opts.child_env.iter().map(|(k, v)| (k, v)))
             .stdin(Stdio::null())
             .spawn()
-            .map_err(|e| child_err(role, format!("cannot start {}: {e}", exe.display())))
+            .map_err(|e| RunError::Child {
+                role: role.into(),
+                detail: format!("cannot start {}: {e}", exe.display()),
+            })?;
+        Ok(Kid {
+            uav,
+            child,
+            ended: None,
+        })
     };
     let mut kids = Children {
         world: None,
         agents: vec![],
     };
-    for k in 0..setup.uavs() {
+    for k in 0..setup.uavs() as u32 {
         kids.agents
-            .push(Some(spawn("agent", vec!["--uav".into(), k.to_string()])?));
+            .push(spawn(Some(k), vec!["--uav".into(), k.to_string()])?);
     }
     let pids: Vec<String> = kids
         .agents
         .iter()
-        .flatten()
-        .map(|c| c.id().to_string())
+        .map(|a| a.child.id().to_string())
         .collect();
     kids.world = Some(spawn(
-        "world",
+        None,
         vec![format!("--agent-pids={}", pids.join(","))],
     )?);
-    wait_world(setup, &mut kids)?;
+    wait_world(setup, &mut kids, dir)?;
     let grace = Instant::now() + opts.exit_grace;
-    while kids.agents.iter().any(Option::is_some) && Instant::now() < grace {
-        kids.reap_agents();
+    while kids.agents.iter_mut().any(|a| a.reap().is_none()) && Instant::now() < grace {
         std::thread::sleep(Duration::from_millis(5));
     }
+    report_agent_failures(setup, &kids, dir);
     drop(kids); // kills and reaps any agent still there
     let out_path = dir.join("outcome.json");
     let bytes = std::fs::read(&out_path).map_err(io(&out_path))?;
-    serde_json::from_slice(&bytes).map_err(|e| child_err("world", format!("outcome.json: {e}")))
+    serde_json::from_slice(&bytes).map_err(|e| RunError::Child {
+        role: "world".into(),
+        detail: format!("outcome.json: {e}"),
+    })
 }
 
 /// Waits for the world process to finish, reaping agents as they exit.
-/// Bounded by the longest a correct run can take: start-up plus every
-/// tick at its full deadline, plus a margin.
-fn wait_world(setup: &TrialSetup, kids: &mut Children) -> Result<(), RunError> {
+/// An agent that ends before the world is ready fails the run at once
+/// (the world would wait [`READY_TIMEOUT`] for it). Bounded by the
+/// longest a correct run can take: start-up plus every tick at its full
+/// deadline, plus a margin.
+fn wait_world(setup: &TrialSetup, kids: &mut Children, dir: &Path) -> Result<(), RunError> {
     let ticks = setup.world.ticks.max(0) as u64;
     let bound = READY_TIMEOUT
         + Duration::from_millis(ticks.saturating_mul(setup.deadline_ms + 100))
         + Duration::from_secs(30);
     let until = Instant::now() + bound;
+    let mut ready = false;
     loop {
-        kids.reap_agents();
+        let ended = kids.agents.iter_mut().position(|a| a.reap().is_some());
+        // Checked after reaping: an agent found ended while the world is
+        // still not ready ended before the world could crash it.
+        if !ready {
+            ready = dir.join(READY_FILE).exists();
+            if let (false, Some(k)) = (ready, ended) {
+                let a = &kids.agents[k];
+                let status = a.ended.expect("reaped");
+                return Err(a.failure(dir, "ended during start-up", status));
+            }
+        }
         let world = kids.world.as_mut().expect("world started");
-        match world.try_wait() {
-            Ok(Some(status)) if status.success() => return Ok(()),
-            Ok(Some(status)) => return Err(child_err("world", format!("ended with {status}"))),
-            Ok(None) if Instant::now() >= until => {
+        match world.reap() {
+            Some(status) if status.success() => return Ok(()),
+            Some(status) => return Err(world.failure(dir, "ended", status)),
+            None if Instant::now() >= until => {
                 return Err(RunError::Timeout {
                     what: "the world process".into(),
                     ms: bound.as_millis() as u64,
                 });
             }
-            Ok(None) => std::thread::sleep(Duration::from_millis(5)),
-            Err(e) => return Err(child_err("world", e.to_string())),
+            None => std::thread::sleep(Duration::from_millis(5)),
         }
     }
 }
 
-/// Entry point of `surveil child`: runs the world or one agent of the
-/// trial in `args.run_dir`.
-pub fn child_main(args: &ChildArgs) -> anyhow::Result<()> {
-    use anyhow::Context;
-    // Die with the coordinator, and do not start if it is already gone.
-    nix::sys::prctl::set_pdeathsig(nix::sys::signal::Signal::SIGKILL)?;
-    if nix::unistd::getppid().as_raw() as u32 != args.parent {
-        anyhow::bail!("the coordinator (pid {}) is gone", args.parent);
-    }
-    iceoryx::quiet_logs();
-    let setup_path = args.run_dir.join("setup.json");
-    let bytes = std::fs::read(&setup_path).with_context(|| setup_path.display().to_string())?;
-    let setup: TrialSetup = serde_json::from_slice(&bytes).context("setup.json")?;
-    let run_path = args.run_dir.join("run.json");
-    let run_json = std::fs::read(&run_path).with_context(|| run_path.display().to_string())?;
-    let run: IoxRun = serde_json::from_slice(&run_json).context("run.json")?;
-    match args.role {
-        ChildRole::World => {
-            let pids = args.agent_pids.iter().map(|&p| Some(p)).collect();
-            let mut link = IoxWorld::open(&run, pids)?;
-            link.wait_ready(READY_TIMEOUT)?;
-            // Every port of the run exists: tell watchers the run is on.
-            let ready = args.run_dir.join(READY_FILE);
-            std::fs::write(&ready, b"").with_context(|| ready.display().to_string())?;
-            let outcome = drive_world(&setup, &mut link, super::RunMode::Processes)?;
-            let tmp = args.run_dir.join("outcome.json.tmp");
-            std::fs::write(&tmp, serde_json::to_vec(&outcome)?).context("outcome.json.tmp")?;
-            std::fs::rename(&tmp, args.run_dir.join("outcome.json")).context("outcome.json")?;
+/// Reports, once each, the agents that ended badly during a run that
+/// completed: the world declared each failed (it is in the outcome); this
+/// says why. A planned crash's `SIGKILL` is no failure. Printed here, as
+/// a warning, because the run itself succeeded.
+fn report_agent_failures(setup: &TrialSetup, kids: &Children, dir: &Path) {
+    use std::os::unix::process::ExitStatusExt;
+    for a in &kids.agents {
+        let (Some(uav), Some(status)) = (a.uav, a.ended) else {
+            continue;
+        };
+        let planned = setup
+            .failures
+            .iter()
+            .any(|f| f.uav == uav && f.kind == FailureKind::Crash);
+        if status.success() || (planned && status.signal() == Some(libc::SIGKILL)) {
+            continue;
         }
-        ChildRole::Agent => {
-            let uav = args.uav.context("--uav is required for an agent")?;
-            if uav as usize >= setup.uavs() {
-                anyhow::bail!("no agent {uav} in the setup");
-            }
-            let cfg = setup.agent(uav);
-            let plan = FailurePlan::new(&setup.failures, setup.uavs())?;
-            let mut link = IoxAgent::open(&run, uav)?;
-            drive_agent(cfg, &plan, &mut link, agent_idle_bound(&setup))?;
-        }
+        eprintln!(
+            "surveil: warning: {} (declared failed by the world)",
+            a.failure(dir, "ended", status)
+        );
     }
-    Ok(())
 }

@@ -22,13 +22,28 @@
 //! before any child starts): QoS is fixed by the creator, so children
 //! only open. Ports are `!Send`: each endpoint is opened on the thread
 //! that uses it.
+//!
+//! Every file of a run starts with its own prefix, `<prefix><run id>_`,
+//! and the run id names the coordinator that owns it, so what a killed
+//! run left is recognisable by name alone, at whatever moment it was
+//! killed (see [`sweep`]).
+//!
+//! A signal can interrupt any blocking iceoryx2 call: a child stopped
+//! (`SIGSTOP`) and continued, by a loaded machine, a debugger or a closed
+//! laptop lid, gets `InterruptSignal` from the wait it was in, and opening
+//! a service can report `Interrupt`. Neither is a failure: every such call
+//! is retried, and only a missed deadline declares a UAV failed.
 
 use super::{AgentLink, TransportError, WorldLink};
-use iceoryx2::port::listener::Listener;
+use iceoryx2::port::listener::{Listener, ListenerWaitError};
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
+use iceoryx2::service::builder::event::{EventCreateError, EventOpenError};
+use iceoryx2::service::builder::publish_subscribe::{
+    PublishSubscribeCreateError, PublishSubscribeOpenError,
+};
 use iceoryx2::service::port_factory::event::PortFactory as EventFactory;
 use iceoryx2::service::port_factory::publish_subscribe::PortFactory as TopicFactory;
 use serde::{Deserialize, Serialize};
@@ -51,11 +66,12 @@ pub const DEFAULT_PREFIX: &str = "surveil_";
 /// Identity and size of one run's services; passed to the children.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct IoxRun {
-    /// Unique per run: coordinator pid, a process-wide counter, and the
-    /// wall clock at creation.
+    /// Unique per run and naming its owner: the coordinator's pid and
+    /// start time, and a process-wide counter (see [`sweep::RunId`]).
     pub run_id: String,
     pub agents: usize,
-    /// iceoryx2 `global.prefix` of every file the run creates.
+    /// The prefix shared by the runs of one user or test; each run's
+    /// files start with [`IoxRun::file_prefix`], which extends it.
     pub prefix: String,
 }
 
@@ -64,6 +80,25 @@ fn iox<E: std::fmt::Debug>(op: impl Into<String>) -> impl FnOnce(E) -> Transport
     move |e| TransportError::Iceoryx {
         op,
         detail: format!("{e:?}"),
+    }
+}
+
+/// How often an interrupted iceoryx2 call is retried before the interrupt
+/// is reported: each retry is immediate, and a signal storm is the only
+/// thing that can exhaust 100, so this is only a bound, never a limit.
+const INTERRUPT_RETRIES: usize = 100;
+
+/// Runs `f` again while it fails with an interrupt (see the module docs).
+fn retry_interrupted<T, E>(
+    is_interrupt: impl Fn(&E) -> bool,
+    mut f: impl FnMut() -> Result<T, E>,
+) -> Result<T, E> {
+    let mut tries = 0;
+    loop {
+        match f() {
+            Err(e) if is_interrupt(&e) && tries < INTERRUPT_RETRIES => tries += 1,
+            r => return r,
+        }
     }
 }
 
@@ -77,21 +112,22 @@ pub fn quiet_logs() {
 impl IoxRun {
     pub fn new(agents: usize, prefix: &str) -> Self {
         static COUNTER: AtomicU64 = AtomicU64::new(0);
-        let nanos = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map(|d| d.as_nanos() as u64)
-            .unwrap_or(0);
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         Self {
-            run_id: format!("{}-{n}-{nanos:x}", std::process::id()),
+            run_id: sweep::RunId::mine(n).to_string(),
             agents,
             prefix: prefix.to_string(),
         }
     }
 
-    /// The iceoryx2 config of this run: defaults plus the prefix.
+    /// The iceoryx2 `global.prefix` of every file this run creates.
+    pub fn file_prefix(&self) -> String {
+        sweep::file_prefix(&self.prefix, &self.run_id)
+    }
+
+    /// The iceoryx2 config of this run: defaults plus its file prefix.
     pub fn config(&self) -> Result<Config, TransportError> {
-        config_for(&self.prefix)
+        config_for(&self.file_prefix())
     }
 
     fn name(&self, what: &str) -> Result<ServiceName, TransportError> {
@@ -107,7 +143,9 @@ impl IoxRun {
     /// seen to leave it half removed, its details gone and the rest
     /// unreachable. The world still cleans a crashed agent explicitly
     /// (see `IoxWorld::agent_gone`), the coordinator everything at the
-    /// start and end of a run.
+    /// end of a run ([`IoxServices::remove`]); dead runs go whole
+    /// ([`sweep`]). The run's own prefix keeps every cleaner inside its
+    /// run.
     pub fn node(&self, role: &str) -> Result<Node<Svc>, TransportError> {
         let mut cfg = self.config()?;
         if role != "coordinator" {
@@ -139,30 +177,8 @@ fn node_with(cfg: &Config, name: &str) -> Result<Node<Svc>, TransportError> {
 }
 
 /// How long a cleanup waits for another cleaner of the same dead node
-/// (another thread of this process, or another run) to finish.
+/// (another thread of this process) to finish.
 const CLEANUP_WAIT: Duration = Duration::from_secs(5);
-
-/// Removes what dead nodes (of crashed runs, killed agents) left behind
-/// under `prefix`. Returns how many were cleaned.
-///
-/// Known limit: a process killed while iceoryx2 is still creating its
-/// ports (the first moments of a run) can leave a tag file that this
-/// cleanup fails on; the node stays listed as dead and is retried by every
-/// later run, harmlessly.
-pub fn cleanup_dead_nodes(prefix: &str) -> Result<u64, TransportError> {
-    let cfg = config_for(prefix)?;
-    let mut cleaned = 0;
-    Node::<Svc>::list(&cfg, |state| {
-        if let NodeState::Dead(view) = state
-            && view.blocking_remove_stale_resources(CLEANUP_WAIT).is_ok()
-        {
-            cleaned += 1;
-        }
-        CallbackProgression::Continue
-    })
-    .map_err(iox("list nodes"))?;
-    Ok(cleaned)
-}
 
 /// The coordinator's ownership of a run's services: they live until
 /// this is dropped (and every child has let go of them).
@@ -173,8 +189,10 @@ pub struct IoxServices {
 }
 
 impl IoxServices {
-    /// Creates every service of the run, sized for its swarm.
+    /// Creates every service of the run, sized for its swarm, after
+    /// removing what dead runs of the same prefix left (see [`sweep`]).
     pub fn create(run: &IoxRun) -> Result<Self, TransportError> {
+        sweep::sweep_dead_runs(&run.prefix);
         let node = run.node("coordinator")?;
         let n = run.agents;
         let mut topics = vec![];
@@ -210,9 +228,15 @@ impl IoxServices {
         })
     }
 
-    /// Cleans the stale resources of this run's dead children.
-    pub fn cleanup_dead_nodes(&self) -> u64 {
-        self.node.blocking_cleanup_dead_nodes(CLEANUP_WAIT).cleanups
+    /// Ends the run's services once every child is gone (reaped): cleans
+    /// what killed children left, lets go of the services, then removes
+    /// every file still carrying the run's prefix (iceoryx2 keeps a node
+    /// counter per prefix for good, and a child killed while creating a
+    /// port leaves files its cleanup skips). Returns how many were removed.
+    pub fn remove(self, run: &IoxRun) -> usize {
+        self.node.blocking_cleanup_dead_nodes(CLEANUP_WAIT);
+        drop(self);
+        sweep::remove_run_files(&run.prefix, &run.run_id)
     }
 }
 
@@ -223,17 +247,20 @@ fn create_topic(
     subscribers: usize,
     buffer: usize,
 ) -> Result<Topic, TransportError> {
-    node.service_builder(&name)
-        .publish_subscribe::<[u8]>()
-        .max_publishers(publishers)
-        .max_subscribers(subscribers)
-        // The coordinator, the world and every agent may hold it.
-        .max_nodes(publishers + subscribers + 2)
-        .subscriber_max_buffer_size(buffer)
-        .subscriber_max_borrowed_samples(1)
-        .history_size(0)
-        .enable_safe_overflow(false)
-        .create()
+    let create = || {
+        node.service_builder(&name)
+            .publish_subscribe::<[u8]>()
+            .max_publishers(publishers)
+            .max_subscribers(subscribers)
+            // The coordinator, the world and every agent may hold it.
+            .max_nodes(publishers + subscribers + 2)
+            .subscriber_max_buffer_size(buffer)
+            .subscriber_max_borrowed_samples(1)
+            .history_size(0)
+            .enable_safe_overflow(false)
+            .create()
+    };
+    retry_interrupted(|e| *e == PublishSubscribeCreateError::Interrupt, create)
         .map_err(iox(format!("create {name}")))
 }
 
@@ -243,26 +270,31 @@ fn create_event(
     notifiers: usize,
     listeners: usize,
 ) -> Result<EventFactory<Svc>, TransportError> {
-    node.service_builder(&name)
-        .event()
-        .max_notifiers(notifiers)
-        .max_listeners(listeners)
-        .max_nodes(notifiers + listeners + 2)
-        .create()
+    let create = || {
+        node.service_builder(&name)
+            .event()
+            .max_notifiers(notifiers)
+            .max_listeners(listeners)
+            .max_nodes(notifiers + listeners + 2)
+            .create()
+    };
+    retry_interrupted(|e| *e == EventCreateError::Interrupt, create)
         .map_err(iox(format!("create {name}")))
 }
 
 fn open_topic(node: &Node<Svc>, name: ServiceName) -> Result<Topic, TransportError> {
-    node.service_builder(&name)
-        .publish_subscribe::<[u8]>()
-        .open()
+    let open = || {
+        node.service_builder(&name)
+            .publish_subscribe::<[u8]>()
+            .open()
+    };
+    retry_interrupted(|e| *e == PublishSubscribeOpenError::Interrupt, open)
         .map_err(iox(format!("open {name}")))
 }
 
 fn open_event(node: &Node<Svc>, name: ServiceName) -> Result<EventFactory<Svc>, TransportError> {
-    node.service_builder(&name)
-        .event()
-        .open()
+    let open = || node.service_builder(&name).event().open();
+    retry_interrupted(|e| *e == EventOpenError::Interrupt, open)
         .map_err(iox(format!("open {name}")))
 }
 
@@ -297,10 +329,17 @@ fn drain(
     Ok(())
 }
 
+/// Waits for a wake-up on `l` until `until` at the latest. Returns early,
+/// with no error, when a signal interrupts the wait: every caller loops
+/// and checks its messages and its deadline again, so an interrupted wait
+/// is a spurious wake-up, not a failure (see the module docs).
 fn wait(l: &Listener<Svc>, until: Instant) -> Result<(), TransportError> {
     let left = until.saturating_duration_since(Instant::now());
     if !left.is_zero() {
-        l.timed_wait(|_| {}, left).map_err(iox("wait"))?;
+        match l.timed_wait(|_| {}, left) {
+            Ok(_) | Err(ListenerWaitError::InterruptSignal) => {}
+            Err(e) => return Err(iox("wait")(e)),
+        }
     }
     Ok(())
 }
@@ -308,3 +347,5 @@ fn wait(l: &Listener<Svc>, until: Instant) -> Result<(), TransportError> {
 #[path = "iceoryx_ends.rs"]
 mod ends;
 pub use ends::{IoxAgent, IoxWorld};
+#[path = "iceoryx_sweep.rs"]
+pub mod sweep;

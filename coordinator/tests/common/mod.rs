@@ -82,6 +82,37 @@ pub fn files_with_prefix(prefix: &str) -> Vec<PathBuf> {
     found
 }
 
+/// Every file of a run under `prefix` in the shared-memory folder and
+/// anywhere under iceoryx2's root folder, its node counter included: each
+/// run has a prefix of its own under the test's (`<prefix>p…s…n…_`), so
+/// nothing of a finished or cleaned run may remain at all. Only the node
+/// counter of `prefix` itself (`<prefix><hex>_node.….global_mgmt`) is
+/// left out: runs from before per-run prefixes made it, and it belongs
+/// to no run.
+pub fn every_file_with_prefix(prefix: &str) -> Vec<PathBuf> {
+    let mut found = vec![];
+    for root in ["/dev/shm", "/tmp/iceoryx2"] {
+        walk(Path::new(root), prefix, &mut found);
+    }
+    found.retain(|p| {
+        let name = p.file_name().unwrap_or_default().to_string_lossy();
+        let rest = &name[prefix.len().min(name.len())..];
+        !(rest.ends_with(".global_mgmt") && rest.starts_with(|c: char| c.is_ascii_hexdigit()))
+    });
+    found
+}
+
+/// The run folders (`surveil-run-*`) under `root`.
+pub fn run_folders(root: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(root)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with("surveil-run-"))
+        .map(|e| e.path())
+        .collect()
+}
+
 fn walk(dir: &Path, prefix: &str, found: &mut Vec<PathBuf>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
