@@ -1,12 +1,17 @@
 //! The mind of one UAV as a sans-IO state machine: `Tick(t)` and the
-//! peers' `PeerUpdate(t-1)`s in, `PeerUpdate(t)` and `Command(t)` out.
-//! The agent holds its own copy of the age map, built only from its own
-//! sightings and what its peers tell it.
+//! peers' updates in, `PeerUpdate(t)` and `Answer(t)` out. The agent holds
+//! its own copy of the age map, built only from its own sightings and
+//! what its peers tell it; its [`Radio`] decides which of their updates
+//! it hears and when, and its [`Membership`] whom it believes alive.
 
 use crate::decide::{BuildArgs, Context, Policy};
+use crate::membership::Membership;
+use crate::radio::Radio;
 use crate::spec::PolicySpec;
-use std::collections::BTreeMap;
-use surveil_world::messages::{Command, PeerUpdate, TickMsg, UavId};
+use std::collections::{BTreeMap, VecDeque};
+use std::sync::Arc;
+use surveil_world::comms::CommsSpec;
+use surveil_world::messages::{Answer, Command, PeerUpdate, Report, TickMsg, UavId};
 use surveil_world::rng::{Purpose, stream};
 use surveil_world::{AgeMap, Grid, Pose, Tick};
 
@@ -14,6 +19,8 @@ use surveil_world::{AgeMap, Grid, Pose, Tick};
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct AgentConfig {
     pub uav: UavId,
+    /// UAVs in the scenario (ids `0..roster`): the peers it expects.
+    pub roster: usize,
     pub grid: Grid,
     pub r_sensor: f64,
     pub speed: f64,
@@ -23,18 +30,26 @@ pub struct AgentConfig {
     /// Scenario seed and trial, for the agent's own random streams.
     pub seed: u64,
     pub trial: u64,
+    /// Its links and when to give up on a silent peer.
+    pub comms: CommsSpec,
 }
 
 pub struct Agent {
     uav: UavId,
+    roster: usize,
     grid: Grid,
     r_sensor: f64,
     speed: f64,
     map: AgeMap,
     /// Last pose heard from each peer, with the tick it was sent.
     peers: BTreeMap<UavId, (Tick, Pose)>,
+    radio: Radio,
+    membership: Membership,
+    /// Own poses of the last `1 + delay` ticks, oldest first.
+    sent: VecDeque<(Tick, Pose)>,
     policy: Box<dyn Policy>,
     peer_buf: Vec<(UavId, Pose)>,
+    due: Vec<Arc<PeerUpdate>>,
 }
 
 impl Agent {
@@ -49,13 +64,18 @@ impl Agent {
         });
         Self {
             uav: cfg.uav,
+            roster: cfg.roster,
             grid: cfg.grid,
             r_sensor: cfg.r_sensor,
             speed: cfg.speed,
             map: cfg.initial,
             peers: BTreeMap::new(),
+            radio: Radio::new(cfg.uav, &cfg.comms, cfg.seed, cfg.trial),
+            membership: Membership::new(cfg.uav, cfg.roster, cfg.comms.suspect_after),
+            sent: VecDeque::new(),
             policy,
             peer_buf: vec![],
+            due: vec![],
         }
     }
 
@@ -67,12 +87,21 @@ impl Agent {
         &self.map
     }
 
+    /// Whom the agent believes alive.
+    pub fn membership(&self) -> &Membership {
+        &self.membership
+    }
+
+    /// Takes a peer's update off the transport, at any time before the
+    /// tick it is due; the radio decides at that tick whether it is heard.
+    /// (An `Arc` so that one update can be handed to every peer.)
+    pub fn receive(&mut self, u: impl Into<Arc<PeerUpdate>>) {
+        self.radio.receive(u.into());
+    }
+
     /// Merges a peer's news; stale updates (older than what was heard)
     /// still add their sightings but do not move the peer back.
-    pub fn hear(&mut self, u: &PeerUpdate) {
-        if u.from == self.uav {
-            return;
-        }
+    fn hear(&mut self, u: &PeerUpdate, now: Tick) {
         for &c in &u.passed {
             self.map.see(c, u.t - 1);
         }
@@ -83,52 +112,88 @@ impl Agent {
         if u.t >= e.0 {
             *e = (u.t, u.pose);
         }
+        self.membership.heard(u.from, now);
+        self.policy.hear(u);
     }
 
-    /// Handles `Tick(t)` after the peers' updates of `t - 1` were heard:
-    /// merges the own sightings, decides, and returns what to tell the
-    /// peers and the world, in that order of sending.
-    pub fn on_tick(&mut self, tick: &TickMsg) -> (PeerUpdate, Command) {
+    /// Handles `Tick(t)`: merges the own sightings and the peer updates
+    /// due now, updates who is believed alive, decides, and returns what
+    /// to tell the peers and the world, in that order of sending.
+    pub fn on_tick(&mut self, tick: &TickMsg) -> (PeerUpdate, Answer) {
+        let now = tick.t;
         for &c in &tick.passed {
-            self.map.see(c, tick.t - 1);
+            self.map.see(c, now - 1);
         }
         for &c in &tick.seen {
-            self.map.see(c, tick.t);
+            self.map.see(c, now);
         }
+        self.membership.begin();
+        let mut due = std::mem::take(&mut self.due);
+        let judged = self.radio.due(now, tick.pose.pos, &mut due);
+        for u in due.drain(..) {
+            self.hear(&u, now);
+        }
+        self.due = due;
+        let changed = self.membership.settle(now).any();
         self.peer_buf.clear();
-        self.peer_buf
-            .extend(self.peers.iter().map(|(&id, &(_, pose))| (id, pose)));
+        let m = &self.membership;
+        self.peer_buf.extend(
+            self.peers
+                .iter()
+                .filter(|&(&id, _)| m.is_alive(id))
+                .map(|(&id, &(_, pose))| (id, pose)),
+        );
+        let heard_tick = now - 1 - self.radio.delay() as Tick;
+        let pose_as_heard = self
+            .sent
+            .iter()
+            .find(|(t, _)| *t == heard_tick)
+            .map(|&(_, p)| p);
         let ctx = Context {
             grid: &self.grid,
             map: &self.map,
-            now: tick.t,
+            now,
             me: self.uav,
             pose: tick.pose,
             peers: &self.peer_buf,
             speed: self.speed,
             r_sensor: self.r_sensor,
+            membership_changed: changed,
+            pose_as_heard,
         };
         let target = self.policy.decide(&ctx);
         let plan_hash = self.policy.plan_hash();
+        let (view, full_view) = self.policy.gossip();
+        self.sent.push_back((now, tick.pose));
+        while self.sent.len() > 1 + self.radio.delay() as usize {
+            self.sent.pop_front();
+        }
         let update = PeerUpdate {
-            t: tick.t,
+            t: now,
             from: self.uav,
             pose: tick.pose,
             seen: tick.seen.clone(),
             passed: tick.passed.clone(),
             plan_hash,
+            view,
+            full_view,
         };
-        let command = Command {
-            t: tick.t,
-            uav: self.uav,
-            target,
-            plan_hash,
+        let changes = self.membership.changes();
+        let answer = Answer {
+            command: Command {
+                t: now,
+                uav: self.uav,
+                target,
+                plan_hash,
+            },
+            report: Report {
+                sent: self.roster.saturating_sub(1) as u32,
+                delivered: judged.delivered,
+                lost: judged.lost,
+                declared: changes.declared.clone(),
+                rejoined: changes.rejoined.clone(),
+            },
         };
-        (update, command)
-    }
-
-    /// Forgets a peer (declared failed).
-    pub fn forget(&mut self, peer: UavId) {
-        self.peers.remove(&peer);
+        (update, answer)
     }
 }

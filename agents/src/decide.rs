@@ -3,11 +3,12 @@
 //! the one default of the target weight `w0`.
 
 use rand_chacha::ChaCha8Rng;
-use surveil_world::messages::UavId;
+use surveil_world::messages::{PeerUpdate, UavId, View, ViewId};
 use surveil_world::{AgeMap, Grid, Point, Pose, Tick};
 
 /// What a policy knows when it decides: the agent's own map copy, its own
-/// pose, and the peers' poses as last heard (one tick old), sorted by id.
+/// pose, and the poses of the peers it believes alive as last heard (one
+/// tick old with perfect links), sorted by id.
 pub struct Context<'a> {
     pub grid: &'a Grid,
     pub map: &'a AgeMap,
@@ -18,6 +19,15 @@ pub struct Context<'a> {
     /// Speed, length units per tick.
     pub speed: f64,
     pub r_sensor: f64,
+    /// Whether the agent's belief of who is alive changed at this tick:
+    /// a peer declared failed, heard for the first time, or heard again
+    /// (`crate::membership`).
+    pub membership_changed: bool,
+    /// The agent's own pose as its peers last heard it: from its update
+    /// sent `1 + delay` ticks ago (`None` while no update of its could
+    /// have arrived yet). A replicated planner plans itself from this,
+    /// so that its inputs are the ones its peers hold.
+    pub pose_as_heard: Option<Pose>,
 }
 
 /// A decision rule, called once per tick.
@@ -27,6 +37,14 @@ pub trait Policy: Send {
     /// Hash of the current plan, for replicated planners; 0 otherwise.
     fn plan_hash(&self) -> u64 {
         0
+    }
+    /// A peer's update, heard before this tick's [`Policy::decide`]
+    /// (replicated planners read its view; others ignore it).
+    fn hear(&mut self, _update: &PeerUpdate) {}
+    /// What to tell the peers after deciding: the view the plan was made
+    /// from, and the whole view when a peer needs it.
+    fn gossip(&mut self) -> (ViewId, Option<View>) {
+        (ViewId::NONE, None)
     }
 }
 

@@ -70,14 +70,20 @@ pub struct VariantSummary {
     /// means every agent flew the same plan at every tick, without a
     /// leader; planless policies always give 0.
     pub plan_disagreeing_ticks: u64,
-    /// Failures, deadline misses and plan agreement of every trial, in
-    /// trial order; left out when no trial had any.
+    /// Peer-update copies sent, delivered and lost, summed over trials.
+    pub messages: surveil_world::reports::MessageCounts,
+    /// Failures (with the tick each agent declared them), deadline
+    /// misses, plan agreement and its recovery after each event, false
+    /// suspicions and rejoins, and messages of every trial, in trial
+    /// order; left out when no trial had any event.
     #[serde(skip_serializing_if = "all_quiet")]
     pub events: Vec<surveil_world::failure::RunEvents>,
 }
 
 fn all_quiet(events: &[surveil_world::failure::RunEvents]) -> bool {
-    events.iter().all(|e| *e == Default::default())
+    events
+        .iter()
+        .all(surveil_world::failure::RunEvents::is_quiet)
 }
 
 /// The summary of a scenario run: what `summary.json` holds.
@@ -212,6 +218,10 @@ fn summarise(variant: &ResolvedVariant, runs: &[TrialOutcome], lower_bound: f64)
             .iter()
             .map(|r| r.events.plan_agreement.disagreeing_ticks)
             .sum(),
+        messages: runs.iter().fold(Default::default(), |mut m, r| {
+            m.add(&r.events.messages);
+            m
+        }),
         events: runs.iter().map(|r| r.events.clone()).collect(),
     }
 }

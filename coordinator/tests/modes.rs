@@ -6,6 +6,7 @@ mod common;
 use common::*;
 use surveil_coordinator::run::{inline, processes, threads};
 use surveil_world::failure::{FailureKind, FailureRecord, FailureSpec};
+use surveil_world::reports::{Declaration, Recovery, RecoveryKind};
 
 #[test]
 fn inline_threads_and_processes_agree_on_three_uavs() {
@@ -44,6 +45,12 @@ fn agent_killed_at_200_of_1000_is_detected_and_nothing_remains() {
             kind: Some(FailureKind::Crash),
             planned: Some(200),
             detected: 200,
+            // Last heard at 200 (its update of 199), declared after the
+            // default 10 ticks of silence by both live agents.
+            declared_by: vec![
+                Declaration { by: 0, tick: 210 },
+                Declaration { by: 2, tick: 210 },
+            ],
         }]
     );
     assert_eq!(p.events.deadline_misses, 1);
@@ -103,11 +110,14 @@ fn two_processes_runs_at_once_do_not_interfere() {
     assert!(files_with_prefix(&prefix).is_empty());
 }
 
-/// Replicated planning across processes: every agent runs the same GA on
-/// what it heard, re-plans when a peer is lost, and the world records
-/// whether their plan hashes agree. All of it must match inline mode.
+/// Replicated planning across processes: every agent detects the crash
+/// from the silence (10 ticks after the last update it heard, at 100),
+/// proposes the same view over the two survivors and re-plans at that
+/// very tick, and the world records that they all flew one new plan from
+/// there on. All of it must match inline mode. With `replan = false` (or
+/// detection off) there is no new plan and this fails.
 #[test]
-fn space_decomposition_replans_identically_in_every_mode() {
+fn space_decomposition_replans_at_the_detection_tick_identically_in_every_mode() {
     let crash = FailureSpec {
         uav: 2,
         tick: 100,
@@ -117,12 +127,25 @@ fn space_decomposition_replans_identically_in_every_mode() {
     s.policy = surveil_agents::PolicySpec::Sd(Default::default());
     let i = inline::run_trial(&s);
     assert_eq!(i.events.failures.len(), 1);
+    let by: Vec<_> = i.events.failures[0]
+        .declared_by
+        .iter()
+        .map(|d| (d.by, d.tick))
+        .collect();
+    assert_eq!(by, vec![(0, 110), (1, 110)]);
     // Every live agent flew the same plan at every tick, before and after
     // the re-plan that the crash forces, without a leader.
+    let pa = &i.events.plan_agreement;
+    assert_eq!(pa.disagreeing_ticks, 0, "{pa:?}");
     assert_eq!(
-        i.events.plan_agreement.disagreeing_ticks, 0,
-        "{:?}",
-        i.events.plan_agreement
+        pa.recoveries,
+        vec![Recovery {
+            kind: RecoveryKind::Failure,
+            uav: Some(2),
+            tick: 100,
+            agreed_at: Some(110),
+        }],
+        "no re-plan after the crash"
     );
     let reference = deterministic(&i);
     assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);

@@ -26,7 +26,10 @@ use serde::{Deserialize, Serialize};
 /// peer stays unheard for 10 ticks with probability 0.3¹⁰ ≈ 6·10⁻⁶ per
 /// tick), and short against what a missed failure costs: the dead UAV's
 /// cells age unwatched for these ticks, against worst ages of a hundred
-/// ticks or more in the paper's settings.
+/// ticks or more in the paper's settings. Heavier loss needs more: at
+/// 50 % a live peer is missed for 10 ticks with probability 0.5¹⁰ ≈ 10⁻³
+/// per link and tick, a false suspicion every ~135 ticks in `table1-5`
+/// (SD's mean worst age 401 there, 189 with 20).
 pub const DEFAULT_SUSPECT_AFTER: u32 = 10;
 
 fn default_suspect_after() -> u32 {

@@ -22,9 +22,15 @@
 //!
 //! A declared UAV that still flies (silent, or unplanned) keeps its last
 //! target: the world holds it, as it does for any missing command.
+//!
+//! This ground truth is what the results report as failures. The agents
+//! detect failures themselves, from silence, and report what they
+//! believe in their [`crate::messages::Report`]s; the referee records
+//! those beliefs beside the truth ([`crate::reports`]).
 
 use crate::age_map::Tick;
-use crate::messages::{Command, UavId};
+use crate::messages::{Answer, Command, UavId};
+use crate::reports::{Declaration, MessageCounts, Recovery, RecoveryKind, Suspicions, Tally};
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 
@@ -120,7 +126,7 @@ impl FailurePlan {
 }
 
 /// One failure the world declared.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct FailureRecord {
     pub uav: UavId,
     /// The planned kind; `None` for an agent that missed its deadline
@@ -130,15 +136,21 @@ pub struct FailureRecord {
     pub planned: Option<Tick>,
     /// The tick whose `Command` was missing at the deadline.
     pub detected: Tick,
+    /// Each agent that declared it, once, with the tick it did (in order
+    /// of declaration, then agent).
+    pub declared_by: Vec<Declaration>,
 }
 
 /// Whether replicated planners agreed, over the whole run.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PlanAgreement {
     /// Ticks at which the accepted commands carried more than one
     /// distinct `plan_hash`.
     pub disagreeing_ticks: u64,
     pub first_disagreement: Option<Tick>,
+    /// Per failure and partition end, in order: when the agents agreed
+    /// on a new plan after it.
+    pub recoveries: Vec<Recovery>,
 }
 
 /// What the referee recorded: deterministic, mode-independent events.
@@ -151,6 +163,23 @@ pub struct RunEvents {
     /// awaited again.
     pub deadline_misses: u64,
     pub plan_agreement: PlanAgreement,
+    /// Wrong beliefs of the agents about live peers.
+    pub suspicions: Suspicions,
+    /// Peer-update copies sent, delivered and lost.
+    pub messages: MessageCounts,
+}
+
+impl RunEvents {
+    /// Whether nothing happened worth listing per trial: no failure, no
+    /// disagreement, no suspicion, no lost message (the counts of sent
+    /// and delivered messages alone are no event).
+    pub fn is_quiet(&self) -> bool {
+        self.failures.is_empty()
+            && self.deadline_misses == 0
+            && self.plan_agreement == PlanAgreement::default()
+            && self.suspicions == Suspicions::default()
+            && self.messages.lost == 0
+    }
 }
 
 /// The world side of the failure protocol, as a sans-IO state machine.
@@ -162,6 +191,9 @@ pub struct Referee {
     plan: FailurePlan,
     /// Tick at which each UAV was declared failed.
     declared: Vec<Option<Tick>>,
+    /// Ticks at which a partition ends, sorted.
+    partition_ends: Vec<Tick>,
+    tally: Tally,
     events: RunEvents,
 }
 
@@ -170,8 +202,19 @@ impl Referee {
         Self {
             plan,
             declared: vec![None; uav_count],
+            partition_ends: vec![],
+            tally: Tally::new(uav_count),
             events: RunEvents::default(),
         }
+    }
+
+    /// Also records when plans agree again after each of these ticks (the
+    /// ends of the scenario's partitions).
+    pub fn with_partition_ends(mut self, ends: impl IntoIterator<Item = Tick>) -> Self {
+        self.partition_ends.extend(ends);
+        self.partition_ends.sort_unstable();
+        self.partition_ends.dedup();
+        self
     }
 
     pub fn plan(&self) -> &FailurePlan {
@@ -202,50 +245,77 @@ impl Referee {
         self.declared[uav as usize].is_some()
     }
 
-    /// Closes the world's current tick with the commands that arrived
+    /// Closes the world's current tick with the answers that arrived
     /// before the deadline (any order, duplicates and strays allowed):
-    /// declares the awaited UAVs that did not answer, records plan
-    /// agreement among the accepted commands, and steps the world.
-    /// Returns the UAVs declared now.
-    pub fn end_tick(&mut self, world: &mut World, arrived: &[Command]) -> Vec<UavId> {
+    /// declares the awaited UAVs that did not answer, records the
+    /// accepted reports and plan agreement, and steps the world with the
+    /// accepted commands. Returns the UAVs declared now.
+    pub fn end_tick(&mut self, world: &mut World, arrived: &[Answer]) -> Vec<UavId> {
         let now = world.now();
-        let mut accepted: Vec<Command> = vec![];
-        for c in arrived {
+        let mut accepted: Vec<&Answer> = vec![];
+        for a in arrived {
+            let c = &a.command;
             let known = (c.uav as usize) < self.declared.len();
             if c.t == now
                 && known
                 && !self.is_declared(c.uav)
-                && !accepted.iter().any(|a| a.uav == c.uav)
+                && !accepted.iter().any(|x| x.command.uav == c.uav)
             {
-                accepted.push(c.clone());
+                accepted.push(a);
             }
         }
-        accepted.sort_by_key(|c| c.uav);
+        accepted.sort_by_key(|a| a.command.uav);
         let missing: Vec<UavId> = self
             .awaited()
             .into_iter()
-            .filter(|&u| !accepted.iter().any(|c| c.uav == u))
+            .filter(|&u| !accepted.iter().any(|a| a.command.uav == u))
             .collect();
+        let ev = &mut self.events;
         for &u in &missing {
             self.declared[u as usize] = Some(now);
             let planned = self.plan.of(u).filter(|s| s.tick <= now);
-            self.events.failures.push(FailureRecord {
+            ev.failures.push(FailureRecord {
                 uav: u,
                 kind: planned.map(|s| s.kind),
                 planned: planned.map(|s| s.tick),
                 detected: now,
+                declared_by: self.tally.holding(u),
             });
-            self.events.deadline_misses += 1;
+            ev.deadline_misses += 1;
+            let out = &mut ev.plan_agreement.recoveries;
+            self.tally.open(out, RecoveryKind::Failure, Some(u), now);
         }
-        if accepted
-            .windows(2)
-            .any(|w| w[0].plan_hash != w[1].plan_hash)
-        {
-            let pa = &mut self.events.plan_agreement;
+        if self.partition_ends.binary_search(&now).is_ok() {
+            let out = &mut ev.plan_agreement.recoveries;
+            self.tally.open(out, RecoveryKind::PartitionEnd, None, now);
+        }
+        let declared = &self.declared;
+        let failures = &mut ev.failures;
+        self.tally.reports(
+            &accepted,
+            now,
+            |of| declared[of as usize].is_some(),
+            &mut ev.messages,
+            &mut ev.suspicions,
+            |of, d| {
+                let rec = failures.iter_mut().find(|f| f.uav == of);
+                if let Some(rec) = rec
+                    && !rec.declared_by.iter().any(|x| x.by == d.by)
+                {
+                    rec.declared_by.push(d);
+                }
+            },
+        );
+        let hashes: Vec<u64> = accepted.iter().map(|a| a.command.plan_hash).collect();
+        if hashes.windows(2).any(|w| w[0] != w[1]) {
+            let pa = &mut ev.plan_agreement;
             pa.disagreeing_ticks += 1;
             pa.first_disagreement.get_or_insert(now);
         }
-        world.step(&accepted);
+        let out = &mut ev.plan_agreement.recoveries;
+        self.tally.agreement(out, &hashes, now);
+        let commands: Vec<Command> = accepted.iter().map(|a| a.command.clone()).collect();
+        world.step(&commands);
         missing
     }
 

@@ -4,7 +4,9 @@ use super::*;
 use crate::AgeMap;
 use crate::geometry::{Point, Pose};
 use crate::grid::Grid;
+use crate::messages::Report;
 use crate::motion::MotionSpec;
+use crate::reports::{Declaration, MessageCounts, Recovery, RecoveryKind, Suspicions};
 use crate::world::WorldConfig;
 
 fn world(uavs: u32) -> World {
@@ -25,13 +27,29 @@ fn world(uavs: u32) -> World {
     World::new(cfg, &starts, AgeMap::for_grid(&grid))
 }
 
-fn cmd(t: Tick, uav: UavId, hash: u64) -> Command {
-    Command {
-        t,
-        uav,
-        target: Point::new(3.5, 3.5),
-        plan_hash: hash,
+fn cmd(t: Tick, uav: UavId, hash: u64) -> Answer {
+    Answer {
+        command: Command {
+            t,
+            uav,
+            target: Point::new(3.5, 3.5),
+            plan_hash: hash,
+        },
+        report: Report::default(),
     }
+}
+
+/// An answer whose report declares `declared` and rejoins `rejoined`.
+fn said(t: Tick, uav: UavId, hash: u64, declared: &[UavId], rejoined: &[UavId]) -> Answer {
+    let mut a = cmd(t, uav, hash);
+    a.report = Report {
+        sent: 2,
+        delivered: 1,
+        lost: 1,
+        declared: declared.to_vec(),
+        rejoined: rejoined.to_vec(),
+    };
+    a
 }
 
 fn spec(uav: UavId, tick: Tick, kind: FailureKind) -> FailureSpec {
@@ -89,7 +107,8 @@ fn crash_is_injected_at_its_tick_and_detected_by_the_missing_command() {
             uav: 1,
             kind: Some(FailureKind::Crash),
             planned: Some(3),
-            detected: 3
+            detected: 3,
+            declared_by: vec![],
         }]
     );
 }
@@ -128,11 +147,122 @@ fn plan_hash_disagreement_is_counted_from_its_first_tick() {
         let t = t as Tick;
         r.begin_tick(&mut w);
         // Duplicates of a UAV's command count once (the first).
-        let mut cs: Vec<Command> = (0..3).map(|u| cmd(t, u, h[u as usize])).collect();
+        let mut cs: Vec<Answer> = (0..3).map(|u| cmd(t, u, h[u as usize])).collect();
         cs.push(cmd(t, 0, 99));
         r.end_tick(&mut w, &cs);
     }
-    let pa = r.events().plan_agreement;
+    let pa = &r.events().plan_agreement;
     assert_eq!(pa.disagreeing_ticks, 2);
     assert_eq!(pa.first_disagreement, Some(1));
+}
+
+/// UAV 2 crashes at 3; agent 0 had falsely suspected it at 1 (and still
+/// holds it failed), agent 1 declares it at 5, after a false suspicion of
+/// agent 0 it takes back at 4. The plans agree on a new hash at 6.
+#[test]
+fn declarations_suspicions_rejoins_messages_and_recoveries_are_recorded() {
+    let plan = FailurePlan::new(&[spec(2, 3, FailureKind::Crash)], 3).unwrap();
+    let mut w = world(3);
+    let mut r = Referee::new(plan, 3).with_partition_ends([4]);
+    let ticks: [Vec<Answer>; 7] = [
+        vec![
+            said(0, 0, 7, &[], &[]),
+            said(0, 1, 7, &[], &[]),
+            cmd(0, 2, 7),
+        ],
+        vec![
+            said(1, 0, 7, &[2], &[]),
+            said(1, 1, 7, &[], &[]),
+            cmd(1, 2, 7),
+        ],
+        vec![cmd(2, 0, 7), said(2, 1, 7, &[0], &[]), cmd(2, 2, 7)],
+        vec![cmd(3, 0, 7), cmd(3, 1, 7)],
+        vec![cmd(4, 0, 8), said(4, 1, 7, &[], &[0])],
+        vec![cmd(5, 0, 8), said(5, 1, 7, &[2], &[])],
+        vec![cmd(6, 0, 9), cmd(6, 1, 9)],
+    ];
+    for a in &ticks {
+        r.begin_tick(&mut w);
+        r.end_tick(&mut w, a);
+    }
+    let e = r.events();
+    assert_eq!(
+        e.failures[0].declared_by,
+        vec![
+            Declaration { by: 0, tick: 1 },
+            Declaration { by: 1, tick: 5 }
+        ]
+    );
+    assert_eq!(
+        e.suspicions,
+        Suspicions {
+            false_suspicions: 2,
+            rejoins: 1
+        }
+    );
+    assert_eq!(
+        e.messages,
+        MessageCounts {
+            sent: 14,
+            delivered: 7,
+            lost: 7
+        }
+    );
+    assert_eq!(
+        e.plan_agreement.recoveries,
+        vec![
+            Recovery {
+                kind: RecoveryKind::Failure,
+                uav: Some(2),
+                tick: 3,
+                agreed_at: Some(6)
+            },
+            Recovery {
+                kind: RecoveryKind::PartitionEnd,
+                uav: None,
+                tick: 4,
+                agreed_at: Some(6)
+            }
+        ]
+    );
+    assert_eq!(e.plan_agreement.disagreeing_ticks, 2);
+    assert!(!e.is_quiet());
+}
+
+/// A partition that heals back to the plan it split counts as agreed
+/// again; a failure after which the plan never changes does not.
+#[test]
+fn agreement_back_on_the_old_plan_counts_only_after_disagreement() {
+    let plan = FailurePlan::new(&[spec(2, 3, FailureKind::Crash)], 3).unwrap();
+    let mut w = world(3);
+    let mut r = Referee::new(plan, 3).with_partition_ends([2]);
+    let hashes: [&[u64]; 6] = [
+        &[5, 5, 5],
+        &[5, 6, 5],
+        &[5, 5, 5],
+        &[5, 5],
+        &[5, 5],
+        &[5, 5],
+    ];
+    for (t, h) in hashes.iter().enumerate() {
+        r.begin_tick(&mut w);
+        let cs: Vec<Answer> = (0..h.len())
+            .map(|u| cmd(t as Tick, u as UavId, h[u]))
+            .collect();
+        r.end_tick(&mut w, &cs);
+    }
+    let got: Vec<_> = r
+        .events()
+        .plan_agreement
+        .recoveries
+        .iter()
+        .map(|x| (x.kind, x.tick, x.agreed_at))
+        .collect();
+    assert_eq!(
+        got,
+        vec![
+            (RecoveryKind::PartitionEnd, 2, Some(2)),
+            (RecoveryKind::Failure, 3, None)
+        ]
+    );
 }

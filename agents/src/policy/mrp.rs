@@ -130,7 +130,7 @@ mod tests {
     use crate::agent::{Agent, AgentConfig};
     use crate::distance::euclidean::Euclidean;
     use crate::spec::PolicySpec;
-    use surveil_world::messages::UavId;
+    use surveil_world::messages::{PeerUpdate, UavId};
     use surveil_world::rng::{Purpose, stream, uniform};
     use surveil_world::{AgeMap, Grid, Pose, World, WorldConfig};
 
@@ -159,6 +159,8 @@ mod tests {
             peers: &peers,
             speed: V,
             r_sensor: 0.5,
+            membership_changed: false,
+            pose_as_heard: None,
         };
         MrpPolicy::new(w, Box::new(Euclidean)).best(&ctx).cell == 0
     }
@@ -223,6 +225,8 @@ mod tests {
             .map(|uav| {
                 Agent::new(AgentConfig {
                     uav,
+                    roster: 2,
+                    comms: Default::default(),
                     grid,
                     r_sensor: 0.5,
                     speed: V,
@@ -241,11 +245,11 @@ mod tests {
             for tick in world.tick_messages() {
                 let a = &mut agents[tick.uav as usize];
                 for u in &inbox {
-                    a.hear(u);
+                    a.receive(PeerUpdate::clone(u));
                 }
                 let (u, c) = a.on_tick(&tick);
                 out.push(u);
-                cmds.push(c);
+                cmds.push(c.command);
             }
             world.step(&cmds);
             inbox = out;
@@ -270,6 +274,74 @@ mod tests {
             w1: -1.0 / V,
         });
         assert!(neg.iter().any(|&o| o != (0, 1)));
+    }
+
+    /// The cell UAV 0 flies to at each tick of 0..40 on the 2×1 grid of
+    /// Fig. 10, sitting between the cells and seeing cell 0 every tick,
+    /// while peer 1 sits on cell 1 and reports it until it falls silent
+    /// after its update of tick 19. `w1` is so large that a peer on cell
+    /// 1 keeps UAV 0 on cell 0 for a hundred ticks.
+    fn targets_with_a_silent_peer(suspect_after: u32) -> Vec<u32> {
+        let grid = Grid::new(2, 1, 1.0);
+        let spec = PolicySpec::Mrp {
+            w0: Some(-10.0),
+            w1: Some(100.0),
+            per_uav: vec![],
+            distance: Default::default(),
+        };
+        let mut a = Agent::new(AgentConfig {
+            uav: 0,
+            roster: 2,
+            comms: surveil_world::comms::CommsSpec {
+                suspect_after,
+                ..Default::default()
+            },
+            grid,
+            r_sensor: 0.5,
+            speed: V,
+            policy: spec,
+            initial: AgeMap::for_grid(&grid),
+            seed: 1,
+            trial: 0,
+        });
+        (0..40)
+            .map(|t| {
+                if (1..=20).contains(&t) {
+                    a.receive(PeerUpdate {
+                        t: t - 1,
+                        from: 1,
+                        pose: pose(1.5),
+                        seen: vec![1],
+                        passed: vec![],
+                        plan_hash: 0,
+                        view: Default::default(),
+                        full_view: None,
+                    });
+                }
+                let tick = surveil_world::messages::TickMsg {
+                    t,
+                    uav: 0,
+                    pose: pose(1.0),
+                    seen: vec![0],
+                    passed: vec![],
+                    last: false,
+                };
+                grid.cell_at(a.on_tick(&tick).1.command.target)
+            })
+            .collect()
+    }
+
+    /// The peer last heard at 20 is declared at 30 and leaves the
+    /// nearest-peer term then: UAV 0 goes for cell 1 at once. Without
+    /// detection (switched off by a silence longer than the run) it
+    /// still believes the peer holds cell 1.
+    #[test]
+    fn a_declared_peer_leaves_the_peer_term_at_the_tick_it_is_declared() {
+        let with = targets_with_a_silent_peer(10);
+        assert!(with[1..30].iter().all(|&c| c == 0), "{with:?}");
+        assert!(with[30..].iter().all(|&c| c == 1), "{with:?}");
+        let without = targets_with_a_silent_peer(1_000_000);
+        assert!(without[1..].iter().all(|&c| c == 0), "{without:?}");
     }
 
     #[test]

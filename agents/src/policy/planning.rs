@@ -232,6 +232,8 @@ mod tests {
             peers: &[],
             speed,
             r_sensor: grid.cell / 2.0,
+            membership_changed: false,
+            pose_as_heard: None,
         }
     }
 

@@ -77,6 +77,8 @@ mod tests {
                 peers: &[],
                 speed: 0.1,
                 r_sensor: 0.125,
+                membership_changed: false,
+                pose_as_heard: None,
             };
             let to = p.decide(&ctx);
             pose.pos = to;

@@ -8,16 +8,21 @@
 //! also takes it there).
 //!
 //! **Replicated, leaderless.** Every agent computes the plan itself from
-//! identical inputs: the sorted live membership, everyone's pose at the
-//! previous tick, and one random stream shared by all
+//! identical inputs: a [`View`] (the sorted members and the pose each is
+//! planned from) and one random stream shared by all
 //! (`rng::stream(seed, trial, 0, Purpose::Plan)`). No agent knows the
-//! others' start poses at tick 0, so during tick 0 each UAV holds its
-//! position and at tick 1 plans from the tick-0 poses that every agent has
-//! just heard (its own it remembers): the start positions. When the set of
-//! peers an agent hears from changes (a peer is declared failed, or a new
-//! one is heard), it re-plans the same way from the previous tick's
-//! poses. [`SdPolicy::plan_hash`] hashes the rectangles and the assignment,
-//! so the runtime can check that all agents agree.
+//! others' start poses at tick 0, so each UAV holds its position until
+//! its own first update can have been heard (`Context::pose_as_heard`)
+//! and then plans from the poses every agent has just heard: with perfect
+//! links, the start positions. When the agent's belief of who is alive
+//! changes (a peer declared failed after `suspect_after` ticks of
+//! silence, or heard again) it proposes a new view over the members it
+//! believes alive; views travel in the peer updates, and the rule of
+//! [`view`] brings every connected agent to one view, hence one plan,
+//! after loss or a partition. [`SdPolicy::plan_hash`] hashes the
+//! rectangles and the assignment, so the runtime can check that all
+//! agents agree. After a re-plan, [`restart`] says when a UAV forgets the
+//! ages the old plan left in its new rectangle.
 //!
 //! **Objective.** The GA minimises the worst estimated age over the
 //! partitions, `max_p est(p)`, plus `1e-3 ×` their mean to break the wide
@@ -25,15 +30,18 @@
 //! everywhere. See [`estimate`] for the two estimators.
 
 pub mod estimate;
+pub mod restart;
+pub mod view;
 
 use crate::assign::bottleneck;
 use crate::decide::{Context, Policy};
 use crate::optimize::pcga::{self, GaConfig};
 use crate::partition::{self, Rect};
 use estimate::{Estimator, choose_in_rect};
-use surveil_world::messages::UavId;
+use surveil_world::messages::{PeerUpdate, UavId, View, ViewId};
 use surveil_world::rng::{self, Purpose};
 use surveil_world::{Point, Pose, Tick};
+use view::Agreement;
 
 /// A partition and who watches what.
 #[derive(Clone, Debug, PartialEq)]
@@ -164,8 +172,17 @@ pub struct SdSettings {
     /// the patterns that alternate.
     pub sim_cycles: u32,
     pub ga: GaConfig,
-    /// Re-plan when the heard membership changes.
+    /// Re-plan when the believed membership changes (off: the first plan
+    /// is flown to the end, whoever fails).
     pub replan: bool,
+    /// Adopt a peer's view that beats the own ([`view`]): the agreement
+    /// rule. Off only to show what the rule does.
+    pub agree: bool,
+    /// Once this UAV has flown a new rectangle for a quarter of its tour,
+    /// rate its cells by the ticks since it took it over at most: the
+    /// reactive in-rectangle policy settles into much better cycles from
+    /// uniform ages ([`restart`]). Off: always the true ages.
+    pub restart_ages: bool,
 }
 
 impl Default for SdSettings {
@@ -176,6 +193,8 @@ impl Default for SdSettings {
             sim_cycles: 2,
             ga: GaConfig::default(),
             replan: true,
+            agree: true,
+            restart_ages: true,
         }
     }
 }
@@ -210,10 +229,10 @@ pub struct SdPolicy {
     seed: u64,
     trial: u64,
     settings: SdSettings,
-    /// Own pose at the previous tick (`None` before tick 0 was handled).
-    prev: Option<Pose>,
-    /// Membership the current plan was made for, and the plan.
-    plan: Option<(Vec<UavId>, Plan)>,
+    agreement: Agreement,
+    /// The view the current plan was made from, and the plan.
+    plan: Option<(ViewId, Plan)>,
+    restart: restart::Restart,
 }
 
 impl SdPolicy {
@@ -223,9 +242,10 @@ impl SdPolicy {
             me,
             seed,
             trial,
+            agreement: Agreement::new(settings.agree),
             settings,
-            prev: None,
             plan: None,
+            restart: Default::default(),
         }
     }
 
@@ -234,53 +254,87 @@ impl SdPolicy {
         self.plan.as_ref().map(|(_, p)| p)
     }
 
-    fn make_plan(&mut self, members: Vec<UavId>, ctx: &Context, prev: Pose) {
-        let uavs: Vec<(UavId, Pose)> = members
+    /// The view the current plan was made from.
+    pub fn view(&self) -> Option<&View> {
+        self.agreement.current()
+    }
+
+    /// Proposes a view if the belief changed (or there is none yet) and
+    /// its members differ from the view's.
+    fn maybe_propose(&mut self, ctx: &Context, me_pose: Pose) {
+        let current = self.agreement.current();
+        let due = current.is_none() || (self.settings.replan && ctx.membership_changed);
+        if !due {
+            return;
+        }
+        let mut uavs: Vec<(UavId, Pose)> = ctx.peers.to_vec();
+        uavs.push((self.me, me_pose));
+        uavs.sort_by_key(|&(u, _)| u);
+        let members: Vec<UavId> = uavs.iter().map(|&(u, _)| u).collect();
+        if current.is_none_or(|v| v.members != members) {
+            let poses = uavs.iter().map(|&(_, p)| p).collect();
+            self.agreement.propose(members, poses);
+        }
+    }
+
+    /// Makes the plan of the current view, unless already made.
+    fn plan_view(&mut self, ctx: &Context) {
+        let id = self.agreement.current_id();
+        if self.plan.as_ref().is_some_and(|(v, _)| *v == id) {
+            return;
+        }
+        let Some(v) = self.agreement.current() else {
+            return;
+        };
+        let uavs: Vec<(UavId, Pose)> = v
+            .members
             .iter()
-            .map(|&u| {
-                let heard = ctx.peers.iter().find(|(id, _)| *id == u);
-                (u, heard.map_or(prev, |&(_, p)| p))
-            })
+            .copied()
+            .zip(v.poses.iter().copied())
             .collect();
         let est = self.settings.estimator(*ctx.grid, ctx.speed, ctx.r_sensor);
         let mut rng = rng::stream(self.seed, self.trial, 0, Purpose::Plan);
         let p = plan(&est, &self.settings.ga, &uavs, &mut rng);
-        self.plan = Some((members, p));
+        self.plan = Some((id, p));
     }
 }
 
 impl Policy for SdPolicy {
     fn decide(&mut self, ctx: &Context) -> Point {
-        let Some(prev) = self.prev.replace(ctx.pose) else {
-            return ctx.pose.pos; // tick 0: hold, nobody knows the others yet
+        // Until its own update can have been heard, nobody (itself
+        // included) can plan from poses everyone holds: hold position.
+        let Some(me_pose) = ctx.pose_as_heard else {
+            return ctx.pose.pos;
         };
-        let mut members: Vec<UavId> = ctx.peers.iter().map(|&(u, _)| u).collect();
-        members.push(self.me);
-        members.sort_unstable();
-        members.dedup();
-        let stale = match &self.plan {
-            None => true,
-            Some((had, _)) => self.settings.replan && *had != members,
-        };
-        if stale {
-            self.make_plan(members, ctx, prev);
-        }
-        let rect = self
+        self.agreement.adopt_offered();
+        self.maybe_propose(ctx, me_pose);
+        self.plan_view(ctx);
+        let own = self
             .plan()
             .and_then(|p| p.rect_of(self.me))
             .filter(|r| !r.is_empty());
         // A UAV without cells of its own patrols the whole area.
-        let rect = rect.unwrap_or_else(|| Rect::of_grid(ctx.grid));
-        let w0 = self
-            .settings
-            .w0
-            .unwrap_or_else(|| crate::decide::default_w0(ctx.speed));
-        let cell = choose_in_rect(ctx.grid, &rect, &ctx.pose, w0, |c| ctx.map.age(c, ctx.now));
+        let rect = own.unwrap_or_else(|| Rect::of_grid(ctx.grid));
+        let est = self.settings.estimator(*ctx.grid, ctx.speed, ctx.r_sensor);
+        if self.settings.restart_ages {
+            self.restart.fly(own, est.tour_ticks(&rect), ctx.now);
+        }
+        let restart = &self.restart;
+        let age = |c| restart.age(ctx.map.age(c, ctx.now), ctx.now);
+        let cell = choose_in_rect(ctx.grid, &rect, &ctx.pose, est.w0, age);
         ctx.grid.centre(cell)
     }
 
     fn plan_hash(&self) -> u64 {
         self.plan().map_or(0, Plan::hash)
+    }
+
+    fn hear(&mut self, update: &PeerUpdate) {
+        self.agreement.hear(update);
+    }
+
+    fn gossip(&mut self) -> (ViewId, Option<View>) {
+        self.agreement.gossip()
     }
 }
 

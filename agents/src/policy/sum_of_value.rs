@@ -101,6 +101,8 @@ mod tests {
             peers: &[],
             speed: 0.1,
             r_sensor: grid.cell / 2.0,
+            membership_changed: false,
+            pose_as_heard: None,
         }
     }
 

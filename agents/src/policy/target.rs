@@ -178,6 +178,8 @@ mod tests {
                 peers: &[],
                 speed: 1.0,
                 r_sensor: 0.5,
+                membership_changed: false,
+                pose_as_heard: None,
             };
             let w0 = -uniform(&mut rng, 0.5, 30.0);
             let mut p = TargetPolicy::new(w0, Box::new(Euclidean));
@@ -209,6 +211,8 @@ mod tests {
             peers: &[],
             speed: 1.0,
             r_sensor: 0.5,
+            membership_changed: false,
+            pose_as_heard: None,
         };
         let mut p = TargetPolicy::new(-1.0, Box::new(Euclidean));
         let (fast, slow) = (p.branch_and_bound(&ctx), p.scan(&ctx));

@@ -6,11 +6,12 @@
 //! referee declares both from their missing commands.
 
 use super::{Timing, TrialOutcome, TrialSetup};
+use std::sync::Arc;
 use std::time::Instant;
 use surveil_agents::Agent;
 use surveil_world::World;
 use surveil_world::failure::{FailurePlan, FailurePlanError, Referee};
-use surveil_world::messages::{Command, PeerUpdate};
+use surveil_world::messages::{Answer, PeerUpdate};
 
 /// Runs one trial.
 ///
@@ -49,24 +50,24 @@ pub struct Lockstep {
     referee: Referee,
     plan: FailurePlan,
     agents: Vec<Agent>,
-    inbox: Vec<PeerUpdate>,
-    outbox: Vec<PeerUpdate>,
-    commands: Vec<Command>,
+    inbox: Vec<Arc<PeerUpdate>>,
+    outbox: Vec<Arc<PeerUpdate>>,
+    answers: Vec<Answer>,
 }
 
 impl Lockstep {
     /// The trial at tick 0; fails only on an invalid failure plan.
     pub fn new(setup: &TrialSetup) -> Result<Self, FailurePlanError> {
         let n = setup.uavs();
-        let plan = FailurePlan::new(&setup.failures, n)?;
+        let (plan, referee) = setup.referee()?;
         Ok(Self {
             world: setup.new_world(),
-            referee: Referee::new(plan.clone(), n),
+            referee,
             plan,
             agents: (0..n as u32).map(|u| Agent::new(setup.agent(u))).collect(),
             inbox: vec![],
             outbox: Vec::with_capacity(n),
-            commands: Vec::with_capacity(n),
+            answers: Vec::with_capacity(n),
         })
     }
 
@@ -74,10 +75,11 @@ impl Lockstep {
         self.world.finished()
     }
 
-    /// One tick: every live, non-silent agent hears its peers' updates of
-    /// the last tick and answers its `Tick`; the world integrates.
+    /// One tick: every live, non-silent agent receives its peers' updates
+    /// of the last tick (its radio decides which it hears, and when) and
+    /// answers its `Tick`; the world integrates.
     pub fn step(&mut self) {
-        self.commands.clear();
+        self.answers.clear();
         self.outbox.clear();
         self.referee.begin_tick(&mut self.world);
         for tick in self.world.tick_messages() {
@@ -86,13 +88,13 @@ impl Lockstep {
             }
             let agent = &mut self.agents[tick.uav as usize];
             for u in &self.inbox {
-                agent.hear(u);
+                agent.receive(Arc::clone(u));
             }
-            let (update, command) = agent.on_tick(&tick);
-            self.outbox.push(update);
-            self.commands.push(command);
+            let (update, answer) = agent.on_tick(&tick);
+            self.outbox.push(Arc::new(update));
+            self.answers.push(answer);
         }
-        self.referee.end_tick(&mut self.world, &self.commands);
+        self.referee.end_tick(&mut self.world, &self.answers);
         std::mem::swap(&mut self.inbox, &mut self.outbox);
     }
 }

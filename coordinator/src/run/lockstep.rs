@@ -1,17 +1,20 @@
 //! The lockstep loops of the concurrent run modes, written once over the
 //! transport traits: [`drive_world`] runs the world's side (ticks out,
-//! commands in up to the deadline, failures injected and declared by the
-//! sans-IO [`Referee`]), [`drive_agent`] one agent's side. Threads and
+//! answers in up to the deadline, failures injected and declared by the
+//! sans-IO [`Referee`]), [`drive_agent`] one agent's side (its agent's
+//! radio decides which peer updates it hears, and when). Threads and
 //! processes mode differ only in where these run and which transport they
 //! are given; inline mode follows the same protocol without a transport.
+//!
+//! [`Referee`]: surveil_world::failure::Referee
 
 use super::{LatencyStats, RunError, Timing, TrialOutcome, TrialSetup};
 use crate::transport::{AgentLink, TransportError, WorldLink};
 use std::time::{Duration, Instant};
 use surveil_agents::{Agent, AgentConfig};
-use surveil_world::failure::{FailurePlan, Referee};
+use surveil_world::failure::FailurePlan;
 use surveil_world::messages::codec::{decode, encode};
-use surveil_world::messages::{Command, PeerUpdate, TickMsg, UavId};
+use surveil_world::messages::{Answer, PeerUpdate, TickMsg, UavId};
 
 /// How long the world waits for every agent to connect before tick 0.
 /// 30 s: starting 30 agent processes on a loaded 2-core machine takes a
@@ -41,15 +44,14 @@ pub fn drive_world<L: WorldLink>(
     mode: super::RunMode,
 ) -> Result<TrialOutcome, RunError> {
     let n = setup.uavs();
-    let plan = FailurePlan::new(&setup.failures, n)?;
+    let (_, mut referee) = setup.referee()?;
     let mut world = setup.new_world();
-    let mut referee = Referee::new(plan, n);
     link.wait_ready(READY_TIMEOUT)?;
     let deadline = Duration::from_millis(setup.deadline_ms);
     let mut latency = Vec::with_capacity(setup.world.ticks.max(0) as usize);
     let mut detection = vec![];
     let mut injected: Vec<Option<Instant>> = vec![None; n];
-    let mut commands: Vec<Command> = Vec::with_capacity(n);
+    let mut answers: Vec<Answer> = Vec::with_capacity(n);
     let start = Instant::now();
     while !world.finished() {
         let t = world.now();
@@ -62,12 +64,12 @@ pub fn drive_world<L: WorldLink>(
             link.send_tick(tick.uav, &encode(&tick))?;
         }
         link.wake_agents()?;
-        commands.clear();
-        let complete = collect(link, t, referee.awaited(), sent + deadline, &mut commands)?;
+        answers.clear();
+        let complete = collect(link, t, referee.awaited(), sent + deadline, &mut answers)?;
         if complete {
             latency.push(sent.elapsed().as_secs_f64() * 1e6);
         }
-        for u in referee.end_tick(&mut world, &commands) {
+        for u in referee.end_tick(&mut world, &answers) {
             let from = injected[u as usize].unwrap_or(sent);
             detection.push((u, from.elapsed().as_secs_f64() * 1e3));
         }
@@ -82,7 +84,7 @@ pub fn drive_world<L: WorldLink>(
     Ok(TrialOutcome::of(&world, referee, setup.warmup, timing))
 }
 
-/// Collects `Command(t)`s into `out` until every UAV of `pending` answered,
+/// Collects `Answer(t)`s into `out` until every UAV of `pending` answered,
 /// the deadline passed, or every UAV still missing is known gone. Returns
 /// whether all answered.
 fn collect<L: WorldLink>(
@@ -90,16 +92,16 @@ fn collect<L: WorldLink>(
     t: surveil_world::Tick,
     mut pending: Vec<UavId>,
     until: Instant,
-    out: &mut Vec<Command>,
+    out: &mut Vec<Answer>,
 ) -> Result<bool, RunError> {
     while !pending.is_empty() {
         let slice = until.min(Instant::now() + GONE_POLL);
         match link.recv_command(slice)? {
             Some(bytes) => {
-                let c: Command = decode_as("command", &bytes)?;
-                if c.t == t {
-                    pending.retain(|&u| u != c.uav);
-                    out.push(c);
+                let a: Answer = decode_as("answer", &bytes)?;
+                if a.command.t == t {
+                    pending.retain(|&u| u != a.command.uav);
+                    out.push(a);
                 }
             }
             None => {
@@ -125,7 +127,6 @@ pub fn drive_agent<L: AgentLink>(
     let uav = cfg.uav;
     let mut agent = Agent::new(cfg);
     let mut raw = vec![];
-    let mut updates: Vec<PeerUpdate> = vec![];
     loop {
         let bytes = match link.recv_tick(Instant::now() + idle) {
             Ok(Some(b)) => b,
@@ -141,23 +142,22 @@ pub fn drive_agent<L: AgentLink>(
         let tick: TickMsg = decode_as("tick", &bytes)?;
         raw.clear();
         link.drain_peers(&mut raw)?;
+        let silent = plan.silent(uav, tick.t);
+        // A faster peer may already have answered this same tick, and
+        // with a delay updates wait longer: the agent's radio keeps each
+        // until the tick it is due and decides there, in (tick, sender)
+        // order, so arrival order and wall time change nothing. A silent
+        // agent's radio is dead too.
         for b in &raw {
-            updates.push(decode_as("peer update", b)?);
-        }
-        // A faster peer may already have answered this same tick: its
-        // `PeerUpdate(t)` is kept for `Tick(t+1)`, as inline mode (and a
-        // radio one tick behind) would deliver it. Arrival order differs
-        // between runs; hearing order must not.
-        updates.sort_by_key(|u| (u.t, u.from));
-        let now = updates.partition_point(|u| u.t < tick.t);
-        let due: Vec<PeerUpdate> = updates.drain(..now).collect();
-        if !plan.silent(uav, tick.t) {
-            for u in &due {
-                agent.hear(u);
+            let u: PeerUpdate = decode_as("peer update", b)?;
+            if !silent {
+                agent.receive(u);
             }
-            let (update, command) = agent.on_tick(&tick);
+        }
+        if !silent {
+            let (update, answer) = agent.on_tick(&tick);
             link.broadcast(&encode(&update))?;
-            link.send_command(&encode(&command))?;
+            link.send_command(&encode(&answer))?;
         }
         // After the last tick the agent stays until the world is gone:
         // its command must outlive nothing, and leaving first could drop

@@ -15,7 +15,7 @@ pub mod threads;
 
 use serde::{Deserialize, Serialize};
 use surveil_agents::{AgentConfig, PolicySpec};
-use surveil_world::failure::{FailureSpec, RunEvents};
+use surveil_world::failure::{FailurePlan, FailurePlanError, FailureSpec, RunEvents};
 use surveil_world::initial::InitialAges;
 use surveil_world::messages::UavId;
 use surveil_world::{AgeMap, Pose, WorldConfig};
@@ -90,6 +90,7 @@ impl TrialSetup {
     pub fn agent(&self, uav: UavId) -> AgentConfig {
         AgentConfig {
             uav,
+            roster: self.uavs(),
             grid: self.world.grid,
             r_sensor: self.world.r_sensor,
             speed: self.world.speed,
@@ -97,7 +98,21 @@ impl TrialSetup {
             initial: self.initial_map(),
             seed: self.seed,
             trial: self.trial,
+            comms: self.comms.clone(),
         }
+    }
+
+    /// The failure plan and the referee of this trial (watching the ends
+    /// of the scenario's partitions); fails only on an invalid plan.
+    pub fn referee(
+        &self,
+    ) -> Result<(FailurePlan, surveil_world::failure::Referee), FailurePlanError> {
+        let n = self.uavs();
+        let plan = FailurePlan::new(&self.failures, n)?;
+        let ends = self.comms.partitions.iter().map(|p| p.to);
+        let referee =
+            surveil_world::failure::Referee::new(plan.clone(), n).with_partition_ends(ends);
+        Ok((plan, referee))
     }
 
     /// The world at tick 0.

@@ -41,7 +41,7 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, DecodeError> {
 mod tests {
     use super::*;
     use crate::geometry::{Point, Pose};
-    use crate::messages::{Command, PeerUpdate};
+    use crate::messages::{Command, PeerUpdate, View, ViewId};
 
     #[test]
     fn round_trip_and_trailing_bytes() {
@@ -55,6 +55,12 @@ mod tests {
             seen: vec![1, 2, 99],
             passed: vec![7],
             plan_hash: 0xDEAD_BEEF,
+            view: ViewId { epoch: 3, hash: 9 },
+            full_view: Some(View {
+                epoch: 3,
+                members: vec![1, 3],
+                poses: vec![Pose::default(); 2],
+            }),
         };
         let mut bytes = encode(&p);
         assert_eq!(decode::<PeerUpdate>(&bytes).unwrap(), p);

@@ -1,7 +1,9 @@
 //! The message vocabulary of a run, split by direction:
 //! - [`world_to_agent`]: `Tick`, the world's word to one UAV each tick;
-//! - [`agent_to_world`]: `Command`, where the UAV will fly;
-//! - [`agent_to_agent`]: `PeerUpdate`, what a UAV tells its peers.
+//! - [`agent_to_world`]: `Answer`, the `Command` (where the UAV will fly)
+//!   and the `Report` (what it heard) of one tick;
+//! - [`agent_to_agent`]: `PeerUpdate`, what a UAV tells its peers, with
+//!   the `View` its plan was made from when a peer needs it.
 //!
 //! [`codec`] holds the one encode/decode pair every transport uses.
 
@@ -10,8 +12,8 @@ pub mod agent_to_world;
 pub mod codec;
 pub mod world_to_agent;
 
-pub use agent_to_agent::PeerUpdate;
-pub use agent_to_world::Command;
+pub use agent_to_agent::{PeerUpdate, View, ViewId};
+pub use agent_to_world::{Answer, Command, Report};
 pub use world_to_agent::Tick as TickMsg;
 
 /// Identity of a UAV within a run: `0..uav_count`.

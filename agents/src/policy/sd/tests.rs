@@ -2,9 +2,10 @@
 //! assignment sense and re-planning on membership change.
 
 use super::*;
-use crate::agent::{Agent, AgentConfig};
 use crate::spec::PolicySpec;
-use surveil_world::{AgeMap, Grid, World, WorldConfig};
+use crate::swarm::Swarm;
+use surveil_world::comms::CommsSpec;
+use surveil_world::{AgeMap, Grid};
 
 const V: f64 = 0.04;
 
@@ -36,47 +37,12 @@ fn spec() -> PolicySpec {
 /// Runs independent agents in lockstep for `ticks` ticks and returns
 /// each tick's plan hashes, one per agent.
 fn run(ticks: i64) -> Vec<Vec<u64>> {
-    let g = grid();
-    let cfg = WorldConfig {
-        grid: g,
-        r_sensor: V / 2.0,
-        speed: V,
-        motion: Default::default(),
-        ticks,
-    };
-    let starts = starts();
-    let mut world = World::new(cfg, &starts, AgeMap::for_grid(&g));
-    let mut agents: Vec<Agent> = (0..starts.len() as UavId)
-        .map(|uav| {
-            Agent::new(AgentConfig {
-                uav,
-                grid: g,
-                r_sensor: V / 2.0,
-                speed: V,
-                policy: spec(),
-                initial: AgeMap::for_grid(&g),
-                seed: 42,
-                trial: 3,
-            })
-        })
-        .collect();
-    let (mut inbox, mut hashes) = (vec![], vec![]);
-    while !world.finished() {
-        let (mut out, mut cmds) = (vec![], vec![]);
-        for tick in world.tick_messages() {
-            let a = &mut agents[tick.uav as usize];
-            for u in &inbox {
-                a.hear(u);
-            }
-            let (u, c) = a.on_tick(&tick);
-            out.push(u);
-            cmds.push(c);
-        }
-        hashes.push(cmds.iter().map(|c| c.plan_hash).collect());
-        world.step(&cmds);
-        inbox = out;
-    }
-    hashes
+    let mut swarm = Swarm::new(grid(), &starts(), &spec(), &CommsSpec::default(), ticks);
+    let answers = swarm.run();
+    answers
+        .iter()
+        .map(|a| a.iter().map(|a| a.command.plan_hash).collect())
+        .collect()
 }
 
 #[test]
@@ -160,13 +126,13 @@ fn each_uav_gets_the_part_it_is_in() {
 }
 
 #[test]
-fn losing_a_peer_triggers_a_new_plan() {
+fn a_membership_change_triggers_a_new_plan_over_the_believed_members() {
     let g = grid();
     let map = AgeMap::for_grid(&g);
     let mut sd = SdPolicy::new(0, 7, 0, SdSettings::default());
     let me = starts()[0];
     let all: Vec<(UavId, Pose)> = (1..4).map(|i| (i, starts()[i as usize])).collect();
-    let decide = |now: Tick, peers: &[(UavId, Pose)], sd: &mut SdPolicy| {
+    let decide = |now: Tick, peers: &[(UavId, Pose)], changed: bool, sd: &mut SdPolicy| {
         let c = Context {
             grid: &g,
             map: &map,
@@ -176,15 +142,26 @@ fn losing_a_peer_triggers_a_new_plan() {
             peers,
             speed: V,
             r_sensor: V / 2.0,
+            membership_changed: changed,
+            pose_as_heard: (now > 0).then_some(me),
         };
         sd.decide(&c);
         sd.plan().map(|p| p.rects.len())
     };
-    assert_eq!(decide(0, &[], &mut sd), None);
-    assert_eq!(decide(1, &all, &mut sd), Some(4));
+    assert_eq!(decide(0, &[], false, &mut sd), None);
+    assert_eq!(decide(1, &all, true, &mut sd), Some(4));
     let h4 = sd.plan_hash();
-    assert_eq!(decide(2, &all, &mut sd), Some(4));
+    assert_eq!(decide(2, &all, false, &mut sd), Some(4));
     assert_eq!(sd.plan_hash(), h4, "same membership keeps the plan");
-    assert_eq!(decide(3, &all[..2], &mut sd), Some(3));
+    assert_eq!(
+        decide(3, &all[..2], false, &mut sd),
+        Some(4),
+        "no change believed"
+    );
+    assert_eq!(decide(4, &all[..2], true, &mut sd), Some(3));
     assert_ne!(sd.plan_hash(), h4);
+    assert_eq!(sd.view().unwrap().members, vec![0, 1, 2]);
 }
+
+#[path = "agreement_tests.rs"]
+mod agreement;
