@@ -24,6 +24,7 @@ pub mod sensor;
 pub mod world;
 
 pub use age_map::{AgeMap, Tick};
-pub use geometry::{Point, Pose};
+pub use bound::lower_bound;
+pub use geometry::{Point, Pose, TimedPoint};
 pub use grid::{CellId, Grid};
 pub use world::{World, WorldConfig};
