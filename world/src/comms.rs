@@ -29,7 +29,8 @@ use serde::{Deserialize, Serialize};
 /// ticks or more in the paper's settings. Heavier loss needs more: at
 /// 50 % a live peer is missed for 10 ticks with probability 0.5¹⁰ ≈ 10⁻³
 /// per link and tick, a false suspicion every ~135 ticks in `table1-5`
-/// (SD's mean worst age 401 there, 189 with 20).
+/// (SD's mean worst age there with UAV 2 crashed at 1000: 406, against
+/// 189 with `suspect_after = 20`).
 pub const DEFAULT_SUSPECT_AFTER: u32 = 10;
 
 fn default_suspect_after() -> u32 {

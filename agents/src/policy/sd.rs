@@ -178,7 +178,7 @@ pub struct SdSettings {
     /// Adopt a peer's view that beats the own ([`view`]): the agreement
     /// rule. Off only to show what the rule does.
     pub agree: bool,
-    /// Once this UAV has flown a new rectangle for a quarter of its tour,
+    /// Once this UAV has flown a new rectangle for a sixteenth of its tour,
     /// rate its cells by the ticks since it took it over at most: the
     /// reactive in-rectangle policy settles into much better cycles from
     /// uniform ages ([`restart`]). Off: always the true ages.

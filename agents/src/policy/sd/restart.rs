@@ -3,29 +3,39 @@
 //!
 //! The in-rectangle target policy is reactive, and the cycle it settles
 //! into depends on the ages it starts from: from the uniform ages of a
-//! trial's start it sweeps the 12×13 to 13×13 rectangles of four UAVs on
-//! 25×25 cells with worst ages of 178–189 ticks; from the patchwork an old
-//! plan leaves it locked into cycles of 210–230 for the very same
-//! rectangles, for good (table1-5 with UAV 2 crashed at 1000, six
-//! trials). So once a UAV has flown a *new* rectangle for a quarter of
-//! its tour, it rates every cell by the ticks since it took that
-//! rectangle over at most, as if the rectangle had been seen whole then.
+//! trial's start, four UAVs on `table1-5`'s 25×25 cells settle at a mean
+//! worst age of 190.2 ticks (50 trials, ticks 2500–5000); from the
+//! patchwork the old plan of five leaves in the same rectangles after
+//! UAV 2 crashed at 1000, they lock into cycles of 260.4 for good. So
+//! once a UAV has flown a *new* rectangle for [`WAIT_PARTS`]`⁻¹` of its
+//! tour, it rates every cell by the ticks since it took that rectangle
+//! over at most, as if the rectangle had been seen whole then.
 //!
 //! A restart costs up to a tour of age on the cells it stops chasing:
 //! worth it once per real change, not for the rectangle of a few ticks
 //! that a false suspicion and the rejoin right after it make (hence the
 //! wait), nor when the rejoin gives back the rectangle held before (hence
-//! the comparison with the rectangle of the last restart). Mean worst
-//! ages over ten trials of that crash scenario, restarting this way /
-//! never / at every re-plan: perfect links 184.7 / 221.9 / 184.0; 30 %
-//! iid loss 199.9 / 219.3 / 192.2; 50 % iid loss, a false suspicion every
-//! ~135 ticks with the default `suspect_after`, 400.6 / 296.5 / 631.9
-//! (189.2 restarting this way with `suspect_after = 20`). Restarts pay
-//! where detection is tuned for the links, and that is what
-//! `suspect_after` is for.
+//! the comparison with the rectangle of the last restart). The wait is
+//! short, because the first ticks in the new rectangle already decide the
+//! cycle: mean worst ages of that crash scenario over 50 trials with
+//! waits of 0, 1/32, 1/16, 1/8, 1/4, 1/2 and 1 tour, and never
+//! restarting, with perfect links: 187.7, 187.5, 190.2, 194.5, 204.2,
+//! 220.0, 244.1, 260.4. Under 30 % iid loss (rare false suspicions):
+//! 0 → 203.3, 1/32 → 199.6, 1/16 → 204.7, 1/4 → 215.2, never → 280.8.
+//! Under 50 % iid loss, a false suspicion every ~135 ticks with the
+//! default `suspect_after`, a wait of none is ruinous (580.2) and 1/16
+//! no worse than 1/4 (406.4 against 406.7; never: 412.8); with
+//! `suspect_after = 20` 1/16 gives 189.4. A sixteenth of a tour (ten
+//! ticks for a quarter of 25×25 cells) is about as good as no wait with
+//! perfect links and as safe as a long one under heavy loss; detection
+//! tuned for the links is what `suspect_after` is for.
 
 use crate::partition::Rect;
 use surveil_world::Tick;
+
+/// A UAV restarts the ages of a new rectangle after flying it for
+/// `tour / WAIT_PARTS` ticks: 16 (see the module documentation).
+pub const WAIT_PARTS: Tick = 16;
 
 /// Which rectangle is flown since when, and from when ages count.
 #[derive(Clone, Debug, Default)]
@@ -49,7 +59,7 @@ impl Restart {
         self.flown = Some((rect, since));
         match self.settled {
             None => self.settled = Some(rect),
-            Some(s) if s != rect && now - since >= tour / 4 => {
+            Some(s) if s != rect && now - since >= tour / WAIT_PARTS => {
                 self.settled = Some(rect);
                 self.from = Some(since);
             }
@@ -77,18 +87,19 @@ mod tests {
     }
 
     #[test]
-    fn a_new_rectangle_held_a_quarter_tour_restarts_a_brief_or_old_one_does_not() {
+    fn a_new_rectangle_held_past_the_wait_restarts_a_brief_or_old_one_does_not() {
+        let tour = 4 * WAIT_PARTS; // a wait of 4 ticks
         let mut r = Restart::default();
-        r.fly(rect(0), 16, 1);
+        r.fly(rect(0), tour, 1);
         assert_eq!(r.age(90, 50), 90, "the first plan keeps the true ages");
-        r.fly(rect(4), 16, 100);
-        r.fly(rect(4), 16, 103);
-        r.fly(rect(0), 16, 104); // back to the old one: nothing to forget
-        r.fly(rect(0), 16, 200);
+        r.fly(rect(4), tour, 100);
+        r.fly(rect(4), tour, 103);
+        r.fly(rect(0), tour, 104); // back to the old one: nothing to forget
+        r.fly(rect(0), tour, 200);
         assert_eq!(r.age(90, 200), 90);
-        r.fly(rect(8), 16, 300);
-        assert_eq!(r.age(90, 303), 90, "not a quarter tour yet");
-        r.fly(rect(8), 16, 304);
+        r.fly(rect(8), tour, 300);
+        assert_eq!(r.age(90, 303), 90, "not past the wait yet");
+        r.fly(rect(8), tour, 304);
         assert_eq!((r.age(90, 310), r.age(5, 310)), (10, 5), "restarted at 300");
     }
 }
