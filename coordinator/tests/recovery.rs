@@ -7,7 +7,7 @@
 //! The agents must find out themselves (ten ticks of silence) and SD must
 //! re-plan over the four it believes alive; every run mode must give the
 //! same bytes. Switched off (`replan = false`, or `suspect_after` longer
-//! than the run) SD's mean worst age is 4131 and the first test fails.
+//! than the run) SD's mean worst age is 4139.5 and the first test fails.
 
 mod common;
 
