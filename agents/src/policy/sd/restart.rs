@@ -1,0 +1,105 @@
+//! When the in-rectangle policy forgets the ages an old plan left behind
+//! ([`super::SdSettings::restart_ages`]).
+//!
+//! The in-rectangle target policy is reactive, and the cycle it settles
+//! into depends on the ages it starts from: from the uniform ages of a
+//! trial's start, four UAVs on `table1-5`'s 25×25 cells settle at a mean
+//! worst age of 190.2 ticks (50 trials, ticks 2500–5000); from the
+//! patchwork the old plan of five leaves in the same rectangles after
+//! UAV 2 crashed at 1000, they lock into cycles of 260.4 for good. So
+//! once a UAV has flown a *new* rectangle for [`WAIT_PARTS`]`⁻¹` of its
+//! tour, it rates every cell by the ticks since it took that rectangle
+//! over at most, as if the rectangle had been seen whole then.
+//!
+//! A restart costs up to a tour of age on the cells it stops chasing:
+//! worth it once per real change, not for the rectangle of a few ticks
+//! that a false suspicion and the rejoin right after it make (hence the
+//! wait), nor when the rejoin gives back the rectangle held before (hence
+//! the comparison with the rectangle of the last restart). The wait is
+//! short, because the first ticks in the new rectangle already decide the
+//! cycle: mean worst ages of that crash scenario over 50 trials with
+//! waits of 0, 1/32, 1/16, 1/8, 1/4, 1/2 and 1 tour, and never
+//! restarting, with perfect links: 187.7, 187.5, 190.2, 194.5, 204.2,
+//! 220.0, 244.1, 260.4. Under 30 % iid loss (rare false suspicions):
+//! 0 → 203.3, 1/32 → 199.6, 1/16 → 204.7, 1/4 → 215.2, never → 280.8.
+//! Under 50 % iid loss, a false suspicion every ~135 ticks with the
+//! default `suspect_after`, a wait of none is ruinous (580.2) and 1/16
+//! no worse than 1/4 (406.4 against 406.7; never: 412.8); with
+//! `suspect_after = 20` 1/16 gives 189.4. A sixteenth of a tour (ten
+//! ticks for a quarter of 25×25 cells) is about as good as no wait with
+//! perfect links and as safe as a long one under heavy loss; detection
+//! tuned for the links is what `suspect_after` is for.
+
+use crate::partition::Rect;
+use surveil_world::Tick;
+
+/// A UAV restarts the ages of a new rectangle after flying it for
+/// `tour / WAIT_PARTS` ticks: 16 (see the module documentation).
+pub const WAIT_PARTS: Tick = 16;
+
+/// Which rectangle is flown since when, and from when ages count.
+#[derive(Clone, Debug, Default)]
+pub struct Restart {
+    /// The rectangle flown now (`None` inside: the whole area) and since
+    /// when; `None` before the first plan.
+    flown: Option<(Option<Rect>, Tick)>,
+    /// The rectangle ages were last restarted for (or the first one).
+    settled: Option<Option<Rect>>,
+    /// Ages count from this tick at most.
+    from: Option<Tick>,
+}
+
+impl Restart {
+    /// The UAV flies `rect` (tour `tour` ticks) at `now`.
+    pub fn fly(&mut self, rect: Option<Rect>, tour: Tick, now: Tick) {
+        let since = match self.flown {
+            Some((r, t)) if r == rect => t,
+            _ => now,
+        };
+        self.flown = Some((rect, since));
+        match self.settled {
+            None => self.settled = Some(rect),
+            Some(s) if s != rect && now - since >= tour / WAIT_PARTS => {
+                self.settled = Some(rect);
+                self.from = Some(since);
+            }
+            _ => {}
+        }
+    }
+
+    /// The age a cell of true age `age` is rated at, at `now`.
+    pub fn age(&self, age: Tick, now: Tick) -> Tick {
+        self.from.map_or(age, |t| age.min(now - t))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect(x0: u32) -> Option<Rect> {
+        Some(Rect {
+            x0,
+            y0: 0,
+            w: 4,
+            h: 4,
+        })
+    }
+
+    #[test]
+    fn a_new_rectangle_held_past_the_wait_restarts_a_brief_or_old_one_does_not() {
+        let tour = 4 * WAIT_PARTS; // a wait of 4 ticks
+        let mut r = Restart::default();
+        r.fly(rect(0), tour, 1);
+        assert_eq!(r.age(90, 50), 90, "the first plan keeps the true ages");
+        r.fly(rect(4), tour, 100);
+        r.fly(rect(4), tour, 103);
+        r.fly(rect(0), tour, 104); // back to the old one: nothing to forget
+        r.fly(rect(0), tour, 200);
+        assert_eq!(r.age(90, 200), 90);
+        r.fly(rect(8), tour, 300);
+        assert_eq!(r.age(90, 303), 90, "not past the wait yet");
+        r.fly(rect(8), tour, 304);
+        assert_eq!((r.age(90, 310), r.age(5, 310)), (10, 5), "restarted at 300");
+    }
+}
