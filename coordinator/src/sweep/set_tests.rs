@@ -124,3 +124,18 @@ fn paths_through_what_is_not_there_are_refused() {
         assert!(e.contains(want), "{path}: {e}");
     }
 }
+
+#[test]
+fn axis_labels_name_what_differs() {
+    use crate::sweep::output::short_labels;
+    let tables = values(
+        "comms.loss={model=\"burst\",p_enter=0.0,p_exit=0.2},{model=\"burst\",p_enter=0.05,p_exit=0.2}",
+    );
+    assert_eq!(short_labels(&tables), ["p_enter=0.0", "p_enter=0.05"]);
+    let lists = values(
+        "failures=[],[{uav=1,tick=5,kind=\"crash\"}],[{uav=1,tick=5,kind=\"crash\"},{uav=2,tick=9,kind=\"crash\"}]",
+    );
+    assert_eq!(short_labels(&lists), ["0 entries", "1 entry", "2 entries"]);
+    let numbers = values("ticks=10,20");
+    assert_eq!(short_labels(&numbers), ["10", "20"]);
+}

@@ -25,15 +25,46 @@ use std::path::{Path, PathBuf};
 pub const SUFFIX: &str = ".sweep.toml";
 
 /// `(name, text)` of every shipped study file, in reproduce order.
-pub const STUDIES: &[(&str, &str)] = &[(
-    "run-length",
-    include_str!("../../../experiments/studies/run-length.sweep.toml"),
-)];
+pub const STUDIES: &[(&str, &str)] = &[
+    (
+        "run-length",
+        include_str!("../../../experiments/studies/run-length.sweep.toml"),
+    ),
+    (
+        "crashes",
+        include_str!("../../../experiments/studies/crashes.sweep.toml"),
+    ),
+    (
+        "loss",
+        include_str!("../../../experiments/studies/loss.sweep.toml"),
+    ),
+    (
+        "burst",
+        include_str!("../../../experiments/studies/burst.sweep.toml"),
+    ),
+    (
+        "partition",
+        include_str!("../../../experiments/studies/partition.sweep.toml"),
+    ),
+];
 
 /// `(path relative to experiments/, text)` of the scenario files under
 /// `experiments/studies/` that shipped studies sweep (the paper's
 /// experiments, which studies may sweep too, are in [`catalog`]).
-pub const STUDY_SCENARIOS: &[(&str, &str)] = &[];
+pub const STUDY_SCENARIOS: &[(&str, &str)] = &[
+    (
+        "studies/crashes.toml",
+        include_str!("../../../experiments/studies/crashes.toml"),
+    ),
+    (
+        "studies/loss.toml",
+        include_str!("../../../experiments/studies/loss.toml"),
+    ),
+    (
+        "studies/partition.toml",
+        include_str!("../../../experiments/studies/partition.toml"),
+    ),
+];
 
 /// A study file as written.
 #[derive(Clone, Debug, Deserialize)]
