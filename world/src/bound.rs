@@ -27,6 +27,18 @@ pub fn lower_bound(cells: usize, cell: f64, speeds: &[f64]) -> f64 {
     cells as f64 * cell / speeds.iter().sum::<f64>()
 }
 
+/// The worst age of the cyclic strategy on a closed tour of `steps`
+/// unit steps (cell side `cell`, see [`crate::tour`]): `m` UAVs evenly
+/// spaced along it, each a lap of `steps · c / V` ticks, leave `1/m` of a
+/// lap between two passes over a cell, so `steps · c / Σ V_i` ticks. The
+/// tour is flown with one waypoint a tick, so a UAV faster than one cell
+/// per tick counts as one cell per tick. Not a lower bound: what the
+/// evenly spaced tour reaches, beside [`lower_bound`], which nothing
+/// reaches below.
+pub fn cyclic_bound(steps: usize, cell: f64, speeds: &[f64]) -> f64 {
+    steps as f64 * cell / speeds.iter().map(|v| v.min(cell)).sum::<f64>()
+}
+
 /// The bound that `windows` windows of the measured worst age prove:
 /// `(N − m/k)·c·(1 − 2·SLACK)/ΣV`, with `m = speeds.len()` and
 /// `k = windows` (see [`windows`]); 0 (no claim) without a window. The
@@ -65,6 +77,15 @@ mod tests {
         assert!((lower_bound(625, 0.04, &[0.04]) - 625.0).abs() < 1e-9);
         assert!((lower_bound(625, 0.04, &[0.04; 5]) - 125.0).abs() < 1e-9);
         assert!((lower_bound(10, 1.0, &[1.0, 0.5, 0.5]) - 5.0).abs() < 1e-12);
+    }
+
+    /// Table 1's tour of 626 steps: 626/m at one cell per tick; faster
+    /// UAVs fly the tour at one cell per tick.
+    #[test]
+    fn cyclic_bound_is_a_lap_over_the_swarm() {
+        assert!((cyclic_bound(626, 0.04, &[0.04; 5]) - 125.2).abs() < 1e-9);
+        assert!((cyclic_bound(626, 0.04, &[0.02; 2]) - 626.0).abs() < 1e-9);
+        assert!((cyclic_bound(10, 1.0, &[3.0]) - 10.0).abs() < 1e-12);
     }
 
     /// One window gives `(N − m)·c/ΣV`; more windows approach the bound

@@ -19,6 +19,7 @@ pub mod metrics;
 pub mod motion;
 pub mod rng;
 pub mod sensor;
+pub mod tour;
 pub mod world;
 
 pub use age_map::{AgeMap, Tick};
