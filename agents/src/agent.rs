@@ -73,6 +73,7 @@ impl Agent {
         if u.from == self.uav {
             return;
         }
+        self.policy.heard(u.from, u.t);
         for &c in &u.passed {
             self.map.see(c, u.t - 1);
         }

@@ -28,6 +28,10 @@ pub trait Policy: Send {
     fn plan_hash(&self) -> u64 {
         0
     }
+    /// Told of every peer update as it is heard (`t`: the tick it was
+    /// sent at), for policies that keep their own view of who is alive;
+    /// nothing by default.
+    fn heard(&mut self, _from: UavId, _t: Tick) {}
 }
 
 /// What a policy needs to be built for one UAV.

@@ -4,7 +4,7 @@
 
 use crate::decide::{BuildArgs, Policy, default_w0};
 use crate::distance::DistanceSpec;
-use crate::policy::{mrp, planning, potential_field, random, sd, sum_of_value, target};
+use crate::policy::{cyclic, mrp, planning, potential_field, random, sd, sum_of_value, target};
 use crate::tuned::Weights;
 use serde::{Deserialize, Serialize};
 use surveil_world::check::{Checked, FieldError, each, finite, int_in};
@@ -30,6 +30,7 @@ pub enum PolicyKind {
     Random,
     Mrp,
     Sd,
+    Cyclic,
 }
 
 impl PolicyKind {
@@ -43,6 +44,7 @@ impl PolicyKind {
             PolicyKind::Random => "random",
             PolicyKind::Mrp => "mrp",
             PolicyKind::Sd => "sd",
+            PolicyKind::Cyclic => "cyclic",
         }
     }
 }
@@ -115,6 +117,9 @@ pub enum PolicySpec {
     /// Space decomposition: a replicated GA partition plus bottleneck
     /// assignment, then the target policy inside the own rectangle.
     Sd(#[serde(default)] sd::SdSettings),
+    /// The cyclic strategy: every UAV on one closed tour through every
+    /// cell, evenly spaced by a replicated slot assignment.
+    Cyclic(#[serde(default)] cyclic::CyclicSettings),
 }
 
 impl PolicySpec {
@@ -127,6 +132,7 @@ impl PolicySpec {
             PolicySpec::Random {} => PolicyKind::Random,
             PolicySpec::Mrp { .. } => PolicyKind::Mrp,
             PolicySpec::Sd(_) => PolicyKind::Sd,
+            PolicySpec::Cyclic(_) => PolicyKind::Cyclic,
         }
     }
 
@@ -173,6 +179,22 @@ impl PolicySpec {
                 distance.check().map_err(|e| e.within("distance"))
             }
             PolicySpec::Sd(settings) => settings.check(),
+            PolicySpec::Cyclic(settings) => settings.check(),
+        }
+    }
+
+    /// Checks the parts that depend on the vehicle: `cyclic` turns through
+    /// right angles and reverses at cell centres, which only a vehicle
+    /// that turns on the spot (`turn_radius` `None`) can fly. The error
+    /// names the motion model's field.
+    pub fn check_motion(&self, turn_radius: Option<f64>) -> Checked {
+        match (self, turn_radius) {
+            (PolicySpec::Cyclic(_), Some(r)) => Err(FieldError::new(
+                "model",
+                format!("a turn radius of {}", surveil_world::check::num(r)),
+                "policy \"cyclic\" needs model = \"kinematic\": its tour turns through right angles and reverses at cell centres (lanes flyable with a turn radius are not built yet)",
+            )),
+            _ => Ok(()),
         }
     }
 
@@ -233,6 +255,9 @@ impl PolicySpec {
                 args.trial,
                 settings.clone(),
             )),
+            PolicySpec::Cyclic(settings) => {
+                Box::new(cyclic::CyclicPolicy::new(args.uav, settings.clone()))
+            }
         }
     }
 

@@ -1,4 +1,4 @@
-//! Where a UAV flies next. There are seven policies, one file each:
+//! Where a UAV flies next. There are eight policies, one file each:
 //! - [`target`]: target-based, fly to the cell of highest value
 //!   `max(T_j + w0·d_ij, 0)` (paper §2);
 //! - [`sum_of_value`]: the vector sum of every cell's value over distance
@@ -10,7 +10,9 @@
 //! - [`mrp`]: multi-agent reactive policy, the target value plus a term
 //!   for the nearest peer's distance (paper §3);
 //! - [`sd`]: space decomposition, one rectangle per UAV found by a GA and
-//!   a bottleneck assignment replicated in every agent (paper §3).
+//!   a bottleneck assignment replicated in every agent (paper §3);
+//! - [`cyclic`]: every UAV on one closed tour through every cell, evenly
+//!   spaced by a replicated slot assignment (beyond the paper).
 //!
 //! What they share (the [`crate::decide::Policy`] trait, the decision
 //! context, the tie-break) is in [`crate::decide`]; the scenario's choice
@@ -18,6 +20,7 @@
 //! Adding a policy is one new file here, one line in this list and one
 //! variant of `PolicySpec`.
 
+pub mod cyclic;
 pub mod mrp;
 pub mod planning;
 pub mod potential_field;

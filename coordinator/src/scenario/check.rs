@@ -217,10 +217,13 @@ impl Scenario {
         let uavs = self.uav.count as usize;
         let speed = self.uav.speed;
         self.motion.check(speed).map_err(|e| e.within("motion"))?;
+        let radius = |m: &surveil_world::motion::MotionSpec| m.turn_radius(speed);
         if let Some(p) = &self.policy {
             p.check()
                 .and_then(|_| p.check_for(uavs))
                 .map_err(|e| e.within("policy"))?;
+            p.check_motion(radius(&self.motion))
+                .map_err(|e| e.within("motion"))?;
         }
         let mut names: Vec<String> = vec![];
         for (i, v) in self.variants.iter().enumerate() {
@@ -233,6 +236,13 @@ impl Scenario {
                 m.check(speed)
                     .map_err(|e| e.within(&format!("{at}.motion")))?;
             }
+            let (motion, table) = match &v.motion {
+                Some(m) => (m, format!("{at}.motion")),
+                None => (&self.motion, "motion".to_owned()),
+            };
+            v.policy
+                .check_motion(radius(motion))
+                .map_err(|e| e.within(&table))?;
             let name = v.name.clone().unwrap_or_else(|| v.policy.name());
             check_name(&name).map_err(|e| e.within(&format!("{at}.name")))?;
             if names.contains(&name) {
