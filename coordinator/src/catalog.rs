@@ -1,5 +1,6 @@
 //! The scenarios shipped inside the binary: the paper's experiments
-//! (`experiments/*.toml`) and the default that `surveil run` uses when no
+//! (`experiments/*.toml`, with the cyclic strategy's `cyclic-*` beside
+//! Table 1) and the default that `surveil run` uses when no
 //! file is given.
 
 use crate::scenario::{Scenario, ScenarioLoadError};
@@ -18,6 +19,14 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
     (
         "table1-10",
         include_str!("../../experiments/table1-10.toml"),
+    ),
+    (
+        "cyclic-table1",
+        include_str!("../../experiments/cyclic-table1.toml"),
+    ),
+    (
+        "cyclic-crash",
+        include_str!("../../experiments/cyclic-crash.toml"),
     ),
     (
         "table2-1-5n",

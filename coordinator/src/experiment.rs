@@ -59,6 +59,9 @@ pub struct VariantSummary {
     pub worst_age_max: i64,
     /// `worst_age_mean / lower_bound` (the paper's MRP*, SD*).
     pub ratio: f64,
+    /// `worst_age_mean / cyclic_bound`, when the scenario has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cyclic_ratio: Option<f64>,
     /// Mean over trials of the window's mean max age.
     pub mean_max_age: f64,
     /// Mean over trials of the window's mean age.
@@ -95,6 +98,11 @@ pub struct Summary {
     pub cells: usize,
     pub uavs: u32,
     pub lower_bound: f64,
+    /// What evenly spaced UAVs on one closed tour through every cell
+    /// reach (`Scenario::cyclic_bound`); left out when the vehicle has a
+    /// turn radius.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cyclic_bound: Option<f64>,
     pub variants: Vec<VariantSummary>,
 }
 
@@ -159,13 +167,14 @@ pub fn run_scenario_with(
     bar.finish_and_clear();
     let outcomes = outcomes.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
     let lower_bound = sc.lower_bound();
+    let cyclic_bound = sc.cyclic_bound();
     let events = crate::recovery::events(sc);
     let mut summaries = vec![];
     let mut curves = vec![];
     let mut paths = vec![];
     for (v, variant) in variants.iter().enumerate() {
         let runs = &outcomes[v * trials as usize..(v + 1) * trials as usize];
-        summaries.push(summarise(variant, runs, lower_bound, &events));
+        summaries.push(summarise(variant, runs, (lower_bound, cyclic_bound), &events));
         curves.push(mean_curves(runs));
         paths.push(runs[0].paths.clone());
     }
@@ -178,6 +187,7 @@ pub fn run_scenario_with(
         cells: sc.grid().len(),
         uavs: sc.uav.count,
         lower_bound,
+        cyclic_bound,
         variants: summaries,
     };
     let timing = (0..variants.len())
@@ -199,7 +209,7 @@ pub fn run_scenario_with(
 fn summarise(
     variant: &ResolvedVariant,
     runs: &[TrialOutcome],
-    lower_bound: f64,
+    (lower_bound, cyclic_bound): (f64, Option<f64>),
     events: &[crate::recovery::Event],
 ) -> VariantSummary {
     let worst: Vec<i64> = runs.iter().map(|r| r.metrics.worst_age).collect();
@@ -219,6 +229,7 @@ fn summarise(
         worst_age_min: worst.iter().copied().min().unwrap_or(0),
         worst_age_max: worst.iter().copied().max().unwrap_or(0),
         ratio: mean / lower_bound,
+        cyclic_ratio: cyclic_bound.map(|b| mean / b),
         mean_max_age: runs.iter().map(|r| r.metrics.mean_max_age).sum::<f64>() / n,
         mean_age: runs.iter().map(|r| r.metrics.mean_age).sum::<f64>() / n,
         worst_ages: worst,

@@ -76,17 +76,22 @@ pub fn max_age_csv(results: &RunResults) -> String {
 /// The summary as the table `surveil run` prints.
 pub fn table(results: &RunResults) -> String {
     let s = &results.summary;
+    let cyclic = s
+        .cyclic_bound
+        .map_or(String::new(), |b| format!(", cyclic bound {b:.1}"));
     let mut out = format!(
-        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), lower bound {:.1}\n",
+        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), lower bound {:.1}{cyclic}\n",
         s.scenario, s.cells, s.uavs, s.trials, s.ticks, s.warmup, s.lower_bound
     );
+    let head = s.cyclic_bound.map_or("", |_| " cyclic*");
     out.push_str(&format!(
-        "  {:24} {:>10} {:>8} {:>7} {:>7} {:>7}\n",
+        "  {:24} {:>10} {:>8} {:>7} {:>7} {:>7}{head}\n",
         "variant", "worst age", "std", "min", "max", "ratio"
     ));
     for v in &s.variants {
+        let c = v.cyclic_ratio.map_or(String::new(), |r| format!(" {r:>7.3}"));
         out.push_str(&format!(
-            "  {:24} {:>10.1} {:>8.1} {:>7} {:>7} {:>7.3}\n",
+            "  {:24} {:>10.1} {:>8.1} {:>7} {:>7} {:>7.3}{c}\n",
             v.name, v.worst_age_mean, v.worst_age_std, v.worst_age_min, v.worst_age_max, v.ratio
         ));
     }
@@ -114,7 +119,8 @@ const CURVE_POINTS: usize = 1500;
 pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     use crate::plot;
     let s = &results.summary;
-    let bound = vec![("lower bound".to_owned(), s.lower_bound)];
+    let mut bound = vec![("lower bound".to_owned(), s.lower_bound)];
+    bound.extend(s.cyclic_bound.map(|b| ("cyclic bound".to_owned(), b)));
     let step = results
         .curves
         .first()

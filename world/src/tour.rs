@@ -78,6 +78,16 @@ impl Tour {
     }
 }
 
+/// Steps of [`Tour::boustrophedon`] on `grid`, without building it.
+pub fn steps(grid: &Grid) -> usize {
+    let n = grid.len();
+    match (grid.nx, grid.ny) {
+        (1, 1) => 1,
+        (1, _) | (_, 1) => 2 * (n - 1),
+        _ => n + n % 2,
+    }
+}
+
 /// `na × nb` cells with `nb` even, in `(a, b)` coordinates: row 0 left to
 /// right, rows `1..nb` snaking over columns `1..na`, column 0 back down.
 fn snake(na: u32, nb: u32) -> Vec<(u32, u32)> {
@@ -157,6 +167,7 @@ mod tests {
                     _ => n + 1,
                 };
                 assert_eq!(check_tour(nx, ny), want, "{nx}x{ny}");
+                assert_eq!(steps(&Grid::new(nx, ny, 0.5)), want, "{nx}x{ny}");
             }
         }
         assert_eq!(check_tour(25, 25), 626);

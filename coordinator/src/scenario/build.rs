@@ -47,6 +47,23 @@ impl Scenario {
         surveil_world::bound::lower_bound(self.grid().len(), self.cell_side(), &speeds)
     }
 
+    /// The worst age of the cyclic strategy (UAVs evenly spaced on the
+    /// closed tour of `surveil_world::tour`): `steps · c / (UAVs · V)`
+    /// ticks, 626/m on Table 1's grid; `None` when the scenario's vehicle
+    /// has a turn radius (no flyable tour is built for it).
+    pub fn cyclic_bound(&self) -> Option<f64> {
+        if self.motion.turn_radius(self.uav.speed).is_some() {
+            return None;
+        }
+        let speeds = vec![self.uav.speed; self.uav.count as usize];
+        let steps = surveil_world::tour::steps(&self.grid());
+        Some(surveil_world::bound::cyclic_bound(
+            steps,
+            self.cell_side(),
+            &speeds,
+        ))
+    }
+
     /// The variants in file order (the single `[policy]` as one variant).
     pub fn variants(&self) -> Vec<ResolvedVariant> {
         if let Some(p) = &self.policy {

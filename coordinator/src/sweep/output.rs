@@ -91,6 +91,10 @@ pub struct PointVariant {
     pub worst_age_max: i64,
     /// The point's lower bound on the worst age.
     pub lower_bound: f64,
+    /// The point's cyclic bound, when it has one
+    /// (`Scenario::cyclic_bound`); its ratio is the figure `cyclic_ratio`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cyclic_bound: Option<f64>,
     pub ratio: f64,
     /// Every other figure of the variant's summary (mean ages, plan
     /// agreement, failures, recovery, ...), by name.
@@ -127,6 +131,7 @@ impl PointResult {
             .map(|(p, v)| (p.path.to_string(), v.clone()))
             .collect();
         let bound = results.summary.lower_bound;
+        let cyclic = results.summary.cyclic_bound;
         let variants = results
             .summary
             .variants
@@ -147,6 +152,7 @@ impl PointResult {
                     worst_age_min: v.worst_age_min,
                     worst_age_max: v.worst_age_max,
                     lower_bound: bound,
+                    cyclic_bound: cyclic,
                     ratio: v.ratio,
                     figures,
                 }
@@ -201,6 +207,9 @@ fn cells(v: &PointVariant) -> Vec<(String, String)> {
         ("lower_bound".into(), v.lower_bound.to_string()),
         ("ratio".into(), v.ratio.to_string()),
     ];
+    if let Some(b) = v.cyclic_bound {
+        out.push(("cyclic_bound".into(), b.to_string()));
+    }
     let scalar = |x: &Value| !matches!(x, Value::Array(_) | Value::Object(_));
     for (k, x) in &v.figures {
         match x {
@@ -269,6 +278,11 @@ pub fn table(r: &SweepResults) -> String {
     let mut rows: Vec<Vec<String>> = vec![];
     let mut head: Vec<String> = r.parameters.iter().map(|p| p.path.clone()).collect();
     head.extend(["variant", "worst age", "std", "bound", "ratio"].map(String::from));
+    let variants = || r.points.iter().flat_map(|p| &p.variants);
+    let cyclic = variants().any(|v| v.cyclic_bound.is_some());
+    if cyclic {
+        head.extend(["cyclic bound", "cyclic*"].map(String::from));
+    }
     for p in &r.points {
         for v in &p.variants {
             let mut row: Vec<String> = p.values.0.iter().map(|(_, x)| cell(x)).collect();
@@ -277,6 +291,11 @@ pub fn table(r: &SweepResults) -> String {
             row.push(format!("{:.1}", v.worst_age_std));
             row.push(format!("{:.1}", v.lower_bound));
             row.push(format!("{:.3}", v.ratio));
+            if cyclic {
+                let b = v.cyclic_bound;
+                row.push(b.map_or(String::new(), |b| format!("{b:.1}")));
+                row.push(b.map_or(String::new(), |b| format!("{:.3}", v.worst_age_mean / b)));
+            }
             rows.push(row);
         }
     }

@@ -25,10 +25,16 @@ use std::path::{Path, PathBuf};
 pub const SUFFIX: &str = ".sweep.toml";
 
 /// `(name, text)` of every shipped study file, in reproduce order.
-pub const STUDIES: &[(&str, &str)] = &[(
-    "run-length",
-    include_str!("../../../experiments/studies/run-length.sweep.toml"),
-)];
+pub const STUDIES: &[(&str, &str)] = &[
+    (
+        "run-length",
+        include_str!("../../../experiments/studies/run-length.sweep.toml"),
+    ),
+    (
+        "cyclic-table1-uavs",
+        include_str!("../../../experiments/studies/cyclic-table1-uavs.sweep.toml"),
+    ),
+];
 
 /// `(path relative to experiments/, text)` of the scenario files under
 /// `experiments/studies/` that shipped studies sweep (the paper's
