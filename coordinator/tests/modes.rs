@@ -131,3 +131,26 @@ fn space_decomposition_replans_identically_in_every_mode() {
     assert_eq!(deterministic(&p), reference);
     assert!(files_with_prefix(&prefix).is_empty());
 }
+
+/// The cyclic strategy's replicated slot plan, and its re-spacing when a
+/// peer's updates stop, give the same run in every mode; the survivors
+/// agree on every plan.
+#[test]
+fn cyclic_respaces_identically_in_every_mode() {
+    let crash = FailureSpec {
+        uav: 1,
+        tick: 120,
+        kind: FailureKind::Crash,
+    };
+    let mut s = setup(3, 300, vec![crash]);
+    s.policy = surveil_agents::PolicySpec::Cyclic(Default::default());
+    let i = inline::run_trial(&s);
+    assert_eq!(i.events.failures.len(), 1);
+    assert_eq!(i.events.plan_agreement.disagreeing_ticks, 0);
+    let reference = deterministic(&i);
+    assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);
+    let prefix = test_prefix("cyclic");
+    let p = processes::run_trial(&s, &options(&prefix)).unwrap();
+    assert_eq!(deterministic(&p), reference);
+    assert!(files_with_prefix(&prefix).is_empty());
+}
