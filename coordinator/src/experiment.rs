@@ -174,7 +174,12 @@ pub fn run_scenario_with(
     let mut paths = vec![];
     for (v, variant) in variants.iter().enumerate() {
         let runs = &outcomes[v * trials as usize..(v + 1) * trials as usize];
-        summaries.push(summarise(variant, runs, (lower_bound, cyclic_bound), &events));
+        summaries.push(summarise(
+            variant,
+            runs,
+            (lower_bound, cyclic_bound),
+            &events,
+        ));
         curves.push(mean_curves(runs));
         paths.push(runs[0].paths.clone());
     }

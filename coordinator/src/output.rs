@@ -89,7 +89,9 @@ pub fn table(results: &RunResults) -> String {
         "variant", "worst age", "std", "min", "max", "ratio"
     ));
     for v in &s.variants {
-        let c = v.cyclic_ratio.map_or(String::new(), |r| format!(" {r:>7.3}"));
+        let c = v
+            .cyclic_ratio
+            .map_or(String::new(), |r| format!(" {r:>7.3}"));
         out.push_str(&format!(
             "  {:24} {:>10.1} {:>8.1} {:>7} {:>7} {:>7.3}{c}\n",
             v.name, v.worst_age_mean, v.worst_age_std, v.worst_age_min, v.worst_age_max, v.ratio

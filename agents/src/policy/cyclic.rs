@@ -100,12 +100,7 @@ impl CyclicPolicy {
                 .get(u)
                 .is_some_and(|&t| ctx.now - 1 - t < self.settings.suspect_after as Tick)
         };
-        let mut m: Vec<UavId> = ctx
-            .peers
-            .iter()
-            .map(|&(u, _)| u)
-            .filter(within)
-            .collect();
+        let mut m: Vec<UavId> = ctx.peers.iter().map(|&(u, _)| u).filter(within).collect();
         m.push(self.me);
         m.sort_unstable();
         m.dedup();

@@ -85,7 +85,14 @@ fn horizon(tour: &Tour, speed: f64) -> Tick {
 /// arc `s0` now and advancing `rate` steps a tick; with that point.
 /// Always found within the area's diagonal (the last tick tried is the
 /// answer if rounding refuses all).
-pub fn intercept(tour: &Tour, from: Point, s0: f64, rate: f64, speed: f64, lo: Tick) -> (Tick, Point) {
+pub fn intercept(
+    tour: &Tour,
+    from: Point,
+    s0: f64,
+    rate: f64,
+    speed: f64,
+    lo: Tick,
+) -> (Tick, Point) {
     let last = horizon(tour, speed).max(lo);
     for k in lo..=last {
         let p = tour.point(s0 + rate * k as f64);

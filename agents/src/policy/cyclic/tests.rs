@@ -49,7 +49,10 @@ fn slots_are_spaced_evenly_in_whole_steps() {
         let p = plan::plan(&tour, &members, &poses, 0, V);
         let g = gaps(&p);
         assert_eq!(g.iter().sum::<u64>(), 626, "{m}: {g:?}");
-        assert!(g.iter().all(|&x| x == 626 / m as u64 || x == 626u64.div_ceil(m as u64)));
+        assert!(
+            g.iter()
+                .all(|&x| x == 626 / m as u64 || x == 626u64.div_ceil(m as u64))
+        );
         assert!(all_reach_in_time(&tour, &p, &poses), "{m}");
     }
 }
@@ -86,7 +89,10 @@ fn respacing_over_survivors_is_even_replicated_and_minimax() {
     for phase in 0..626u64 {
         let arcs: Vec<u64> = (0..4u64).map(|j| (phase + j * 626 / 4) % 626).collect();
         crate::assign::brute::for_each_permutation(4, |perm| {
-            let worst = (0..4).map(|i| reach[i][arcs[perm[i]] as usize]).max().unwrap();
+            let worst = (0..4)
+                .map(|i| reach[i][arcs[perm[i]] as usize])
+                .max()
+                .unwrap();
             best = best.min(worst);
         });
     }
@@ -94,7 +100,13 @@ fn respacing_over_survivors_is_even_replicated_and_minimax() {
     assert!(all_reach_in_time(&tour, &after, &poses));
 }
 
-fn ctx<'a>(g: &'a Grid, map: &'a AgeMap, now: Tick, me: Pose, peers: &'a [(UavId, Pose)]) -> Context<'a> {
+fn ctx<'a>(
+    g: &'a Grid,
+    map: &'a AgeMap,
+    now: Tick,
+    me: Pose,
+    peers: &'a [(UavId, Pose)],
+) -> Context<'a> {
     Context {
         grid: g,
         map,
