@@ -163,7 +163,7 @@ mod tests {
                 let want = match (nx, ny) {
                     (1, 1) => 1,
                     (1, _) | (_, 1) => 2 * (n - 1),
-                    _ if n % 2 == 0 => n,
+                    _ if n.is_multiple_of(2) => n,
                     _ => n + 1,
                 };
                 assert_eq!(check_tour(nx, ny), want, "{nx}x{ny}");
