@@ -154,3 +154,50 @@ fn space_decomposition_replans_at_the_detection_tick_identically_in_every_mode()
     assert_eq!(deterministic(&p), reference);
     assert!(files_with_prefix(&prefix).is_empty());
 }
+
+/// The cyclic strategy's replicated slot plan, and its re-spacing when a
+/// peer's updates stop, give the same run in every mode; the survivors
+/// agree on every plan.
+#[test]
+fn cyclic_respaces_identically_in_every_mode() {
+    let crash = FailureSpec {
+        uav: 1,
+        tick: 120,
+        kind: FailureKind::Crash,
+    };
+    let mut s = setup(3, 300, vec![crash]);
+    s.policy = surveil_agents::PolicySpec::Cyclic(Default::default());
+    let i = inline::run_trial(&s);
+    assert_eq!(i.events.failures.len(), 1);
+    assert_eq!(i.events.plan_agreement.disagreeing_ticks, 0);
+    let reference = deterministic(&i);
+    assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);
+    let prefix = test_prefix("cyclic");
+    let p = processes::run_trial(&s, &options(&prefix)).unwrap();
+    assert_eq!(deterministic(&p), reference);
+    assert!(files_with_prefix(&prefix).is_empty());
+}
+
+/// After a crash the survivors re-space: on 12×12 cells (a 144-step
+/// tour) 3 UAVs keep every cell within 48 ticks, and the 2 survivors,
+/// evenly re-spaced, within 72; without re-spacing the crashed UAV's slot
+/// leaves a gap of 96.
+#[test]
+fn cyclic_survivors_respace_evenly_after_a_crash() {
+    let crash = FailureSpec {
+        uav: 1,
+        tick: 120,
+        kind: FailureKind::Crash,
+    };
+    let mut s = setup(3, 700, vec![crash]);
+    s.policy = surveil_agents::PolicySpec::Cyclic(Default::default());
+    let o = inline::run_trial(&s);
+    let worst = |from: usize, to: usize| o.series.max_age[from..to].iter().copied().max().unwrap();
+    let before = worst(60, 120);
+    let after = worst(400, 700);
+    assert!(before <= 50, "3 UAVs before the crash: worst age {before}");
+    assert!(
+        after <= 75,
+        "2 survivors after re-spacing: worst age {after}"
+    );
+}

@@ -21,6 +21,7 @@ pub mod motion;
 pub mod reports;
 pub mod rng;
 pub mod sensor;
+pub mod tour;
 pub mod world;
 
 pub use age_map::{AgeMap, Tick};

@@ -46,6 +46,10 @@ pub const STUDIES: &[(&str, &str)] = &[
         "partition",
         include_str!("../../../experiments/studies/partition.sweep.toml"),
     ),
+    (
+        "cyclic-table1-uavs",
+        include_str!("../../../experiments/studies/cyclic-table1-uavs.sweep.toml"),
+    ),
 ];
 
 /// `(path relative to experiments/, text)` of the scenario files under
