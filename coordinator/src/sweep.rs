@@ -14,6 +14,7 @@
 //! `surveil run` would, so every figure is a function of the scenario and
 //! the point's values alone, whatever the thread count or run mode.
 
+pub mod labels;
 pub mod output;
 pub mod run;
 pub mod set;

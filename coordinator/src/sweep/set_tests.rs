@@ -127,7 +127,7 @@ fn paths_through_what_is_not_there_are_refused() {
 
 #[test]
 fn axis_labels_name_what_differs() {
-    use crate::sweep::output::short_labels;
+    use crate::sweep::labels::short_labels;
     let tables = values(
         "comms.loss={model=\"burst\",p_enter=0.0,p_exit=0.2},{model=\"burst\",p_enter=0.05,p_exit=0.2}",
     );
