@@ -12,6 +12,7 @@ pub mod distance;
 pub mod optimize;
 pub mod partition;
 pub mod policy;
+pub mod search;
 pub mod spec;
 pub mod tuned;
 

@@ -5,6 +5,7 @@
 use crate::decide::{BuildArgs, Policy, default_w0};
 use crate::distance::DistanceSpec;
 use crate::policy::{mrp, planning, potential_field, random, sd, sum_of_value, target};
+use crate::search::SearchMode;
 use crate::tuned::Weights;
 use serde::{Deserialize, Serialize};
 use surveil_world::check::{Checked, FieldError, each, finite, int_in};
@@ -64,6 +65,9 @@ pub enum PolicySpec {
         w0: Option<f64>,
         #[serde(default)]
         distance: DistanceSpec,
+        /// How the best cell is found; the decisions do not depend on it.
+        #[serde(default, skip_serializing_if = "SearchMode::is_pruned")]
+        search: SearchMode,
     },
     /// Sum of value: fly one step along `Σ_j (V_j / d_j)·unit(c_j - p)`
     /// with the target policy's `V_j`.
@@ -147,7 +151,7 @@ impl PolicySpec {
             None => Ok(()),
         };
         match self {
-            PolicySpec::Target { w0, distance } | PolicySpec::SumOfValue { w0, distance } => {
+            PolicySpec::Target { w0, distance, .. } | PolicySpec::SumOfValue { w0, distance } => {
                 weight("w0", *w0)?;
                 distance.check().map_err(|e| e.within("distance"))
             }
@@ -206,13 +210,28 @@ impl PolicySpec {
         self
     }
 
+    /// This spec finding its cells by `search` (for the policies that
+    /// search by area: target, MRP, SD; the others are returned as they
+    /// are). The decisions are the same either way: `surveil bench` runs
+    /// both to time the plain scan against the pruned search.
+    pub fn with_search(mut self, mode: SearchMode) -> Self {
+        match &mut self {
+            PolicySpec::Target { search, .. } => *search = mode,
+            PolicySpec::Sd(settings) => settings.search = mode,
+            _ => {}
+        }
+        self
+    }
+
     /// The policy for one UAV.
     pub fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
         let w0 = |w: &Option<f64>| w.unwrap_or_else(|| default_w0(args.speed));
         match self {
-            PolicySpec::Target { w0: w, distance } => {
-                Box::new(target::TargetPolicy::new(w0(w), distance.build()))
-            }
+            PolicySpec::Target {
+                w0: w,
+                distance,
+                search,
+            } => Box::new(target::TargetPolicy::new(w0(w), distance.model(), *search)),
             PolicySpec::SumOfValue { w0: w, distance } => {
                 Box::new(sum_of_value::SumOfValuePolicy::new(w0(w), distance.build()))
             }
@@ -274,12 +293,16 @@ impl PolicySpec {
     /// distance model, kept), or why they do not fit it.
     pub fn with_weights(&self, w: &Weights) -> Result<PolicySpec, String> {
         match (self, w) {
-            (PolicySpec::Target { distance, .. }, Weights::Target { w0 }) => {
-                Ok(PolicySpec::Target {
-                    w0: Some(*w0),
-                    distance: distance.clone(),
-                })
-            }
+            (
+                PolicySpec::Target {
+                    distance, search, ..
+                },
+                Weights::Target { w0 },
+            ) => Ok(PolicySpec::Target {
+                w0: Some(*w0),
+                distance: distance.clone(),
+                search: *search,
+            }),
             (
                 PolicySpec::Mrp {
                     w0, w1, distance, ..

@@ -59,6 +59,7 @@ fn policy_choice(x: f64, v: f64, t1: i64, t2: i64, heading: f64) -> Side {
     let spec = PolicySpec::Target {
         w0: None,
         distance: DistanceSpec::Euclidean,
+        search: Default::default(),
     };
     let mut policy = spec.build(BuildArgs {
         uav: 0,

@@ -21,6 +21,7 @@ fn parse(name: &str) -> PolicySpec {
         "target" => PolicySpec::Target {
             w0: None,
             distance: Default::default(),
+            search: Default::default(),
         },
         "sum-of-value" => PolicySpec::SumOfValue {
             w0: None,

@@ -27,6 +27,7 @@ fn main() {
         let policy = PolicySpec::Target {
             w0: Some(x[0]),
             distance: Default::default(),
+            search: Default::default(),
         };
         sc.trial(&sc.variant_with("target", &policy), sc.seed, trial)
     };

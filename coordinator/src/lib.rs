@@ -2,6 +2,7 @@
 //! Scenario files, run modes, experiments, outputs and plots live here;
 //! the `surveil` binary is a thin CLI over this library.
 
+pub mod bench;
 pub mod catalog;
 pub mod experiment;
 pub mod limits;

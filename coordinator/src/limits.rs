@@ -4,7 +4,8 @@
 //! kills it.
 //!
 //! The estimate counts what grows with the scenario: every agent's own map
-//! copy and the world's true map (8 bytes a cell each), the per-tick
+//! copy and the world's true map ([`map_bytes`]: 4 bytes a cell and its
+//! pyramid index, see `surveil_world::age_map`), the per-tick
 //! series of every trial (kept until the summary is written: 16 bytes a
 //! tick), the recorded paths of each variant's first trial (16 bytes per
 //! UAV per tick), the latency samples of the concurrent modes (8 bytes a
@@ -13,8 +14,19 @@
 use crate::run::RunMode;
 use crate::scenario::Scenario;
 
-/// Bytes per cell of one map copy (`i64` last-seen ticks).
-pub const MAP_BYTES_PER_CELL: u64 = 8;
+/// Bytes per cell of one map copy: a `u32` last-seen tick.
+pub const MAP_BYTES_PER_CELL: u64 = 4;
+/// Cells per byte of a map's pyramid index: 4-byte minima of 8 × 8 blocks,
+/// then of 4 × 4 blocks of those, up to the root, `4/64 · 16/15 = 1/15`
+/// of a byte a cell (a few more nodes where the edges cut blocks).
+pub const PYRAMID_CELLS_PER_BYTE: u64 = 15;
+
+/// Bytes of one map copy of `cells` cells with its index.
+pub fn map_bytes(cells: u64) -> u64 {
+    cells
+        .saturating_mul(MAP_BYTES_PER_CELL)
+        .saturating_add(cells.div_ceil(PYRAMID_CELLS_PER_BYTE) + 64)
+}
 /// Bytes per tick of one trial's series (max age and mean age).
 pub const SERIES_BYTES_PER_TICK: u64 = 16;
 /// Bytes per tick of the latency samples the concurrent modes keep while
@@ -67,8 +79,7 @@ pub fn estimate(sc: &Scenario, trials: u32, parallel: usize, mode: RunMode) -> E
     let at_once = (parallel as u64).clamp(1, jobs.max(1));
     let maps = at_once
         .saturating_mul(uavs + 1)
-        .saturating_mul(cells)
-        .saturating_mul(MAP_BYTES_PER_CELL);
+        .saturating_mul(map_bytes(cells));
     let series = jobs
         .saturating_mul(ticks)
         .saturating_mul(SERIES_BYTES_PER_TICK);
@@ -164,7 +175,7 @@ mod tests {
     fn maps_dominate_a_large_swarm_and_are_refused_beyond_memory() {
         let s = sc(334, 1000, 100); // 111 556 cells
         let e = estimate(&s, 1, 1, RunMode::Inline);
-        assert_eq!(e.maps, 1001 * 111_556 * 8);
+        assert_eq!(e.maps, 1001 * (111_556 * 4 + 111_556_u64.div_ceil(15) + 64));
         let err = check_memory(&s, "m", 1, 1, RunMode::Inline, Some(1 << 29)).unwrap_err();
         let msg = err.to_string();
         assert!(
@@ -173,6 +184,18 @@ mod tests {
         );
         assert!(check_memory(&s, "m", 1, 1, RunMode::Inline, Some(1 << 40)).is_ok());
         assert!(check_memory(&s, "m", 1, 1, RunMode::Inline, None).is_ok());
+    }
+
+    /// The estimate of a map copy is never below what a map takes.
+    #[test]
+    fn map_bytes_cover_the_cells_and_their_index() {
+        for (nx, ny) in [(1, 1), (25, 25), (333, 777), (1000, 1000), (4097, 3)] {
+            let grid = surveil_world::Grid::new(nx, ny, 1.0);
+            let m = surveil_world::AgeMap::for_grid(&grid);
+            let index: usize = m.pyramid().levels().iter().map(|l| l.min.len() * 4).sum();
+            let real = (m.stored().len() * 4 + index) as u64;
+            assert!(map_bytes(grid.len() as u64) >= real, "{nx}x{ny}: {real}");
+        }
     }
 
     #[test]

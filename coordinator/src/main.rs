@@ -32,6 +32,8 @@ enum Command {
     Tune(TuneArgs),
     /// List the shipped experiments.
     List,
+    /// Time the standard works, pruned search against the plain scan.
+    Bench(BenchArgs),
     /// One world or agent process of a processes-mode run (internal).
     #[command(hide = true)]
     Child(processes::ChildArgs),
@@ -107,6 +109,22 @@ struct TuneArgs {
     out: Option<PathBuf>,
     #[command(flatten)]
     common: Common,
+}
+
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// Fewer ticks per work: a smoke test, not a measurement.
+    #[arg(long)]
+    quick: bool,
+    /// Also run the numpy implementation of the same model (python3 with numpy).
+    #[arg(long)]
+    numpy: bool,
+    /// The numpy script.
+    #[arg(long, default_value = surveil_coordinator::bench::numpy::DEFAULT_SCRIPT)]
+    numpy_script: PathBuf,
+    /// Skip works with more UAVs than this.
+    #[arg(long)]
+    max_uavs: Option<u32>,
 }
 
 #[derive(clap::Args)]
@@ -194,6 +212,7 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
             print!("{}", catalog::listing()?);
             Ok(())
         }
+        Command::Bench(args) => bench(args),
     }
 }
 
@@ -241,6 +260,28 @@ fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
         );
         print!("{}", output::table(&results));
     }
+    Ok(())
+}
+
+fn bench(args: BenchArgs) -> anyhow::Result<()> {
+    use surveil_coordinator::bench;
+    let opts = bench::BenchOptions {
+        quick: args.quick,
+        numpy: args.numpy,
+        numpy_script: Some(args.numpy_script),
+        max_uavs: args.max_uavs,
+    };
+    let rows = bench::run(&opts, &mut std::io::stdout())?;
+    let differ: Vec<String> = rows
+        .iter()
+        .filter(|r| r.identical() == Some(false))
+        .map(|r| r.work.label())
+        .collect();
+    anyhow::ensure!(
+        differ.is_empty(),
+        "pruned and plain decisions differ: {}",
+        differ.join("; ")
+    );
     Ok(())
 }
 

@@ -207,6 +207,7 @@ mod tests {
         let policy = surveil_agents::PolicySpec::Target {
             w0: Some(x[0]),
             distance: Default::default(),
+            search: Default::default(),
         };
         sc.trial(&sc.variant_with("t", &policy), sc.seed, t)
     }

@@ -4,149 +4,259 @@
 //! `now - last_seen`) and merging two maps an element-wise max, which is
 //! commutative, associative and idempotent: the order in which an agent
 //! hears of sightings can never change its map.
+//!
+//! **Representation: 4 bytes a cell, plus an index.** A cell holds
+//! `last_seen - base` as a `u32`, where `base` is the oldest tick the map
+//! was created with (`-max initial age`, or 0): every tick the map can hold
+//! is then `≥ base`, and a sighting older than `base` changes nothing (no
+//! cell is older than it). The stored value overflows only past
+//! `base + u32::MAX`: a run of `ticks` ticks from initial ages of at most
+//! `max` needs `max + ticks ≤ u32::MAX` (4.29·10⁹), which the scenario
+//! check enforces (runs are capped at 10⁸ ticks and `ages.max` at
+//! `u32::MAX − ticks`); a sighting beyond the range panics instead of
+//! wrapping. Above the cells sits a [`Pyramid`] of block minima (≈ 0.07
+//! bytes a cell) kept up to date on every sighting, and the sum of the
+//! stored values: the max age is a read of the pyramid's root and the mean
+//! age one division, instead of a pass over every cell each tick.
 
 use crate::grid::{CellId, Grid};
+use crate::pyramid::Pyramid;
 use serde::{Deserialize, Serialize};
 
 /// A tick count. Signed so that a cell can start with a positive age
 /// (`last_seen = -initial_age` at tick 0).
 pub type Tick = i64;
 
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(from = "Stored", into = "Stored")]
 pub struct AgeMap {
-    last_seen: Vec<Tick>,
+    nx: u32,
+    ny: u32,
+    /// The tick stored as 0; no cell is ever older.
+    base: Tick,
+    /// `last_seen - base` per cell, row-major.
+    seen: Vec<u32>,
+    /// Block minima of `seen`.
+    pyramid: Pyramid,
+    /// Sum of `seen`, for the mean age.
+    sum: u64,
 }
 
+/// What a map serialises to: the pyramid and the sum are derived.
+#[derive(Clone, Serialize, Deserialize)]
+struct Stored {
+    nx: u32,
+    ny: u32,
+    base: Tick,
+    seen: Vec<u32>,
+}
+
+impl From<Stored> for AgeMap {
+    fn from(s: Stored) -> Self {
+        Self::from_parts(s.nx, s.ny, s.base, s.seen)
+    }
+}
+
+impl From<AgeMap> for Stored {
+    fn from(m: AgeMap) -> Self {
+        Stored {
+            nx: m.nx,
+            ny: m.ny,
+            base: m.base,
+            seen: m.seen,
+        }
+    }
+}
+
+/// Maps are equal when every cell was last seen at the same tick, whatever
+/// their bases.
+impl PartialEq for AgeMap {
+    fn eq(&self, other: &Self) -> bool {
+        (self.nx, self.ny) == (other.nx, other.ny)
+            && self
+                .seen
+                .iter()
+                .zip(&other.seen)
+                .all(|(&a, &b)| self.base + a as Tick == other.base + b as Tick)
+    }
+}
+
+impl Eq for AgeMap {}
+
 impl AgeMap {
-    /// Every cell last seen at tick `seen` (0 gives all ages zero at tick 0).
-    pub fn uniform(cells: usize, seen: Tick) -> Self {
+    fn from_parts(nx: u32, ny: u32, base: Tick, seen: Vec<u32>) -> Self {
+        let pyramid = Pyramid::build(nx, ny, &seen);
+        let sum = seen.iter().map(|&s| s as u64).sum();
         Self {
-            last_seen: vec![seen; cells],
+            nx,
+            ny,
+            base,
+            seen,
+            pyramid,
+            sum,
         }
     }
 
-    /// From explicit last-seen ticks.
-    pub fn from_last_seen(last_seen: Vec<Tick>) -> Self {
-        Self { last_seen }
+    /// Every cell of `grid` last seen at tick `seen`.
+    pub fn uniform_on(grid: &Grid, seen: Tick) -> Self {
+        Self::from_parts(grid.nx, grid.ny, seen, vec![0; grid.len()])
     }
 
+    /// From explicit last-seen ticks of the cells of `grid`, row-major.
+    ///
+    /// # Panics
+    /// If the ticks span more than `u32::MAX`, or do not fit the grid.
+    pub fn on_grid(grid: &Grid, last_seen: Vec<Tick>) -> Self {
+        assert_eq!(last_seen.len(), grid.len(), "map does not fit the grid");
+        Self::shaped(grid.nx, grid.ny, last_seen)
+    }
+
+    fn shaped(nx: u32, ny: u32, last_seen: Vec<Tick>) -> Self {
+        let base = last_seen.iter().copied().min().unwrap_or(0);
+        let seen = last_seen
+            .iter()
+            .map(|&s| {
+                u32::try_from(s - base).unwrap_or_else(|_| {
+                    panic!("last-seen ticks {base} and {s} are more than u32::MAX apart")
+                })
+            })
+            .collect();
+        Self::from_parts(nx, ny, base, seen)
+    }
+
+    /// Every cell last seen at tick `seen` (0 gives all ages zero at tick
+    /// 0), laid out as one row: for tests and policies that do not search
+    /// by area; the world and agents use grid-shaped maps.
+    pub fn uniform(cells: usize, seen: Tick) -> Self {
+        Self::from_parts(cells as u32, 1, seen, vec![0; cells])
+    }
+
+    /// From explicit last-seen ticks, laid out as one row (see
+    /// [`AgeMap::uniform`]; [`AgeMap::on_grid`] gives the grid's shape).
+    pub fn from_last_seen(last_seen: Vec<Tick>) -> Self {
+        let n = last_seen.len() as u32;
+        Self::shaped(n, 1, last_seen)
+    }
+
+    /// All ages zero at tick 0, in the grid's shape.
     pub fn for_grid(grid: &Grid) -> Self {
-        Self::uniform(grid.len(), 0)
+        Self::uniform_on(grid, 0)
     }
 
     pub fn len(&self) -> usize {
-        self.last_seen.len()
+        self.seen.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.last_seen.is_empty()
+        self.seen.is_empty()
+    }
+
+    /// Columns and rows the pyramid was built for.
+    pub fn shape(&self) -> (u32, u32) {
+        (self.nx, self.ny)
+    }
+
+    /// Whether the map is laid out as `grid`'s cells (so that its pyramid's
+    /// blocks are squares of the grid).
+    pub fn fits(&self, grid: &Grid) -> bool {
+        self.shape() == (grid.nx, grid.ny)
+    }
+
+    /// The tick a stored 0 stands for.
+    pub fn base(&self) -> Tick {
+        self.base
+    }
+
+    /// Stored values `last_seen - base`, row-major.
+    pub fn stored(&self) -> &[u32] {
+        &self.seen
+    }
+
+    pub fn pyramid(&self) -> &Pyramid {
+        &self.pyramid
     }
 
     pub fn last_seen(&self, cell: CellId) -> Tick {
-        self.last_seen[cell as usize]
+        self.base + self.seen[cell as usize] as Tick
     }
 
-    pub fn as_slice(&self) -> &[Tick] {
-        &self.last_seen
+    /// Every cell's last-seen tick, in id order.
+    pub fn last_seen_iter(&self) -> impl ExactSizeIterator<Item = Tick> + '_ {
+        let base = self.base;
+        self.seen.iter().map(move |&s| base + s as Tick)
+    }
+
+    /// Every cell's last-seen tick, copied out (for callers written
+    /// against the old `i64` storage; [`AgeMap::last_seen_iter`] does not
+    /// allocate).
+    pub fn as_slice(&self) -> Vec<Tick> {
+        self.last_seen_iter().collect()
     }
 
     /// Age of `cell` at tick `now`.
     pub fn age(&self, cell: CellId, now: Tick) -> Tick {
-        now - self.last_seen[cell as usize]
+        now - self.last_seen(cell)
     }
 
     /// Records a sighting; an older sighting never overwrites a newer one.
+    ///
+    /// # Panics
+    /// If `at` is more than `u32::MAX` ticks after the map's base (see the
+    /// module docs: the scenario check keeps runs inside the range).
     pub fn see(&mut self, cell: CellId, at: Tick) {
-        let slot = &mut self.last_seen[cell as usize];
-        if at > *slot {
-            *slot = at;
+        let slot = &mut self.seen[cell as usize];
+        let rel = at - self.base;
+        if rel <= *slot as Tick {
+            return;
         }
+        let rel = u32::try_from(rel).unwrap_or_else(|_| {
+            panic!(
+                "tick {at} is beyond the age map's range (base {} + u32::MAX)",
+                self.base
+            )
+        });
+        let old = std::mem::replace(slot, rel);
+        self.sum += (rel - old) as u64;
+        let (ix, iy) = (cell % self.nx, cell / self.nx);
+        self.pyramid.raised(self.nx, &self.seen, ix, iy, old);
     }
 
     /// Element-wise max with another map of the same grid.
     pub fn merge(&mut self, other: &AgeMap) {
         assert_eq!(self.len(), other.len(), "merging maps of different grids");
-        for (a, b) in self.last_seen.iter_mut().zip(&other.last_seen) {
-            if *b > *a {
-                *a = *b;
+        for (c, &b) in other.seen.iter().enumerate() {
+            let at = other.base + b as Tick;
+            let slot = &mut self.seen[c];
+            let rel = at - self.base;
+            if rel > *slot as Tick {
+                *slot = u32::try_from(rel).expect("merged tick beyond the age map's range");
             }
         }
+        self.sum = self.seen.iter().map(|&s| s as u64).sum();
+        self.pyramid.rebuild(self.nx, &self.seen);
     }
 
-    /// Largest age over all cells at `now`.
+    /// Last-seen tick of the oldest cell (`None` for an empty map).
+    pub fn oldest(&self) -> Option<Tick> {
+        (!self.is_empty()).then(|| self.base + self.pyramid.root() as Tick)
+    }
+
+    /// Largest age over all cells at `now`: one read of the pyramid's root.
     pub fn max_age(&self, now: Tick) -> Tick {
-        now - self.last_seen.iter().copied().min().unwrap_or(now)
+        now - self.oldest().unwrap_or(now)
     }
 
-    /// Mean age over all cells at `now`.
+    /// Mean age over all cells at `now`, from the running sum: exactly the
+    /// integer sum of every cell's age, divided once.
     pub fn mean_age(&self, now: Tick) -> f64 {
-        if self.last_seen.is_empty() {
+        if self.seen.is_empty() {
             return 0.0;
         }
-        let sum: i128 = self.last_seen.iter().map(|&s| (now - s) as i128).sum();
-        sum as f64 / self.last_seen.len() as f64
+        let n = self.seen.len() as i128;
+        let sum = n * (now - self.base) as i128 - self.sum as i128;
+        sum as f64 / self.seen.len() as f64
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use proptest::prelude::*;
-
-    fn map_strategy() -> impl Strategy<Value = AgeMap> {
-        proptest::collection::vec(-50i64..50, 16).prop_map(AgeMap::from_last_seen)
-    }
-
-    proptest! {
-        #[test]
-        fn merge_is_commutative(a in map_strategy(), b in map_strategy()) {
-            let mut ab = a.clone();
-            ab.merge(&b);
-            let mut ba = b.clone();
-            ba.merge(&a);
-            prop_assert_eq!(ab, ba);
-        }
-
-        #[test]
-        fn merge_is_idempotent(a in map_strategy(), b in map_strategy()) {
-            let mut once = a.clone();
-            once.merge(&b);
-            let mut twice = once.clone();
-            twice.merge(&b);
-            prop_assert_eq!(&once, &twice);
-            let mut self_merge = once.clone();
-            self_merge.merge(&once);
-            prop_assert_eq!(once, self_merge);
-        }
-
-        /// Between sightings a cell's age grows by exactly one per tick, and
-        /// a late-arriving older sighting never makes a cell younger than
-        /// its newest sighting says.
-        #[test]
-        fn ages_never_decrease_between_sightings(
-            events in proptest::collection::vec((0u32..16, 0i64..5), 1..60)
-        ) {
-            let mut m = AgeMap::uniform(16, 0);
-            let mut now = 0;
-            for (cell, dt) in events {
-                let before: Vec<Tick> = (0..16).map(|c| m.age(c, now)).collect();
-                now += dt;
-                for c in 0..16 {
-                    prop_assert_eq!(m.age(c, now), before[c as usize] + dt);
-                }
-                let newest = m.last_seen(cell);
-                m.see(cell, now - 3); // maybe stale
-                prop_assert!(m.last_seen(cell) >= newest);
-                m.see(cell, now);
-                prop_assert_eq!(m.age(cell, now), 0);
-            }
-        }
-    }
-
-    #[test]
-    fn initial_ages_come_from_negative_last_seen() {
-        let m = AgeMap::uniform(4, -10);
-        assert_eq!(m.max_age(0), 10);
-        assert_eq!(m.mean_age(5), 15.0);
-    }
-}
+mod tests;

@@ -28,7 +28,8 @@ impl InitialAges {
             InitialAges::Random { max } => {
                 let mut rng = stream(seed, trial, 0, Purpose::InitialAges);
                 let n = max as u64 + 1;
-                AgeMap::from_last_seen(
+                AgeMap::on_grid(
+                    grid,
                     (0..grid.len())
                         .map(|_| -(below(&mut rng, n) as i64))
                         .collect(),

@@ -17,6 +17,7 @@ pub mod initial;
 pub mod messages;
 pub mod metrics;
 pub mod motion;
+pub mod pyramid;
 pub mod rng;
 pub mod sensor;
 pub mod world;

@@ -3,14 +3,16 @@
 //! swarm is the worst age of its worst partition).
 //!
 //! Garfinkel's threshold algorithm: with a threshold `t`, ask "is there a
-//! perfect matching that uses only pairs of cost `≤ t`?". Here that
-//! question is an auction with benefit 1 for allowed pairs and 0 for the
-//! others: a perfect matching exists iff the best total benefit is `n`.
-//! As the paper describes, `t` starts at the smallest cost of the matrix
-//! and is raised through the distinct costs one by one until the answer is
-//! yes ([`threshold`]); [`binary_search`] finds the same value with
-//! `O(log k)` feasibility steps instead of `O(k)`, since feasibility is
-//! monotone in `t`.
+//! perfect matching that uses only pairs of cost `≤ t`?" (a bipartite
+//! matching, Hopcroft–Karp). As the paper describes, `t` is raised through
+//! the distinct costs from the smallest until the answer is yes. Since
+//! feasibility is monotone in `t`, [`threshold`] finds that same first
+//! feasible level with fewer questions: it skips the levels below the
+//! largest row or column minimum (some UAV or partition would have no
+//! allowed pair), then gallops (1, 2, 4, … levels up) and bisects the last
+//! stride, `O(log k)` questions for an answer `k` levels up where raising
+//! one by one takes `k` (at 200 UAVs 1.5–11 s against milliseconds).
+//! [`binary_search`] bisects all levels; both give the paper's value.
 //!
 //! **Ties.** Many assignments usually reach the bottleneck value. The one
 //! returned is the least *total* cost among them, found by a last auction
@@ -30,11 +32,99 @@ pub struct Bottleneck {
     pub steps: usize,
 }
 
-/// Whether a perfect matching exists using only pairs of cost `≤ t`.
+/// Whether a perfect matching exists using only pairs of cost `≤ t`
+/// (Hopcroft–Karp over the allowed pairs of the dense matrix).
 pub fn feasible(n: usize, cost: &[i64], t: i64) -> bool {
-    let allowed: Vec<i64> = cost.iter().map(|&c| i64::from(c <= t)).collect();
-    let a = auction::max_benefit(n, &allowed);
-    a.iter().enumerate().all(|(i, &j)| allowed[i * n + j] == 1)
+    assert_eq!(cost.len(), n * n, "cost matrix must be n × n");
+    const FREE: usize = usize::MAX;
+    let ok = |i: usize, j: usize| cost[i * n + j] <= t;
+    let (mut left, mut right) = (vec![FREE; n], vec![FREE; n]);
+    for i in 0..n {
+        if let Some(j) = (0..n).find(|&j| ok(i, j) && right[j] == FREE) {
+            left[i] = j;
+            right[j] = i;
+        }
+    }
+    let mut matched = left.iter().filter(|&&j| j != FREE).count();
+    let mut dist = vec![usize::MAX; n];
+    let mut queue = Vec::with_capacity(n);
+    let mut next = vec![0usize; n];
+    let mut stack: Vec<usize> = Vec::with_capacity(n);
+    while matched < n {
+        // Layers of left vertices from the free ones along alternating paths.
+        queue.clear();
+        for i in 0..n {
+            dist[i] = if left[i] == FREE { 0 } else { usize::MAX };
+            if left[i] == FREE {
+                queue.push(i);
+            }
+        }
+        let mut found = false;
+        let mut head = 0;
+        while head < queue.len() {
+            let u = queue[head];
+            head += 1;
+            for j in 0..n {
+                if !ok(u, j) {
+                    continue;
+                }
+                match right[j] {
+                    FREE => found = true,
+                    w if dist[w] == usize::MAX => {
+                        dist[w] = dist[u] + 1;
+                        queue.push(w);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        if !found {
+            return false;
+        }
+        // Vertex-disjoint shortest augmenting paths, by iterative DFS.
+        next.iter_mut().for_each(|x| *x = 0);
+        for root in 0..n {
+            if left[root] != FREE {
+                continue;
+            }
+            stack.clear();
+            stack.push(root);
+            while let Some(&u) = stack.last() {
+                let mut advanced = false;
+                while next[u] < n {
+                    let j = next[u];
+                    next[u] += 1;
+                    if !ok(u, j) {
+                        continue;
+                    }
+                    let w = right[j];
+                    if w == FREE {
+                        // Augment along the stack.
+                        let mut j = j;
+                        while let Some(v) = stack.pop() {
+                            let prev = left[v];
+                            left[v] = j;
+                            right[j] = v;
+                            j = prev;
+                        }
+                        matched += 1;
+                        advanced = true;
+                        break;
+                    }
+                    if dist[w] == dist[u] + 1 {
+                        stack.push(w);
+                        advanced = true;
+                        break;
+                    }
+                }
+                if !advanced {
+                    dist[u] = usize::MAX;
+                    stack.pop();
+                }
+            }
+        }
+    }
+    true
 }
 
 /// The sorted distinct costs of the matrix.
@@ -45,24 +135,49 @@ fn distinct(cost: &[i64]) -> Vec<i64> {
     v
 }
 
-/// Garfinkel's threshold algorithm, raising the threshold through the
-/// distinct costs from the smallest (the paper's variant).
+/// No threshold below the largest row minimum or column minimum can be
+/// feasible: that row or column would have no allowed pair.
+fn floor_level(n: usize, cost: &[i64]) -> i64 {
+    let rows = (0..n).map(|i| cost[i * n..(i + 1) * n].iter().copied().min().unwrap_or(0));
+    let cols = (0..n).map(|j| (0..n).map(|i| cost[i * n + j]).min().unwrap_or(0));
+    rows.chain(cols).max().unwrap_or(0)
+}
+
+/// Garfinkel's threshold algorithm: the least feasible of the distinct
+/// costs, the value the paper's one-by-one raise reaches, found by
+/// skipping the levels below [`floor_level`], galloping and bisecting.
 pub fn threshold(n: usize, cost: &[i64]) -> Bottleneck {
     assert_eq!(cost.len(), n * n, "cost matrix must be n × n");
     if n == 0 {
         return empty();
     }
-    let mut steps = 0;
     let levels = distinct(cost);
-    let mut value = *levels.last().expect("non-empty matrix");
-    for &t in &levels {
+    let floor = floor_level(n, cost);
+    let mut lo = levels.partition_point(|&c| c < floor);
+    // Invariant: every level below `lo` is infeasible; the last level is
+    // always feasible (every pair allowed).
+    let (mut hi, mut stride, mut steps) = (lo, 1, 0);
+    loop {
+        let at = hi.min(levels.len() - 1);
         steps += 1;
-        if feasible(n, cost, t) {
-            value = t;
+        if feasible(n, cost, levels[at]) {
+            hi = at;
             break;
         }
+        lo = at + 1;
+        hi = at + stride;
+        stride *= 2;
     }
-    finish(n, cost, value, steps)
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        steps += 1;
+        if feasible(n, cost, levels[mid]) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    finish(n, cost, levels[hi], steps)
 }
 
 /// Binary search over the sorted distinct costs for the least feasible
@@ -86,6 +201,26 @@ pub fn binary_search(n: usize, cost: &[i64]) -> Bottleneck {
         }
     }
     finish(n, cost, levels[hi], steps)
+}
+
+/// The paper's form: raise the threshold through the distinct costs one
+/// by one from the smallest (the reference the tests compare with).
+pub fn one_by_one(n: usize, cost: &[i64]) -> Bottleneck {
+    assert_eq!(cost.len(), n * n, "cost matrix must be n × n");
+    if n == 0 {
+        return empty();
+    }
+    let mut steps = 0;
+    let levels = distinct(cost);
+    let mut value = *levels.last().expect("non-empty matrix");
+    for &t in &levels {
+        steps += 1;
+        if feasible(n, cost, t) {
+            value = t;
+            break;
+        }
+    }
+    finish(n, cost, value, steps)
 }
 
 fn empty() -> Bottleneck {
@@ -151,6 +286,26 @@ mod tests {
             let s = binary_search(n, &cost);
             prop_assert_eq!(t.value, s.value);
             prop_assert_eq!(t.assignment, s.assignment);
+        }
+
+        /// The galloping search lands on the level the paper's one-by-one
+        /// raise lands on, with the same assignment.
+        #[test]
+        fn threshold_equals_raising_one_by_one((n, cost) in matrix(30)) {
+            let t = threshold(n, &cost);
+            let o = one_by_one(n, &cost);
+            prop_assert_eq!(t.value, o.value);
+            prop_assert_eq!(t.assignment, o.assignment);
+        }
+
+        /// The matching answers the feasibility question as the auction
+        /// with 0/1 benefits (the form the threshold steps used before).
+        #[test]
+        fn matching_feasibility_equals_the_auction((n, cost) in matrix(6), t in 0i64..6) {
+            let allowed: Vec<i64> = cost.iter().map(|&c| i64::from(c <= t)).collect();
+            let a = auction::max_benefit(n, &allowed);
+            let by_auction = a.iter().enumerate().all(|(i, &j)| allowed[i * n + j] == 1);
+            prop_assert_eq!(feasible(n, &cost, t), by_auction);
         }
     }
 

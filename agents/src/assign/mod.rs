@@ -1,8 +1,10 @@
-//! Assignment of UAVs to partitions. There are two solvers:
+//! Assignment of UAVs to partitions. There are three solvers:
 //! - [`auction`]: Bertsekas' forward auction with ε-scaling, for the
 //!   classic (sum) assignment problem;
 //! - [`bottleneck`]: Garfinkel's threshold algorithm for the minimax
-//!   (bottleneck) assignment, each feasibility step solved by the auction.
+//!   (bottleneck) assignment, each feasibility step a bipartite matching;
+//! - [`greedy`]: the space decomposition's nearest-first heuristic, used
+//!   inside its GA.
 //!
 //! Matrices are square, `n × n`, row-major: `cost[i * n + j]` is the cost of
 //! giving object (partition) `j` to person (UAV) `i`. Costs are integers
@@ -11,6 +13,7 @@
 
 pub mod auction;
 pub mod bottleneck;
+pub mod greedy;
 
 /// `person → object`: entry `i` is the object given to person `i`; every
 /// object appears exactly once.

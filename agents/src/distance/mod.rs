@@ -21,6 +21,70 @@ pub trait Distance: Send {
     }
 }
 
+/// A distance model resolved once per decision, so the searches' hot
+/// loops are compiled for it (no call through a `dyn Distance` per cell).
+/// `dist` returns exactly what the [`Distance`] of the same model returns;
+/// the bounds let a search skip cells from their straight-line distance.
+pub trait Metric: Copy {
+    /// True for the straight line (where nearest-peer distances are
+    /// compared squared, as [`crate::policy::mrp`] always did).
+    const STRAIGHT: bool;
+    fn dist(&self, from: &Pose, to: Point) -> f64;
+    /// At most `dist` to any point at least `straight` away in a line.
+    fn lower(&self, straight: f64) -> f64;
+    /// At least `dist` to any point at most `straight` away in a line.
+    fn upper(&self, straight: f64) -> f64;
+}
+
+/// The straight line, as [`euclidean::Euclidean`] measures it.
+#[derive(Clone, Copy, Debug)]
+pub struct Straight;
+
+impl Metric for Straight {
+    const STRAIGHT: bool = true;
+    fn dist(&self, from: &Pose, to: Point) -> f64 {
+        from.pos.dist(to)
+    }
+    fn lower(&self, straight: f64) -> f64 {
+        straight
+    }
+    fn upper(&self, straight: f64) -> f64 {
+        straight
+    }
+}
+
+/// The flyable length, as [`dubins::Dubins`] measures it.
+#[derive(Clone, Copy, Debug)]
+pub struct Flyable {
+    pub radius: f64,
+}
+
+impl Metric for Flyable {
+    const STRAIGHT: bool = false;
+    fn dist(&self, from: &Pose, to: Point) -> f64 {
+        surveil_world::dubins::length(from, to, self.radius)
+    }
+    /// No flyable path is shorter than the line; the closed forms agree
+    /// with that to 1e-9 (`never_shorter_than_the_straight_line`).
+    fn lower(&self, straight: f64) -> f64 {
+        straight - 1e-9 * (1.0 + straight)
+    }
+    /// Some turn-then-straight path always exists: at most a full turn
+    /// (`2πR`) and then a straight leg of at most `d + R` (the target is at
+    /// most `d + R` from the circle's centre), so `d + (2π + 1)·R` bounds
+    /// the shortest.
+    fn upper(&self, straight: f64) -> f64 {
+        (straight + (std::f64::consts::TAU + 1.0) * self.radius) * (1.0 + 1e-9) + 1e-9
+    }
+}
+
+/// The resolved model of a [`DistanceSpec`].
+#[derive(Clone, Copy, Debug)]
+pub enum Model {
+    Straight(Straight),
+    Flyable(Flyable),
+}
+
 /// The distance model a scenario chooses.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -58,6 +122,19 @@ impl DistanceSpec {
                 turn_radius: Some(r),
             } => surveil_world::check::in_range("dubins.turn_radius", *r, 0.0, 1e9, ""),
             _ => Ok(()),
+        }
+    }
+
+    /// The model to compile a search for (see [`DistanceSpec::build`] for
+    /// the panic).
+    pub fn model(&self) -> Model {
+        match self {
+            DistanceSpec::Euclidean => Model::Straight(Straight),
+            DistanceSpec::Dubins { turn_radius } => Model::Flyable(Flyable {
+                radius: turn_radius.expect(
+                    "dubins distance without a turn radius: resolve it with DistanceSpec::with_turn_radius",
+                ),
+            }),
         }
     }
 

@@ -63,7 +63,7 @@ impl PotentialFieldPolicy {
     pub fn sensors(ctx: &Context) -> [f64; 4] {
         let pos = ctx.pose.pos;
         let mut s = [0.0; 4];
-        for (j, &seen) in ctx.map.as_slice().iter().enumerate() {
+        for (j, seen) in ctx.map.last_seen_iter().enumerate() {
             let c = ctx.grid.centre(j as u32);
             let d2 = pos.dist2(c);
             if d2 < MIN_DIST * MIN_DIST {

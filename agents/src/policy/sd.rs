@@ -30,7 +30,7 @@ use crate::assign::bottleneck;
 use crate::decide::{Context, Policy};
 use crate::optimize::pcga::{self, GaConfig};
 use crate::partition::{self, Rect};
-use estimate::{Estimator, choose_in_rect};
+use estimate::{Estimator, choose_in_map};
 use surveil_world::messages::UavId;
 use surveil_world::rng::{self, Purpose};
 use surveil_world::{Point, Pose, Tick};
@@ -93,7 +93,7 @@ pub fn plan(
         let seeds = [partition::balanced_genes(&grid, m)];
         let r = pcga::minimize(&bounds, &seeds, ga, rng, |g| {
             let rects = partition::decode(&grid, g, m);
-            let owner = greedy(&grid, &rects, uavs);
+            let owner = crate::assign::greedy::nearest_first(&grid, &rects, uavs);
             let costs: Vec<Tick> = rects
                 .iter()
                 .zip(&owner)
@@ -124,7 +124,9 @@ pub fn plan(
     }
 }
 
-/// The GA's assignment heuristic: pairs (UAV, rectangle) taken in order of
+/// The GA's assignment heuristic in its sorted form, the reference for
+/// [`crate::assign::greedy::nearest_first`] (same answer without sorting
+/// all `m²` pairs): pairs (UAV, rectangle) taken in order of
 /// the distance from the UAV to the rectangle's nearest cell centre (then
 /// UAV index, then rectangle index), each UAV and rectangle used once.
 /// Returns, per rectangle, the index into `uavs`. Empty rectangles go last.
@@ -166,6 +168,10 @@ pub struct SdSettings {
     pub ga: GaConfig,
     /// Re-plan when the heard membership changes.
     pub replan: bool,
+    /// How the in-rectangle choice finds its cell; decisions do not
+    /// depend on it.
+    #[serde(skip_serializing_if = "crate::search::SearchMode::is_pruned")]
+    pub search: crate::search::SearchMode,
 }
 
 impl Default for SdSettings {
@@ -176,6 +182,7 @@ impl Default for SdSettings {
             sim_cycles: 2,
             ga: GaConfig::default(),
             replan: true,
+            search: Default::default(),
         }
     }
 }
@@ -214,6 +221,7 @@ pub struct SdPolicy {
     prev: Option<Pose>,
     /// Membership the current plan was made for, and the plan.
     plan: Option<(Vec<UavId>, Plan)>,
+    scratch: crate::search::Scratch,
 }
 
 impl SdPolicy {
@@ -226,6 +234,7 @@ impl SdPolicy {
             settings,
             prev: None,
             plan: None,
+            scratch: Default::default(),
         }
     }
 
@@ -275,7 +284,8 @@ impl Policy for SdPolicy {
             .settings
             .w0
             .unwrap_or_else(|| crate::decide::default_w0(ctx.speed));
-        let cell = choose_in_rect(ctx.grid, &rect, &ctx.pose, w0, |c| ctx.map.age(c, ctx.now));
+        let search = self.settings.search;
+        let cell = choose_in_map(ctx, &rect, w0, search, &mut self.scratch);
         ctx.grid.centre(cell)
     }
 

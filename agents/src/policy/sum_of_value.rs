@@ -45,7 +45,7 @@ impl SumOfValuePolicy {
     pub fn resultant(&self, ctx: &Context) -> (f64, f64) {
         let pos = ctx.pose.pos;
         let (mut sx, mut sy) = (0.0, 0.0);
-        for (j, &seen) in ctx.map.as_slice().iter().enumerate() {
+        for (j, seen) in ctx.map.last_seen_iter().enumerate() {
             let c = ctx.grid.centre(j as u32);
             let (dx, dy) = (c.x - pos.x, c.y - pos.y);
             let d = dx.hypot(dy);

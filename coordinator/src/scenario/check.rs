@@ -61,7 +61,12 @@ impl Scenario {
         }
         int_in("trials", self.trials, 1, MAX_TRIALS)?;
         match (self.ages.initial, self.ages.max) {
-            (AgesKind::Random, Some(max)) => int_in("ages.max", max, 0, u32::MAX as i64),
+            // An age map stores last-seen ticks as `u32` counted from
+            // `-ages.max` (`surveil_world::age_map`): the oldest initial age
+            // plus the run must fit.
+            (AgesKind::Random, Some(max)) => {
+                int_in("ages.max", max, 0, u32::MAX as i64 - self.ticks)
+            }
             (AgesKind::Random, None) => Err(FieldError::new(
                 "ages.max",
                 "missing",

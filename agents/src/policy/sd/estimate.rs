@@ -26,8 +26,11 @@
 //! The estimators ignore the other UAVs (each partition is watched by its
 //! own UAV alone).
 
-use crate::decide::{Best, heading_change};
+use crate::decide::{Best, Context, heading_change};
+use crate::distance::Straight;
 use crate::partition::Rect;
+use crate::policy::target::best_in;
+use crate::search::{CellBox, Query, Scratch, SearchMode};
 use serde::{Deserialize, Serialize};
 use surveil_world::motion::Motion;
 use surveil_world::motion::kinematic::Kinematic;
@@ -175,6 +178,36 @@ pub fn choose_in_rect(
     best.cell
 }
 
+/// [`choose_in_rect`] over an agent's own map: the pruned search of
+/// [`crate::search`] restricted to the rectangle (identical choice), or the
+/// plain scan when `search` says so or the search declines.
+pub fn choose_in_map(
+    ctx: &Context,
+    rect: &Rect,
+    w0: f64,
+    search: SearchMode,
+    scratch: &mut Scratch,
+) -> CellId {
+    if !search.is_plain() {
+        let q = Query {
+            grid: ctx.grid,
+            map: ctx.map,
+            now: ctx.now,
+            pose: ctx.pose,
+            region: CellBox {
+                x0: rect.x0,
+                y0: rect.y0,
+                x1: rect.x0 + rect.w,
+                y1: rect.y0 + rect.h,
+            },
+        };
+        if let Some(b) = best_in(&q, w0, Straight, scratch) {
+            return b.cell;
+        }
+    }
+    choose_in_rect(ctx.grid, rect, &ctx.pose, w0, |c| ctx.map.age(c, ctx.now))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -243,6 +276,39 @@ mod tests {
             h: 9,
         };
         assert_eq!(e.simulate(&strip, at_cell(&e, 3, 4), 3), 16);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+
+        /// The pruned search restricted to a rectangle chooses exactly the
+        /// cell of the plain scan of that rectangle.
+        #[test]
+        fn pruned_choice_in_a_rectangle_equals_the_scan(seed in proptest::prelude::any::<u64>()) {
+            use crate::search::testkit::{case, pose_in, weight};
+            use surveil_world::rng::below;
+            let mut c = case(seed, 70);
+            let g = c.grid;
+            let (x0, y0) = (below(&mut c.rng, g.nx as u64) as u32, below(&mut c.rng, g.ny as u64) as u32);
+            let rect = Rect {
+                x0,
+                y0,
+                w: 1 + below(&mut c.rng, (g.nx - x0) as u64) as u32,
+                h: 1 + below(&mut c.rng, (g.ny - y0) as u64) as u32,
+            };
+            let w0 = weight(&g, &mut c.rng, -30.0, 1.0);
+            let pose = pose_in(&g, &mut c.rng);
+            let q = Query {
+                grid: &g,
+                map: &c.map,
+                now: c.now,
+                pose,
+                region: CellBox { x0, y0, x1: x0 + rect.w, y1: y0 + rect.h },
+            };
+            let fast = best_in(&q, w0, Straight, &mut Scratch::default());
+            let slow = choose_in_rect(&g, &rect, &pose, w0, |cell| c.map.age(cell, c.now));
+            proptest::prop_assert_eq!(fast.map(|b| b.cell), Some(slow));
+        }
     }
 
     #[test]

@@ -1,0 +1,278 @@
+//! Best-first branch and bound over an age map's pyramid, returning
+//! exactly what the plain scan (every cell in id order through
+//! [`Best::offer`]) returns. See [`super`] for why the answer is the same.
+
+use super::geom::{CellBox, min_turn};
+use super::{Query, Valuation};
+use crate::decide::{Best, TIE_EPS, heading_change};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// Width of the value window kept below the best, in tie tolerances.
+const WINDOW: f64 = 8.0;
+/// A gap wider than this many tie tolerances separates the cells that can
+/// still matter to the tie-break from those that cannot.
+const GAP: f64 = 2.0;
+/// The turn tie-break's tolerance in [`Best::offer`], and the window and
+/// gap used for it when every value is zero.
+const TURN_EPS: f64 = 1e-12;
+const TURN_WINDOW: f64 = 16.0 * TURN_EPS;
+const TURN_GAP: f64 = 2.0 * TURN_EPS;
+
+fn tol(v: f64) -> f64 {
+    TIE_EPS * v.abs().max(1.0)
+}
+
+/// A pyramid node waiting in the queue: `key` is its bound (values) or
+/// minus its least turn (turns), so the heap pops the most promising.
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    key: f64,
+    level: u32,
+    i: u32,
+    j: u32,
+}
+
+impl PartialEq for Node {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Node {}
+impl PartialOrd for Node {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Node {
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.key
+            .total_cmp(&o.key)
+            .then(o.level.cmp(&self.level))
+            .then(o.j.cmp(&self.j))
+            .then(o.i.cmp(&self.i))
+    }
+}
+
+/// Buffers a policy keeps between decisions, so a search allocates nothing.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    heap: BinaryHeap<Node>,
+    /// `(value or turn, cell)` of the cells that may matter.
+    cands: Vec<(f64, u32)>,
+    ages: Vec<f64>,
+    bounds: Vec<f64>,
+}
+
+/// The cells of node `(i, j)` of pyramid level `k` (0 = the leaf blocks),
+/// clipped to the query's region.
+fn node_box(q: &Query, k: usize, i: u32, j: u32) -> CellBox {
+    let s = q.map.pyramid().levels()[k].span_shift;
+    CellBox {
+        x0: i << s,
+        y0: j << s,
+        x1: ((i + 1) << s).min(q.grid.nx),
+        y1: ((j + 1) << s).min(q.grid.ny),
+    }
+    .clip(&q.region)
+}
+
+/// The age (as the plain scan computes it) of a stored value.
+fn age_of(q: &Query, stored: u32) -> f64 {
+    (q.now - (q.map.base() + stored as i64)) as f64
+}
+
+/// The best cell of the region, or `None` when the tie structure is too
+/// dense to prove the answer from a part of the map (the caller then
+/// scans; never seen outside constructed cases).
+pub fn best<V: Valuation>(q: &Query, v: &mut V, s: &mut Scratch) -> Option<Best> {
+    if !q.map.fits(q.grid) || q.region.is_empty() {
+        return None;
+    }
+    let levels = q.map.pyramid().levels();
+    let top = levels.len() - 1;
+    s.heap.clear();
+    s.cands.clear();
+    let root = node_box(q, top, 0, 0);
+    let key = v.node_bound(
+        &root,
+        &root.centres(q.grid),
+        age_of(q, levels[top].get(0, 0)),
+    );
+    s.heap.push(Node {
+        key,
+        level: top as u32,
+        i: 0,
+        j: 0,
+    });
+    let (mut best, mut theta) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    while let Some(n) = s.heap.pop() {
+        if n.key < theta {
+            break;
+        }
+        if n.key <= 0.0 && best <= 0.0 {
+            // Nothing explored is above zero and nothing left can be:
+            // every value is exactly zero, the tie-break alone decides.
+            return least_turn(q, s);
+        }
+        let k = n.level as usize;
+        if k == 0 {
+            leaf(q, v, s, n, &mut best, &mut theta);
+            continue;
+        }
+        let (below, shift) = (&levels[k - 1], levels[k].shift);
+        for cj in (n.j << shift)..((n.j + 1) << shift).min(below.ny) {
+            for ci in (n.i << shift)..((n.i + 1) << shift).min(below.nx) {
+                let b = node_box(q, k - 1, ci, cj);
+                if b.is_empty() {
+                    continue;
+                }
+                let key = v.node_bound(&b, &b.centres(q.grid), age_of(q, below.get(ci, cj)));
+                if key >= theta {
+                    s.heap.push(Node {
+                        key,
+                        level: (k - 1) as u32,
+                        i: ci,
+                        j: cj,
+                    });
+                }
+            }
+        }
+    }
+    resolve(q, s, best, theta)
+}
+
+/// Evaluates the cells of one leaf block: cheap bounds for a whole row,
+/// the exact value only where the bound reaches the window.
+fn leaf<V: Valuation>(
+    q: &Query,
+    v: &mut V,
+    s: &mut Scratch,
+    n: Node,
+    best: &mut f64,
+    theta: &mut f64,
+) {
+    let b = node_box(q, 0, n.i, n.j);
+    v.enter_leaf(&b, &b.centres(q.grid));
+    let (nx, w) = (q.grid.nx, (b.x1 - b.x0) as usize);
+    s.ages.resize(w, 0.0);
+    s.bounds.resize(w, 0.0);
+    let stored = q.map.stored();
+    for y in b.y0..b.y1 {
+        let row = &stored[(y * nx + b.x0) as usize..(y * nx + b.x1) as usize];
+        let base_age = (q.now - q.map.base()) as f64;
+        for (a, &st) in s.ages.iter_mut().zip(row) {
+            // Exact: both are integers far below 2^53.
+            *a = base_age - st as f64;
+        }
+        v.row_bounds(y, b.x0, &s.ages, &mut s.bounds);
+        for k in 0..w {
+            if s.bounds[k] < *theta {
+                continue;
+            }
+            let val = v.exact(b.x0 + k as u32, y, s.ages[k], k);
+            if val >= *theta {
+                s.cands.push((val, y * nx + b.x0 + k as u32));
+                if val > *best {
+                    *best = val;
+                    *theta = val - WINDOW * tol(val);
+                }
+            }
+        }
+    }
+}
+
+/// From the cells within the window of the maximum, the set the plain
+/// scan's answer depends on (those above the first wide gap), scanned in
+/// id order exactly as the plain scan offers them.
+fn resolve(q: &Query, s: &mut Scratch, best: f64, theta: f64) -> Option<Best> {
+    if best == f64::NEG_INFINITY {
+        return None;
+    }
+    s.cands.retain(|c| c.0 >= theta);
+    s.cands
+        .sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    let gap = GAP * tol(best);
+    let keep = (0..s.cands.len()).find(|&i| {
+        let next = s.cands.get(i + 1).map_or(theta, |c| c.0);
+        s.cands[i].0 - next > gap
+    })?;
+    let kept = &mut s.cands[..=keep];
+    kept.sort_unstable_by_key(|c| c.1);
+    let mut out = Best::NONE;
+    for &(val, cell) in kept.iter() {
+        out.offer(val, cell, || heading_change(&q.pose, q.grid.centre(cell)));
+    }
+    Some(out)
+}
+
+/// Every value is zero: the plain scan keeps the least heading change
+/// (within its 1e-12), then the lowest id. Best-first over the pyramid by
+/// a lower bound on the turn, with the same window-and-gap argument.
+fn least_turn(q: &Query, s: &mut Scratch) -> Option<Best> {
+    let levels = q.map.pyramid().levels();
+    let top = levels.len() - 1;
+    s.heap.clear();
+    s.cands.clear();
+    let turn_key = |b: &CellBox| -min_turn(&q.pose, &b.centres(q.grid));
+    let root = node_box(q, top, 0, 0);
+    s.heap.push(Node {
+        key: turn_key(&root),
+        level: top as u32,
+        i: 0,
+        j: 0,
+    });
+    let mut least = f64::INFINITY;
+    while let Some(n) = s.heap.pop() {
+        if -n.key > least + TURN_WINDOW {
+            break;
+        }
+        let k = n.level as usize;
+        if k == 0 {
+            let b = node_box(q, 0, n.i, n.j);
+            for y in b.y0..b.y1 {
+                for x in b.x0..b.x1 {
+                    let t = heading_change(&q.pose, q.grid.centre_of(x, y));
+                    if t <= least + TURN_WINDOW {
+                        s.cands.push((t, q.grid.id(x, y)));
+                        least = least.min(t);
+                    }
+                }
+            }
+            continue;
+        }
+        let (below, shift) = (&levels[k - 1], levels[k].shift);
+        for cj in (n.j << shift)..((n.j + 1) << shift).min(below.ny) {
+            for ci in (n.i << shift)..((n.i + 1) << shift).min(below.nx) {
+                let b = node_box(q, k - 1, ci, cj);
+                if b.is_empty() {
+                    continue;
+                }
+                let key = turn_key(&b);
+                if -key <= least + TURN_WINDOW {
+                    s.heap.push(Node {
+                        key,
+                        level: (k - 1) as u32,
+                        i: ci,
+                        j: cj,
+                    });
+                }
+            }
+        }
+    }
+    let limit = least + TURN_WINDOW;
+    s.cands.retain(|c| c.0 <= limit);
+    s.cands
+        .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let keep = (0..s.cands.len()).find(|&i| {
+        let next = s.cands.get(i + 1).map_or(limit, |c| c.0);
+        next - s.cands[i].0 > TURN_GAP
+    })?;
+    let kept = &mut s.cands[..=keep];
+    kept.sort_unstable_by_key(|c| c.1);
+    let mut out = Best::NONE;
+    for &(t, cell) in kept.iter() {
+        out.offer(0.0, cell, || t);
+    }
+    Some(out)
+}
