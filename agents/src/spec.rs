@@ -115,6 +115,9 @@ pub enum PolicySpec {
         per_uav: Vec<mrp::MrpWeights>,
         #[serde(default)]
         distance: DistanceSpec,
+        /// How the best cell is found; the decisions do not depend on it.
+        #[serde(default, skip_serializing_if = "SearchMode::is_pruned")]
+        search: SearchMode,
     },
     /// Space decomposition: a replicated GA partition plus bottleneck
     /// assignment, then the target policy inside the own rectangle.
@@ -170,6 +173,7 @@ impl PolicySpec {
                 w1,
                 per_uav,
                 distance,
+                ..
             } => {
                 weight("w0", *w0)?;
                 weight("w1", *w1)?;
@@ -216,7 +220,7 @@ impl PolicySpec {
     /// both to time the plain scan against the pruned search.
     pub fn with_search(mut self, mode: SearchMode) -> Self {
         match &mut self {
-            PolicySpec::Target { search, .. } => *search = mode,
+            PolicySpec::Target { search, .. } | PolicySpec::Mrp { search, .. } => *search = mode,
             PolicySpec::Sd(settings) => settings.search = mode,
             _ => {}
         }
@@ -242,10 +246,12 @@ impl PolicySpec {
                 Box::new(planning::PlanningPolicy::new(*horizon as usize))
             }
             PolicySpec::Random {} => Box::new(random::RandomPolicy::new(args.rng)),
-            PolicySpec::Mrp { distance, .. } => Box::new(mrp::MrpPolicy::new(
-                self.mrp_weights(args.uav, args.speed),
-                distance.build(),
-            )),
+            PolicySpec::Mrp {
+                distance, search, ..
+            } => Box::new(
+                mrp::MrpPolicy::new(self.mrp_weights(args.uav, args.speed), distance.build())
+                    .with_search(*search),
+            ),
             PolicySpec::Sd(settings) => Box::new(sd::SdPolicy::new(
                 args.uav,
                 args.seed,
@@ -305,7 +311,11 @@ impl PolicySpec {
             }),
             (
                 PolicySpec::Mrp {
-                    w0, w1, distance, ..
+                    w0,
+                    w1,
+                    distance,
+                    search,
+                    ..
                 },
                 Weights::Mrp { per_uav },
             ) => Ok(PolicySpec::Mrp {
@@ -313,6 +323,7 @@ impl PolicySpec {
                 w1: *w1,
                 per_uav: per_uav.clone(),
                 distance: distance.clone(),
+                search: *search,
             }),
             _ => Err(format!(
                 "weights for policy {:?} do not fit policy {:?}",

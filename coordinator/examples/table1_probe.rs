@@ -28,12 +28,14 @@ fn policy(name: &str) -> PolicySpec {
             w1: None,
             per_uav: vec![],
             distance: Default::default(),
+            search: Default::default(),
         },
         "mrp-neg" => PolicySpec::Mrp {
             w0: Some(-1.0 / V),
             w1: Some(-1.0 / V),
             per_uav: vec![],
             distance: Default::default(),
+            search: Default::default(),
         },
         "sd" => PolicySpec::Sd(SdSettings::default()),
         "sd-sim" => PolicySpec::Sd(SdSettings {
@@ -56,6 +58,7 @@ fn policy(name: &str) -> PolicySpec {
                     })
                     .collect(),
                 distance: Default::default(),
+                search: Default::default(),
             }
         }
         // `mrp2:A:B`: w0 = A/V, w1 = B/V.
@@ -69,6 +72,7 @@ fn policy(name: &str) -> PolicySpec {
                 w1: Some(ab[1] / V),
                 per_uav: vec![],
                 distance: Default::default(),
+                search: Default::default(),
             }
         }
         // `mrp:K`: w0 = -1/V, w1 = K/V.
@@ -77,6 +81,7 @@ fn policy(name: &str) -> PolicySpec {
             w1: Some(other[4..].parse::<f64>().expect("mrp:K needs a number") / V),
             per_uav: vec![],
             distance: Default::default(),
+            search: Default::default(),
         },
         other => panic!("unknown policy {other}"),
     }

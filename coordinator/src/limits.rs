@@ -14,18 +14,11 @@
 use crate::run::RunMode;
 use crate::scenario::Scenario;
 
-/// Bytes per cell of one map copy: a `u32` last-seen tick.
-pub const MAP_BYTES_PER_CELL: u64 = 4;
-/// Cells per byte of a map's pyramid index: 4-byte minima of 8 × 8 blocks,
-/// then of 4 × 4 blocks of those, up to the root, `4/64 · 16/15 = 1/15`
-/// of a byte a cell (a few more nodes where the edges cut blocks).
-pub const PYRAMID_CELLS_PER_BYTE: u64 = 15;
-
-/// Bytes of one map copy of `cells` cells with its index.
-pub fn map_bytes(cells: u64) -> u64 {
-    cells
-        .saturating_mul(MAP_BYTES_PER_CELL)
-        .saturating_add(cells.div_ceil(PYRAMID_CELLS_PER_BYTE) + 64)
+/// Bytes of one map copy of `grid` with its index: 4 bytes a cell (a
+/// `u32` last-seen tick) and 4 a pyramid node, about 1/15 of a byte a
+/// cell on a square grid (more on thin ones, whose edges cut blocks).
+pub fn map_bytes(grid: &surveil_world::Grid) -> u64 {
+    surveil_world::AgeMap::bytes_for(grid.nx, grid.ny)
 }
 /// Bytes per tick of one trial's series (max age and mean age).
 pub const SERIES_BYTES_PER_TICK: u64 = 16;
@@ -72,14 +65,14 @@ fn gib(b: u64) -> String {
 /// The estimate for `trials` trials of each variant, `parallel` of them
 /// at once, in `mode`.
 pub fn estimate(sc: &Scenario, trials: u32, parallel: usize, mode: RunMode) -> Estimate {
-    let cells = sc.grid().len() as u64;
+    let grid = sc.grid();
     let uavs = sc.uav.count as u64;
     let ticks = sc.ticks.max(0) as u64;
     let jobs = trials as u64 * sc.variants().len() as u64;
     let at_once = (parallel as u64).clamp(1, jobs.max(1));
     let maps = at_once
         .saturating_mul(uavs + 1)
-        .saturating_mul(map_bytes(cells));
+        .saturating_mul(map_bytes(&grid));
     let series = jobs
         .saturating_mul(ticks)
         .saturating_mul(SERIES_BYTES_PER_TICK);
@@ -175,8 +168,10 @@ mod tests {
     fn maps_dominate_a_large_swarm_and_are_refused_beyond_memory() {
         let s = sc(334, 1000, 100); // 111 556 cells
         let e = estimate(&s, 1, 1, RunMode::Inline);
-        assert_eq!(e.maps, 1001 * (111_556 * 4 + 111_556_u64.div_ceil(15) + 64));
-        let err = check_memory(&s, "m", 1, 1, RunMode::Inline, Some(1 << 29)).unwrap_err();
+        let grid = surveil_world::Grid::new(334, 334, 1.0);
+        assert_eq!(e.maps, 1001 * map_bytes(&grid));
+        assert!(e.maps > 1001 * 111_556 * 4);
+        let err = check_memory(&s, "m", 1, 1, RunMode::Inline, Some(1 << 28)).unwrap_err();
         let msg = err.to_string();
         assert!(
             msg.contains("--force") && msg.contains("111556 cells"),
@@ -186,7 +181,7 @@ mod tests {
         assert!(check_memory(&s, "m", 1, 1, RunMode::Inline, None).is_ok());
     }
 
-    /// The estimate of a map copy is never below what a map takes.
+    /// The estimate of a map copy is what a map takes.
     #[test]
     fn map_bytes_cover_the_cells_and_their_index() {
         for (nx, ny) in [(1, 1), (25, 25), (333, 777), (1000, 1000), (4097, 3)] {
@@ -194,7 +189,7 @@ mod tests {
             let m = surveil_world::AgeMap::for_grid(&grid);
             let index: usize = m.pyramid().levels().iter().map(|l| l.min.len() * 4).sum();
             let real = (m.stored().len() * 4 + index) as u64;
-            assert!(map_bytes(grid.len() as u64) >= real, "{nx}x{ny}: {real}");
+            assert_eq!(map_bytes(&grid), real, "{nx}x{ny}");
         }
     }
 

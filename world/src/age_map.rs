@@ -143,6 +143,11 @@ impl AgeMap {
         Self::uniform_on(grid, 0)
     }
 
+    /// Bytes a map of a `nx × ny` grid takes: its cells and its index.
+    pub fn bytes_for(nx: u32, ny: u32) -> u64 {
+        (nx as u64 * ny as u64 + Pyramid::nodes_for(nx, ny)) * 4
+    }
+
     pub fn len(&self) -> usize {
         self.seen.len()
     }

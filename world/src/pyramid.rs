@@ -47,6 +47,20 @@ pub struct Pyramid {
 }
 
 impl Pyramid {
+    /// Nodes of all levels of the pyramid of a `nx × ny` array, without
+    /// building it (for memory estimates).
+    pub fn nodes_for(nx: u32, ny: u32) -> u64 {
+        let (mut w, mut h, mut shift, mut nodes) = (nx, ny, LEAF_SHIFT, 0u64);
+        loop {
+            let (lw, lh) = (w.div_ceil(1 << shift).max(1), h.div_ceil(1 << shift).max(1));
+            nodes += lw as u64 * lh as u64;
+            if lw <= 1 && lh <= 1 {
+                return nodes;
+            }
+            (w, h, shift) = (lw, lh, UPPER_SHIFT);
+        }
+    }
+
     /// The pyramid of a `nx × ny` row-major array of values.
     pub fn build(nx: u32, ny: u32, cells: &[u32]) -> Self {
         assert_eq!(cells.len(), nx as usize * ny as usize, "shape mismatch");
@@ -189,5 +203,14 @@ mod tests {
         let nodes: usize = p.levels().iter().map(|l| l.min.len()).sum();
         assert!(nodes * 4 < 100_000, "{nodes} nodes");
         assert_eq!(p.levels().last().unwrap().min.len(), 1);
+    }
+
+    #[test]
+    fn node_count_without_building_is_the_built_count() {
+        for (nx, ny) in [(1, 1), (8, 8), (9, 1), (25, 25), (333, 777), (4097, 3)] {
+            let p = Pyramid::build(nx, ny, &vec![0; (nx * ny) as usize]);
+            let nodes: usize = p.levels().iter().map(|l| l.min.len()).sum();
+            assert_eq!(Pyramid::nodes_for(nx, ny), nodes as u64, "{nx}x{ny}");
+        }
     }
 }

@@ -34,6 +34,12 @@ impl Distance for Dubins {
     fn dist(&self, from: &Pose, to: Point) -> f64 {
         surveil_world::dubins::length(from, to, self.radius)
     }
+
+    fn model(&self) -> Option<super::Model> {
+        Some(super::Model::Flyable(super::Flyable {
+            radius: self.radius,
+        }))
+    }
 }
 
 #[cfg(test)]

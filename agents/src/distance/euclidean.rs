@@ -15,4 +15,8 @@ impl Distance for Euclidean {
     fn is_straight_line(&self) -> bool {
         true
     }
+
+    fn model(&self) -> Option<super::Model> {
+        Some(super::Model::Straight(super::Straight))
+    }
 }

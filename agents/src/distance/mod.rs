@@ -19,6 +19,11 @@ pub trait Distance: Send {
     fn is_straight_line(&self) -> bool {
         false
     }
+    /// The same model resolved for the searches' compiled loops, when it
+    /// is one of [`Model`]'s (`None`: the caller scans every cell).
+    fn model(&self) -> Option<Model> {
+        None
+    }
 }
 
 /// A distance model resolved once per decision, so the searches' hot

@@ -57,15 +57,31 @@ impl MrpWeights {
     }
 }
 
+pub mod search;
+
 /// The MRP for one UAV.
 pub struct MrpPolicy {
     weights: MrpWeights,
     distance: Box<dyn Distance>,
+    /// Branch and bound ([`search`]) or the plain scan; same decisions.
+    search: crate::search::SearchMode,
+    scratch: std::cell::RefCell<search::MrpScratch>,
 }
 
 impl MrpPolicy {
     pub fn new(weights: MrpWeights, distance: Box<dyn Distance>) -> Self {
-        Self { weights, distance }
+        Self {
+            weights,
+            distance,
+            search: Default::default(),
+            scratch: Default::default(),
+        }
+    }
+
+    /// This policy finding its cell by `mode`.
+    pub fn with_search(mut self, mode: crate::search::SearchMode) -> Self {
+        self.search = mode;
+        self
     }
 
     pub fn weights(&self) -> MrpWeights {
@@ -87,6 +103,17 @@ impl MrpPolicy {
 
     /// The chosen cell and its value.
     pub fn best(&self, ctx: &Context) -> Best {
+        if let (false, Some(model)) = (self.search.is_plain(), self.distance.model()) {
+            let found = search::best(ctx, self.weights, model, &mut self.scratch.borrow_mut());
+            if let Some(b) = found {
+                return b;
+            }
+        }
+        self.scan(ctx)
+    }
+
+    /// The reference: every cell in id order.
+    pub fn scan(&self, ctx: &Context) -> Best {
         let peers: Vec<Pose> = ctx
             .peers
             .iter()
@@ -218,6 +245,7 @@ mod tests {
             w1: Some(w.w1),
             per_uav: vec![],
             distance: Default::default(),
+            search: Default::default(),
         };
         let mut agents: Vec<Agent> = (0..2)
             .map(|uav| {
@@ -279,6 +307,7 @@ mod tests {
             w1: None,
             per_uav: vec![MrpWeights { w0: -1.0, w1: 2.0 }],
             distance: Default::default(),
+            search: Default::default(),
         };
         assert_eq!(spec.mrp_weights(0, 0.5), MrpWeights { w0: -1.0, w1: 2.0 });
         assert_eq!(spec.mrp_weights(1, 0.5), MrpWeights { w0: -3.0, w1: 2.0 });

@@ -69,10 +69,12 @@ pub fn works(quick: bool) -> Vec<Work> {
     };
     vec![
         w(25, 1, "target", q(4000, 1000), true),
+        w(25, 1, "mrp", q(4000, 1000), true),
         w(25, 10, "target", q(4000, 1000), true),
         w(25, 10, "mrp", q(4000, 1000), true),
         w(1000, 1, "target", q(3000, 300), true),
         w(1000, 10, "mrp", q(30, 10), true),
+        w(1000, 1000, "target", q(100, 5), false),
         w(1000, 1000, "mrp", q(100, 5), false),
     ]
 }
@@ -165,10 +167,7 @@ pub fn peak_rss() -> Option<u64> {
 /// Bytes one map copy of a `side × side` grid takes, by accounting: the
 /// cells and the pyramid's nodes.
 pub fn map_bytes(side: u32) -> u64 {
-    let grid = surveil_world::Grid::new(side, side, 1.0);
-    let m = surveil_world::AgeMap::for_grid(&grid);
-    let index: usize = m.pyramid().levels().iter().map(|l| l.min.len() * 4).sum();
-    (m.stored().len() * 4 + index) as u64
+    surveil_world::AgeMap::bytes_for(side, side)
 }
 
 /// Runs the works, printing a line per work as it finishes.
