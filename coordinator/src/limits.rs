@@ -15,8 +15,8 @@ use crate::run::RunMode;
 use crate::scenario::Scenario;
 
 /// Bytes of one map copy of `grid` with its index: 4 bytes a cell (a
-/// `u32` last-seen tick) and 4 a pyramid node, about 1/15 of a byte a
-/// cell on a square grid (more on thin ones, whose edges cut blocks).
+/// `u32` last-seen tick) and the pyramid, about 0.08 bytes a cell on a
+/// square grid (more on thin ones, whose edges cut blocks).
 pub fn map_bytes(grid: &surveil_world::Grid) -> u64 {
     surveil_world::AgeMap::bytes_for(grid.nx, grid.ny)
 }
@@ -187,8 +187,7 @@ mod tests {
         for (nx, ny) in [(1, 1), (25, 25), (333, 777), (1000, 1000), (4097, 3)] {
             let grid = surveil_world::Grid::new(nx, ny, 1.0);
             let m = surveil_world::AgeMap::for_grid(&grid);
-            let index: usize = m.pyramid().levels().iter().map(|l| l.min.len() * 4).sum();
-            let real = (m.stored().len() * 4 + index) as u64;
+            let real = m.stored().len() as u64 * 4 + m.pyramid().bytes();
             assert_eq!(map_bytes(&grid), real, "{nx}x{ny}");
         }
     }

@@ -14,7 +14,7 @@
 //! `max` needs `max + ticks ≤ u32::MAX` (4.29·10⁹), which the scenario
 //! check enforces (runs are capped at 10⁸ ticks and `ages.max` at
 //! `u32::MAX − ticks`); a sighting beyond the range panics instead of
-//! wrapping. Above the cells sits a [`Pyramid`] of block minima (≈ 0.07
+//! wrapping. Above the cells sits a [`Pyramid`] of block minima (≈ 0.08
 //! bytes a cell) kept up to date on every sighting, and the sum of the
 //! stored values: the max age is a read of the pyramid's root and the mean
 //! age one division, instead of a pass over every cell each tick.
@@ -145,7 +145,7 @@ impl AgeMap {
 
     /// Bytes a map of a `nx × ny` grid takes: its cells and its index.
     pub fn bytes_for(nx: u32, ny: u32) -> u64 {
-        (nx as u64 * ny as u64 + Pyramid::nodes_for(nx, ny)) * 4
+        nx as u64 * ny as u64 * 4 + Pyramid::bytes_for(nx, ny)
     }
 
     pub fn len(&self) -> usize {

@@ -9,11 +9,14 @@
 //! **Why these fan-outs.** Leaves of 8 × 8 = 64 cells are long enough rows
 //! for a vectorised inner loop and cost 1/16 byte a cell; 4 × 4 above them
 //! keeps each expansion of the search to 16 children. All levels together
-//! add `4/64 · (1 + 1/16 + …) ≈ 0.067` bytes a cell to the map's 4.
+//! add `4/64 · (1 + 1/16 + …) ≈ 0.067` bytes a cell to the map's 4, and
+//! a one-byte count per leaf block (how many of its cells hold the
+//! minimum) another `1/64`.
 //!
 //! **Updates touch only what changed.** A sighting only raises a cell. If
-//! the cell was not its block's minimum the block is unchanged; otherwise
-//! the block's minimum is recomputed from its 64 cells (or 16 children) and
+//! the cell was not its block's minimum, or another cell of the block holds
+//! the same minimum (the count), the block is unchanged; otherwise the
+//! block's minimum is recomputed from its 64 cells (or 16 children) and
 //! the walk goes up only while a minimum actually moved.
 
 /// Side, in cells, of a level-1 block: `1 << LEAF_SHIFT`.
@@ -32,6 +35,9 @@ pub struct Level {
     /// log2 of the side, in nodes of the level below, of one node.
     pub shift: u32,
     pub min: Vec<u32>,
+    /// Level 1 only: how many cells of each block hold its minimum, so
+    /// that raising one of several oldest cells costs no rescan.
+    count: Vec<u8>,
 }
 
 impl Level {
@@ -61,6 +67,22 @@ impl Pyramid {
         }
     }
 
+    /// Bytes the pyramid of a `nx × ny` array takes: 4 a node and 1 a
+    /// level-1 block for its count.
+    pub fn bytes_for(nx: u32, ny: u32) -> u64 {
+        let leaves =
+            nx.div_ceil(1 << LEAF_SHIFT).max(1) as u64 * ny.div_ceil(1 << LEAF_SHIFT).max(1) as u64;
+        Self::nodes_for(nx, ny) * 4 + leaves
+    }
+
+    /// Bytes this pyramid's nodes and counts take.
+    pub fn bytes(&self) -> u64 {
+        self.levels
+            .iter()
+            .map(|l| (l.min.len() * 4 + l.count.len()) as u64)
+            .sum()
+    }
+
     /// The pyramid of a `nx × ny` row-major array of values.
     pub fn build(nx: u32, ny: u32, cells: &[u32]) -> Self {
         assert_eq!(cells.len(), nx as usize * ny as usize, "shape mismatch");
@@ -74,6 +96,11 @@ impl Pyramid {
                 span_shift: span,
                 shift,
                 min: vec![u32::MAX; lw.max(1) as usize * lh.max(1) as usize],
+                count: if levels.is_empty() {
+                    vec![0; lw.max(1) as usize * lh.max(1) as usize]
+                } else {
+                    vec![]
+                },
             });
             if lw <= 1 && lh <= 1 {
                 break;
@@ -98,8 +125,13 @@ impl Pyramid {
             };
             for j in 0..level.ny {
                 for i in 0..level.nx {
-                    level.min[(j * level.nx + i) as usize] =
-                        block_min(src, sw, sh, i, j, level.shift);
+                    let slot = (j * level.nx + i) as usize;
+                    if k == 0 {
+                        (level.min[slot], level.count[slot]) =
+                            block_min_count(src, sw, sh, i, j, level.shift);
+                    } else {
+                        level.min[slot] = block_min(src, sw, sh, i, j, level.shift);
+                    }
                 }
             }
         }
@@ -128,7 +160,15 @@ impl Pyramid {
                 return; // the raised child was not this block's minimum
             }
             let new = match below.last() {
-                None => block_min(cells, nx, ny, pi, pj, level.shift),
+                None => {
+                    if level.count[slot] > 1 {
+                        level.count[slot] -= 1;
+                        return; // another cell still holds the minimum
+                    }
+                    let (m, c) = block_min_count(cells, nx, ny, pi, pj, level.shift);
+                    level.count[slot] = c;
+                    m
+                }
                 Some(b) => block_min(&b.min, b.nx, b.ny, pi, pj, level.shift),
             };
             if new == old {
@@ -152,6 +192,24 @@ fn block_min(src: &[u32], w: u32, h: u32, i: u32, j: u32, shift: u32) -> u32 {
     m
 }
 
+/// [`block_min`] and how many values of the block equal it (at most
+/// 64, a level-1 block's cells).
+fn block_min_count(src: &[u32], w: u32, h: u32, i: u32, j: u32, shift: u32) -> (u32, u8) {
+    let (x0, y0) = (i << shift, j << shift);
+    let (x1, y1) = ((x0 + (1 << shift)).min(w), (y0 + (1 << shift)).min(h));
+    let (mut m, mut n) = (u32::MAX, 0u8);
+    for y in y0..y1 {
+        for &v in &src[(y * w + x0) as usize..(y * w + x1) as usize] {
+            if v < m {
+                (m, n) = (v, 1);
+            } else if v == m {
+                n += 1;
+            }
+        }
+    }
+    (m, n)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -169,6 +227,15 @@ mod tests {
                         }
                     }
                     assert_eq!(l.get(i, j), m, "level span {span} node ({i}, {j})");
+                    if !l.count.is_empty() {
+                        let mut n = 0;
+                        for y in j * span..((j + 1) * span).min(ny) {
+                            for x in i * span..((i + 1) * span).min(nx) {
+                                n += (cells[(y * nx + x) as usize] == m) as u8;
+                            }
+                        }
+                        assert_eq!(l.count[(j * l.nx + i) as usize], n, "count of ({i}, {j})");
+                    }
                 }
             }
         }
@@ -200,8 +267,7 @@ mod tests {
     #[test]
     fn a_million_cells_cost_under_a_tenth_of_a_byte_each() {
         let p = Pyramid::build(1000, 1000, &vec![0; 1_000_000]);
-        let nodes: usize = p.levels().iter().map(|l| l.min.len()).sum();
-        assert!(nodes * 4 < 100_000, "{nodes} nodes");
+        assert!(p.bytes() < 100_000, "{} bytes", p.bytes());
         assert_eq!(p.levels().last().unwrap().min.len(), 1);
     }
 
@@ -211,6 +277,7 @@ mod tests {
             let p = Pyramid::build(nx, ny, &vec![0; (nx * ny) as usize]);
             let nodes: usize = p.levels().iter().map(|l| l.min.len()).sum();
             assert_eq!(Pyramid::nodes_for(nx, ny), nodes as u64, "{nx}x{ny}");
+            assert_eq!(Pyramid::bytes_for(nx, ny), p.bytes(), "{nx}x{ny}");
         }
     }
 }

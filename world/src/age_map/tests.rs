@@ -146,7 +146,6 @@ fn serialises_without_its_index_and_rebuilds_it() {
 fn a_cell_costs_four_bytes_and_a_fraction() {
     let grid = Grid::new(1000, 1000, 1.0);
     let m = AgeMap::for_grid(&grid);
-    let index: usize = m.pyramid().levels().iter().map(|l| l.min.len() * 4).sum();
-    let per_cell = (m.stored().len() * 4 + index) as f64 / 1e6;
+    let per_cell = (m.stored().len() as u64 * 4 + m.pyramid().bytes()) as f64 / 1e6;
     assert!(per_cell < 4.1, "{per_cell} bytes a cell");
 }
