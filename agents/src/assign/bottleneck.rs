@@ -34,6 +34,8 @@ pub struct Bottleneck {
 
 /// Whether a perfect matching exists using only pairs of cost `≤ t`
 /// (Hopcroft–Karp over the allowed pairs of the dense matrix).
+// Matching code reads best with explicit vertex indices.
+#[allow(clippy::needless_range_loop)]
 pub fn feasible(n: usize, cost: &[i64], t: i64) -> bool {
     assert_eq!(cost.len(), n * n, "cost matrix must be n × n");
     const FREE: usize = usize::MAX;
