@@ -15,6 +15,7 @@ pub mod optimize;
 pub mod partition;
 pub mod policy;
 pub mod radio;
+pub mod search;
 pub mod spec;
 #[cfg(test)]
 pub(crate) mod swarm;

@@ -5,6 +5,7 @@
 use crate::decide::{BuildArgs, Policy, default_w0};
 use crate::distance::DistanceSpec;
 use crate::policy::{cyclic, mrp, planning, potential_field, random, sd, sum_of_value, target};
+use crate::search::SearchMode;
 use crate::tuned::Weights;
 use serde::{Deserialize, Serialize};
 use surveil_world::check::{Checked, FieldError, each, finite, int_in};
@@ -66,6 +67,9 @@ pub enum PolicySpec {
         w0: Option<f64>,
         #[serde(default)]
         distance: DistanceSpec,
+        /// How the best cell is found; the decisions do not depend on it.
+        #[serde(default, skip_serializing_if = "SearchMode::is_pruned")]
+        search: SearchMode,
     },
     /// Sum of value: fly one step along `Σ_j (V_j / d_j)·unit(c_j - p)`
     /// with the target policy's `V_j`.
@@ -113,6 +117,9 @@ pub enum PolicySpec {
         per_uav: Vec<mrp::MrpWeights>,
         #[serde(default)]
         distance: DistanceSpec,
+        /// How the best cell is found; the decisions do not depend on it.
+        #[serde(default, skip_serializing_if = "SearchMode::is_pruned")]
+        search: SearchMode,
     },
     /// Space decomposition: a replicated GA partition plus bottleneck
     /// assignment, then the target policy inside the own rectangle.
@@ -153,7 +160,7 @@ impl PolicySpec {
             None => Ok(()),
         };
         match self {
-            PolicySpec::Target { w0, distance } | PolicySpec::SumOfValue { w0, distance } => {
+            PolicySpec::Target { w0, distance, .. } | PolicySpec::SumOfValue { w0, distance } => {
                 weight("w0", *w0)?;
                 distance.check().map_err(|e| e.within("distance"))
             }
@@ -172,6 +179,7 @@ impl PolicySpec {
                 w1,
                 per_uav,
                 distance,
+                ..
             } => {
                 weight("w0", *w0)?;
                 weight("w1", *w1)?;
@@ -228,13 +236,28 @@ impl PolicySpec {
         self
     }
 
+    /// This spec finding its cells by `search` (for the policies that
+    /// search by area: target, MRP, SD; the others are returned as they
+    /// are). The decisions are the same either way: `surveil bench` runs
+    /// both to time the plain scan against the pruned search.
+    pub fn with_search(mut self, mode: SearchMode) -> Self {
+        match &mut self {
+            PolicySpec::Target { search, .. } | PolicySpec::Mrp { search, .. } => *search = mode,
+            PolicySpec::Sd(settings) => settings.search = mode,
+            _ => {}
+        }
+        self
+    }
+
     /// The policy for one UAV.
     pub fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
         let w0 = |w: &Option<f64>| w.unwrap_or_else(|| default_w0(args.speed));
         match self {
-            PolicySpec::Target { w0: w, distance } => {
-                Box::new(target::TargetPolicy::new(w0(w), distance.build()))
-            }
+            PolicySpec::Target {
+                w0: w,
+                distance,
+                search,
+            } => Box::new(target::TargetPolicy::new(w0(w), distance.model(), *search)),
             PolicySpec::SumOfValue { w0: w, distance } => {
                 Box::new(sum_of_value::SumOfValuePolicy::new(w0(w), distance.build()))
             }
@@ -245,10 +268,12 @@ impl PolicySpec {
                 Box::new(planning::PlanningPolicy::new(*horizon as usize))
             }
             PolicySpec::Random {} => Box::new(random::RandomPolicy::new(args.rng)),
-            PolicySpec::Mrp { distance, .. } => Box::new(mrp::MrpPolicy::new(
-                self.mrp_weights(args.uav, args.speed),
-                distance.build(),
-            )),
+            PolicySpec::Mrp {
+                distance, search, ..
+            } => Box::new(
+                mrp::MrpPolicy::new(self.mrp_weights(args.uav, args.speed), distance.build())
+                    .with_search(*search),
+            ),
             PolicySpec::Sd(settings) => Box::new(sd::SdPolicy::new(
                 args.uav,
                 args.seed,
@@ -299,15 +324,23 @@ impl PolicySpec {
     /// distance model, kept), or why they do not fit it.
     pub fn with_weights(&self, w: &Weights) -> Result<PolicySpec, String> {
         match (self, w) {
-            (PolicySpec::Target { distance, .. }, Weights::Target { w0 }) => {
-                Ok(PolicySpec::Target {
-                    w0: Some(*w0),
-                    distance: distance.clone(),
-                })
-            }
+            (
+                PolicySpec::Target {
+                    distance, search, ..
+                },
+                Weights::Target { w0 },
+            ) => Ok(PolicySpec::Target {
+                w0: Some(*w0),
+                distance: distance.clone(),
+                search: *search,
+            }),
             (
                 PolicySpec::Mrp {
-                    w0, w1, distance, ..
+                    w0,
+                    w1,
+                    distance,
+                    search,
+                    ..
                 },
                 Weights::Mrp { per_uav },
             ) => Ok(PolicySpec::Mrp {
@@ -315,6 +348,7 @@ impl PolicySpec {
                 w1: *w1,
                 per_uav: per_uav.clone(),
                 distance: distance.clone(),
+                search: *search,
             }),
             _ => Err(format!(
                 "weights for policy {:?} do not fit policy {:?}",

@@ -4,7 +4,8 @@
 //! kills it.
 //!
 //! The estimate counts what grows with the scenario: every agent's own map
-//! copy and the world's true map (8 bytes a cell each), the per-tick
+//! copy and the world's true map ([`map_bytes`]: 4 bytes a cell and its
+//! pyramid index, see `surveil_world::age_map`), the per-tick
 //! series of every trial (kept until the summary is written: 16 bytes a
 //! tick), the recorded paths of each variant's first trial (16 bytes per
 //! UAV per tick), the latency samples of the concurrent modes (8 bytes a
@@ -13,8 +14,12 @@
 use crate::run::RunMode;
 use crate::scenario::Scenario;
 
-/// Bytes per cell of one map copy (`i64` last-seen ticks).
-pub const MAP_BYTES_PER_CELL: u64 = 8;
+/// Bytes of one map copy of `grid` with its index: 4 bytes a cell (a
+/// `u32` last-seen tick) and the pyramid, about 0.08 bytes a cell on a
+/// square grid (more on thin ones, whose edges cut blocks).
+pub fn map_bytes(grid: &surveil_world::Grid) -> u64 {
+    surveil_world::AgeMap::bytes_for(grid.nx, grid.ny)
+}
 /// Bytes per tick of one trial's series (max age and mean age).
 pub const SERIES_BYTES_PER_TICK: u64 = 16;
 /// Bytes per tick of the latency samples the concurrent modes keep while
@@ -60,15 +65,14 @@ fn gib(b: u64) -> String {
 /// The estimate for `trials` trials of each variant, `parallel` of them
 /// at once, in `mode`.
 pub fn estimate(sc: &Scenario, trials: u32, parallel: usize, mode: RunMode) -> Estimate {
-    let cells = sc.grid().len() as u64;
+    let grid = sc.grid();
     let uavs = sc.uav.count as u64;
     let ticks = sc.ticks.max(0) as u64;
     let jobs = trials as u64 * sc.variants().len() as u64;
     let at_once = (parallel as u64).clamp(1, jobs.max(1));
     let maps = at_once
         .saturating_mul(uavs + 1)
-        .saturating_mul(cells)
-        .saturating_mul(MAP_BYTES_PER_CELL);
+        .saturating_mul(map_bytes(&grid));
     let series = jobs
         .saturating_mul(ticks)
         .saturating_mul(SERIES_BYTES_PER_TICK);
@@ -164,8 +168,10 @@ mod tests {
     fn maps_dominate_a_large_swarm_and_are_refused_beyond_memory() {
         let s = sc(334, 1000, 100); // 111 556 cells
         let e = estimate(&s, 1, 1, RunMode::Inline);
-        assert_eq!(e.maps, 1001 * 111_556 * 8);
-        let err = check_memory(&s, "m", 1, 1, RunMode::Inline, Some(1 << 29)).unwrap_err();
+        let grid = surveil_world::Grid::new(334, 334, 1.0);
+        assert_eq!(e.maps, 1001 * map_bytes(&grid));
+        assert!(e.maps > 1001 * 111_556 * 4);
+        let err = check_memory(&s, "m", 1, 1, RunMode::Inline, Some(1 << 28)).unwrap_err();
         let msg = err.to_string();
         assert!(
             msg.contains("--force") && msg.contains("111556 cells"),
@@ -173,6 +179,17 @@ mod tests {
         );
         assert!(check_memory(&s, "m", 1, 1, RunMode::Inline, Some(1 << 40)).is_ok());
         assert!(check_memory(&s, "m", 1, 1, RunMode::Inline, None).is_ok());
+    }
+
+    /// The estimate of a map copy is what a map takes.
+    #[test]
+    fn map_bytes_cover_the_cells_and_their_index() {
+        for (nx, ny) in [(1, 1), (25, 25), (333, 777), (1000, 1000), (4097, 3)] {
+            let grid = surveil_world::Grid::new(nx, ny, 1.0);
+            let m = surveil_world::AgeMap::for_grid(&grid);
+            let real = m.stored().len() as u64 * 4 + m.pyramid().bytes();
+            assert_eq!(map_bytes(&grid), real, "{nx}x{ny}");
+        }
     }
 
     #[test]

@@ -37,7 +37,7 @@ use crate::assign::bottleneck;
 use crate::decide::{Context, Policy};
 use crate::optimize::pcga::{self, GaConfig};
 use crate::partition::{self, Rect};
-use estimate::{Estimator, choose_in_rect};
+use estimate::{Estimator, choose_in_map, choose_in_rect};
 use surveil_world::messages::{PeerUpdate, UavId, View, ViewId};
 use surveil_world::rng::{self, Purpose};
 use surveil_world::{Point, Pose, Tick};
@@ -101,7 +101,7 @@ pub fn plan(
         let seeds = [partition::balanced_genes(&grid, m)];
         let r = pcga::minimize(&bounds, &seeds, ga, rng, |g| {
             let rects = partition::decode(&grid, g, m);
-            let owner = greedy(&grid, &rects, uavs);
+            let owner = crate::assign::greedy::nearest_first(&grid, &rects, uavs);
             let costs: Vec<Tick> = rects
                 .iter()
                 .zip(&owner)
@@ -132,7 +132,9 @@ pub fn plan(
     }
 }
 
-/// The GA's assignment heuristic: pairs (UAV, rectangle) taken in order of
+/// The GA's assignment heuristic in its sorted form, the reference for
+/// [`crate::assign::greedy::nearest_first`] (same answer without sorting
+/// all `m²` pairs): pairs (UAV, rectangle) taken in order of
 /// the distance from the UAV to the rectangle's nearest cell centre (then
 /// UAV index, then rectangle index), each UAV and rectangle used once.
 /// Returns, per rectangle, the index into `uavs`. Empty rectangles go last.
@@ -183,6 +185,10 @@ pub struct SdSettings {
     /// reactive in-rectangle policy settles into much better cycles from
     /// uniform ages ([`restart`]). Off: always the true ages.
     pub restart_ages: bool,
+    /// How the in-rectangle choice finds its cell; decisions do not
+    /// depend on it.
+    #[serde(skip_serializing_if = "crate::search::SearchMode::is_pruned")]
+    pub search: crate::search::SearchMode,
 }
 
 impl Default for SdSettings {
@@ -195,6 +201,7 @@ impl Default for SdSettings {
             replan: true,
             agree: true,
             restart_ages: true,
+            search: Default::default(),
         }
     }
 }
@@ -233,6 +240,7 @@ pub struct SdPolicy {
     /// The view the current plan was made from, and the plan.
     plan: Option<(ViewId, Plan)>,
     restart: restart::Restart,
+    scratch: crate::search::Scratch,
 }
 
 impl SdPolicy {
@@ -246,6 +254,7 @@ impl SdPolicy {
             settings,
             plan: None,
             restart: Default::default(),
+            scratch: Default::default(),
         }
     }
 
@@ -319,9 +328,16 @@ impl Policy for SdPolicy {
         if self.settings.restart_ages {
             self.restart.fly(own, est.tour_ticks(&rect), ctx.now);
         }
-        let restart = &self.restart;
-        let age = |c| restart.age(ctx.map.age(c, ctx.now), ctx.now);
-        let cell = choose_in_rect(ctx.grid, &rect, &ctx.pose, est.w0, age);
+        // The pruned search reads the map's own ages; once the ages are
+        // restarted (capped at the ticks since the rectangle was taken
+        // over) the plain scan rates them.
+        let cell = if self.restart.caps() {
+            let restart = &self.restart;
+            let age = |c| restart.age(ctx.map.age(c, ctx.now), ctx.now);
+            choose_in_rect(ctx.grid, &rect, &ctx.pose, est.w0, age)
+        } else {
+            choose_in_map(ctx, &rect, est.w0, self.settings.search, &mut self.scratch)
+        };
         ctx.grid.centre(cell)
     }
 

@@ -67,6 +67,11 @@ impl Restart {
         }
     }
 
+    /// Whether ages are capped now (else [`Restart::age`] is the identity).
+    pub fn caps(&self) -> bool {
+        self.from.is_some()
+    }
+
     /// The age a cell of true age `age` is rated at, at `now`.
     pub fn age(&self, age: Tick, now: Tick) -> Tick {
         self.from.map_or(age, |t| age.min(now - t))
