@@ -11,7 +11,6 @@
 
 use crate::decide::{Best, Context, Policy, heading_change};
 use crate::distance::{Metric, Model};
-use crate::search::geom::SLACK;
 use crate::search::{self, CellBox, Query, Scratch, SearchMode, Span, Valuation};
 use surveil_world::{Grid, Point, Pose};
 
@@ -113,24 +112,18 @@ impl<M: Metric> Valuation for TargetValue<M> {
     }
 
     fn row_bounds(&mut self, y: u32, x0: u32, ages: &[f64], out: &mut [f64]) {
-        let (c, p) = (self.grid.cell, self.pose.pos);
-        let dy = (y as f64 + 0.5) * c - p.y;
-        let (w0, m) = (self.w0, self.metric);
-        // Rounding is monotone, so bounding each term bounds the sum; the
-        // slack covers `sqrt` against the scan's `hypot`.
-        if w0 <= 0.0 {
-            for (k, (o, &a)) in out.iter_mut().zip(ages).enumerate() {
-                let dx = ((x0 + k as u32) as f64 + 0.5) * c - p.x;
-                let d = (dx * dx + dy * dy).sqrt() * (1.0 - SLACK);
-                *o = (a + w0 * m.lower(d)).max(0.0);
-            }
-        } else {
-            for (k, (o, &a)) in out.iter_mut().zip(ages).enumerate() {
-                let dx = ((x0 + k as u32) as f64 + 0.5) * c - p.x;
-                let d = (dx * dx + dy * dy).sqrt() * (1.0 + SLACK);
-                *o = (a + w0 * m.upper(d)).max(0.0);
-            }
-        }
+        let extra = [0.0, 0.0];
+        search::geom::own_row_bounds(
+            &self.grid,
+            &self.pose,
+            self.w0,
+            self.metric,
+            extra,
+            y,
+            x0,
+            ages,
+            out,
+        );
     }
 
     fn exact(&mut self, x: u32, y: u32, age: f64, _k: usize) -> f64 {

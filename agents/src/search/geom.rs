@@ -117,6 +117,44 @@ pub fn min_turn(pose: &Pose, span: &Span) -> f64 {
     (least - 1e-9).max(0.0)
 }
 
+/// Upper bounds, for the cells `x0..` of row `y` with ages `ages`, on
+/// `max(age + w0·d + extra, 0)` where `d` is the distance `m` gives from
+/// `pose` to the cell's centre: the nearest distance (`w0 ≤ 0`) or the
+/// farthest (`w0 > 0`) the straight line allows. `extra` is added term
+/// by term as given (the target policy has none; MRP adds its peer-term
+/// bound and the slack of that bound), so each caller's rounding is its
+/// own. Rounding is monotone, so bounding each term bounds the sum; the
+/// slack covers `sqrt` against the scan's `hypot`.
+#[allow(clippy::too_many_arguments)]
+pub fn own_row_bounds<M: crate::distance::Metric>(
+    grid: &Grid,
+    pose: &Pose,
+    w0: f64,
+    m: M,
+    extra: [f64; 2],
+    y: u32,
+    x0: u32,
+    ages: &[f64],
+    out: &mut [f64],
+) {
+    let (c, p) = (grid.cell, pose.pos);
+    let dy = (y as f64 + 0.5) * c - p.y;
+    let [e1, e2] = extra;
+    if w0 <= 0.0 {
+        for (k, (o, &a)) in out.iter_mut().zip(ages).enumerate() {
+            let dx = ((x0 + k as u32) as f64 + 0.5) * c - p.x;
+            let d = (dx * dx + dy * dy).sqrt() * (1.0 - SLACK);
+            *o = (a + w0 * m.lower(d) + e1 + e2).max(0.0);
+        }
+    } else {
+        for (k, (o, &a)) in out.iter_mut().zip(ages).enumerate() {
+            let dx = ((x0 + k as u32) as f64 + 0.5) * c - p.x;
+            let d = (dx * dx + dy * dy).sqrt() * (1.0 + SLACK);
+            *o = (a + w0 * m.upper(d) + e1 + e2).max(0.0);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

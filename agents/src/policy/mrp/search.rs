@@ -18,7 +18,6 @@
 use super::MrpWeights;
 use crate::decide::{Best, Context};
 use crate::distance::{Metric, Model};
-use crate::search::geom::SLACK;
 use crate::search::peers::PeerIndex;
 use crate::search::{self, CellBox, Query, Scratch, Span, Valuation};
 use surveil_world::{Grid, Point, Pose};
@@ -139,23 +138,19 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
     }
 
     fn row_bounds(&mut self, y: u32, x0: u32, ages: &[f64], out: &mut [f64]) {
-        let (c, p) = (self.grid.cell, self.pose.pos);
-        let dy = (y as f64 + 0.5) * c - p.y;
-        let (w0, m, peer) = (self.w.w0, self.metric, self.leaf_peer);
-        let scale = peer.abs() * 1e-12;
-        if w0 <= 0.0 {
-            for (k, (o, &a)) in out.iter_mut().zip(ages).enumerate() {
-                let dx = ((x0 + k as u32) as f64 + 0.5) * c - p.x;
-                let d = (dx * dx + dy * dy).sqrt() * (1.0 - SLACK);
-                *o = (a + w0 * m.lower(d) + peer + scale).max(0.0);
-            }
-        } else {
-            for (k, (o, &a)) in out.iter_mut().zip(ages).enumerate() {
-                let dx = ((x0 + k as u32) as f64 + 0.5) * c - p.x;
-                let d = (dx * dx + dy * dy).sqrt() * (1.0 + SLACK);
-                *o = (a + w0 * m.upper(d) + peer + scale).max(0.0);
-            }
-        }
+        let peer = self.leaf_peer;
+        let extra = [peer, peer.abs() * 1e-12];
+        search::geom::own_row_bounds(
+            &self.grid,
+            &self.pose,
+            self.w.w0,
+            self.metric,
+            extra,
+            y,
+            x0,
+            ages,
+            out,
+        );
     }
 
     fn exact(&mut self, x: u32, y: u32, age: f64, _k: usize) -> f64 {
