@@ -77,6 +77,35 @@ fn node_box(q: &Query, k: usize, i: u32, j: u32) -> CellBox {
     .clip(&q.region)
 }
 
+/// Pushes the non-empty children of node `n` (level ≥ 1) that `key`
+/// keeps (`Some(key)`), given each child's box and index.
+fn push_children(
+    q: &Query,
+    n: &Node,
+    heap: &mut BinaryHeap<Node>,
+    mut key: impl FnMut(&CellBox, u32, u32) -> Option<f64>,
+) {
+    let levels = q.map.pyramid().levels();
+    let k = n.level as usize;
+    let (below, shift) = (&levels[k - 1], levels[k].shift);
+    for cj in (n.j << shift)..((n.j + 1) << shift).min(below.ny) {
+        for ci in (n.i << shift)..((n.i + 1) << shift).min(below.nx) {
+            let b = node_box(q, k - 1, ci, cj);
+            if b.is_empty() {
+                continue;
+            }
+            if let Some(key) = key(&b, ci, cj) {
+                heap.push(Node {
+                    key,
+                    level: (k - 1) as u32,
+                    i: ci,
+                    j: cj,
+                });
+            }
+        }
+    }
+}
+
 /// The age (as the plain scan computes it) of a stored value.
 fn age_of(q: &Query, stored: u32) -> f64 {
     (q.now - (q.map.base() + stored as i64)) as f64
@@ -120,24 +149,11 @@ pub fn best<V: Valuation>(q: &Query, v: &mut V, s: &mut Scratch) -> Option<Best>
             leaf(q, v, s, n, &mut best, &mut theta);
             continue;
         }
-        let (below, shift) = (&levels[k - 1], levels[k].shift);
-        for cj in (n.j << shift)..((n.j + 1) << shift).min(below.ny) {
-            for ci in (n.i << shift)..((n.i + 1) << shift).min(below.nx) {
-                let b = node_box(q, k - 1, ci, cj);
-                if b.is_empty() {
-                    continue;
-                }
-                let key = v.node_bound(&b, &b.centres(q.grid), age_of(q, below.get(ci, cj)));
-                if key >= theta {
-                    s.heap.push(Node {
-                        key,
-                        level: (k - 1) as u32,
-                        i: ci,
-                        j: cj,
-                    });
-                }
-            }
-        }
+        let below = &levels[k - 1];
+        push_children(q, &n, &mut s.heap, |b, ci, cj| {
+            let key = v.node_bound(b, &b.centres(q.grid), age_of(q, below.get(ci, cj)));
+            (key >= theta).then_some(key)
+        });
     }
     resolve(q, s, best, theta)
 }
@@ -241,24 +257,10 @@ fn least_turn(q: &Query, s: &mut Scratch) -> Option<Best> {
             }
             continue;
         }
-        let (below, shift) = (&levels[k - 1], levels[k].shift);
-        for cj in (n.j << shift)..((n.j + 1) << shift).min(below.ny) {
-            for ci in (n.i << shift)..((n.i + 1) << shift).min(below.nx) {
-                let b = node_box(q, k - 1, ci, cj);
-                if b.is_empty() {
-                    continue;
-                }
-                let key = turn_key(&b);
-                if -key <= least + TURN_WINDOW {
-                    s.heap.push(Node {
-                        key,
-                        level: (k - 1) as u32,
-                        i: ci,
-                        j: cj,
-                    });
-                }
-            }
-        }
+        push_children(q, &n, &mut s.heap, |b, _, _| {
+            let key = turn_key(b);
+            (-key <= least + TURN_WINDOW).then_some(key)
+        });
     }
     let limit = least + TURN_WINDOW;
     s.cands.retain(|c| c.0 <= limit);
