@@ -32,7 +32,15 @@ pub struct AgentConfig {
     pub trial: u64,
     /// Its links and when to give up on a silent peer.
     pub comms: CommsSpec,
+    /// Every UAV's speed by id, in a heterogeneous fleet (`speed` is the
+    /// own one); `None` when all fly `speed`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fleet: Option<crate::decide::Fleet>,
+    /// The scenario's weighted areas, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub priorities: Option<surveil_world::priority::PrioritySpec>,
 }
+
 
 pub struct Agent {
     uav: UavId,
@@ -61,6 +69,12 @@ impl Agent {
             rng,
             seed: cfg.seed,
             trial: cfg.trial,
+            fleet: cfg.fleet.clone(),
+            weights: cfg
+                .priorities
+                .as_ref()
+                .filter(|p| !p.is_empty())
+                .map(|p| p.weights(&cfg.grid).into()),
         });
         Self {
             uav: cfg.uav,

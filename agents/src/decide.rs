@@ -58,6 +58,50 @@ pub struct BuildArgs {
     /// (replicated planning draws `stream(seed, trial, 0, Purpose::Plan)`).
     pub seed: u64,
     pub trial: u64,
+    /// The fleet's speeds, when UAVs differ ([`Fleet`]); `None`: every
+    /// UAV flies `speed`.
+    pub fleet: Option<Fleet>,
+    /// Per-cell priority weights by cell id (`surveil_world::priority`);
+    /// `None`: every cell weighs 1.
+    pub weights: Option<Weights>,
+}
+
+/// Per-cell priority weights, shared by a policy and its agent.
+pub type Weights = std::sync::Arc<[f64]>;
+
+/// The speeds of a heterogeneous fleet, as every agent is told them.
+///
+/// **Distances in time.** A policy weighs distance against age, and an
+/// age is ticks: a distance counts as the time it takes to fly. The
+/// target weight's default `−1/V_i` is already a time (own speed `V_i`);
+/// weights written in a scenario are in ticks per unit distance at the
+/// scenario's `[uav] speed` `V`, so a UAV of speed `V_i` flies them times
+/// `V/V_i` ([`Fleet::own_scale`]). MRP's peer term measures the nearest
+/// peer in time too: peer `k` at `d_kj` counts as `d_kj·V_i/V_k`, the
+/// length this UAV would fly while `k` flies to the cell.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Fleet {
+    /// Speed of every UAV of the roster, by id.
+    pub speeds: Vec<f64>,
+    /// The scenario's `[uav] speed`, the unit of written weights.
+    pub nominal: f64,
+}
+
+impl Fleet {
+    /// Speed of `uav` (`fallback` beyond the roster).
+    pub fn speed(&self, uav: UavId, fallback: f64) -> f64 {
+        self.speeds.get(uav as usize).copied().unwrap_or(fallback)
+    }
+
+    /// `V/V_i`: what a written weight is multiplied by for `uav`.
+    pub fn own_scale(&self, uav: UavId) -> f64 {
+        self.nominal / self.speed(uav, self.nominal)
+    }
+}
+
+/// The speed of `uav` under an optional fleet.
+pub fn speed_of(fleet: Option<&Fleet>, uav: UavId, fallback: f64) -> f64 {
+    fleet.map_or(fallback, |f| f.speed(uav, fallback))
 }
 
 /// The paper's target weight `w0 = −1/V` ticks per unit distance: from

@@ -249,15 +249,22 @@ impl PolicySpec {
         self
     }
 
-    /// The policy for one UAV.
+    /// The policy for one UAV. In a heterogeneous fleet, written weights
+    /// are scaled to the UAV's own speed and peers are measured in time
+    /// ([`crate::decide::Fleet`]); priority weights reach the policies
+    /// that rank cells by age (target, MRP, SD).
     pub fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
-        let w0 = |w: &Option<f64>| w.unwrap_or_else(|| default_w0(args.speed));
+        let scale = args.fleet.as_ref().map_or(1.0, |f| f.own_scale(args.uav));
+        let w0 = |w: &Option<f64>| w.map_or_else(|| default_w0(args.speed), |x| x * scale);
+        let weights = args.weights.clone();
         match self {
             PolicySpec::Target {
                 w0: w,
                 distance,
                 search,
-            } => Box::new(target::TargetPolicy::new(w0(w), distance.model(), *search)),
+            } => Box::new(
+                target::TargetPolicy::new(w0(w), distance.model(), *search).with_weights(weights),
+            ),
             PolicySpec::SumOfValue { w0: w, distance } => {
                 Box::new(sum_of_value::SumOfValuePolicy::new(w0(w), distance.build()))
             }
@@ -269,20 +276,37 @@ impl PolicySpec {
             }
             PolicySpec::Random {} => Box::new(random::RandomPolicy::new(args.rng)),
             PolicySpec::Mrp {
-                distance, search, ..
-            } => Box::new(
-                mrp::MrpPolicy::new(self.mrp_weights(args.uav, args.speed), distance.build())
-                    .with_search(*search),
-            ),
-            PolicySpec::Sd(settings) => Box::new(sd::SdPolicy::new(
-                args.uav,
-                args.seed,
-                args.trial,
-                settings.clone(),
-            )),
-            PolicySpec::Cyclic(settings) => {
-                Box::new(cyclic::CyclicPolicy::new(args.uav, settings.clone()))
+                distance,
+                search,
+                w0: given0,
+                w1: given1,
+                per_uav,
+            } => {
+                let mut w = self.mrp_weights(args.uav, args.speed);
+                // Written weights (not the analytic defaults, which use
+                // the own speed already) are scaled to the own speed.
+                let written = per_uav.get(args.uav as usize).is_some();
+                if written || given0.is_some() {
+                    w.w0 *= scale;
+                }
+                if written || given1.is_some() {
+                    w.w1 *= scale;
+                }
+                Box::new(
+                    mrp::MrpPolicy::new(w, distance.build())
+                        .with_search(*search)
+                        .with_fleet(args.fleet.clone(), args.speed)
+                        .with_weights(weights),
+                )
             }
+            PolicySpec::Sd(settings) => Box::new(
+                sd::SdPolicy::new(args.uav, args.seed, args.trial, settings.clone())
+                    .with_fleet(args.fleet.clone())
+                    .with_weights(weights),
+            ),
+            PolicySpec::Cyclic(settings) => Box::new(
+                cyclic::CyclicPolicy::new(args.uav, settings.clone()).with_fleet(args.fleet.clone()),
+            ),
         }
     }
 

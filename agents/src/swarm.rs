@@ -39,6 +39,8 @@ impl Swarm {
             speed,
             motion: Default::default(),
             ticks,
+            fleet: vec![],
+            priorities: None,
         };
         let world = World::new(cfg, starts, AgeMap::for_grid(&grid));
         let agents = (0..starts.len() as UavId)
@@ -54,6 +56,8 @@ impl Swarm {
                     seed: 42,
                     trial: 3,
                     comms: comms.clone(),
+                    fleet: None,
+                    priorities: None,
                 })
             })
             .collect();

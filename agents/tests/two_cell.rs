@@ -67,6 +67,8 @@ fn policy_choice(x: f64, v: f64, t1: i64, t2: i64, heading: f64) -> Side {
         rng: stream(0, 0, 0, Purpose::Policy),
         seed: 0,
         trial: 0,
+        fleet: None,
+        weights: None,
     });
     let ctx = Context {
         grid: &grid,

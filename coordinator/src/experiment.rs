@@ -68,6 +68,10 @@ pub struct VariantSummary {
     pub mean_age: f64,
     /// The worst age of every trial, in trial order.
     pub worst_ages: Vec<i64>,
+    /// With `[priorities]`: the worst weighted age's statistics, beside
+    /// the plain ones above (the objective of a run with priorities).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_weighted_age: Option<WeightedAges>,
     /// Ticks, summed over trials, at which the live agents' commands
     /// carried different plan hashes. For a replicated planner (`sd`) 0
     /// means every agent flew the same plan at every tick, without a
@@ -85,6 +89,42 @@ pub struct VariantSummary {
     /// ([`crate::recovery`]); left out when the scenario plans none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub recovery: Vec<crate::recovery::EventRecovery>,
+}
+
+/// The worst weighted age over the measurement window, over trials.
+#[derive(Clone, Debug, Serialize)]
+pub struct WeightedAges {
+    pub worst_mean: f64,
+    pub worst_std: f64,
+    pub worst_min: f64,
+    pub worst_max: f64,
+    /// Every trial's, in trial order.
+    pub worst: Vec<f64>,
+}
+
+impl WeightedAges {
+    /// The statistics of `worst` (one per trial); `None` when empty.
+    pub fn of(worst: Vec<f64>) -> Option<Self> {
+        if worst.is_empty() {
+            return None;
+        }
+        let (mean, std) = mean_std(&worst);
+        Some(Self {
+            worst_mean: mean,
+            worst_std: std,
+            worst_min: worst.iter().copied().fold(f64::INFINITY, f64::min),
+            worst_max: worst.iter().copied().fold(0.0, f64::max),
+            worst,
+        })
+    }
+}
+
+/// Mean and sample standard deviation (0 for one value).
+fn mean_std(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let var = x.iter().map(|&w| (w - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (mean, var.sqrt())
 }
 
 fn all_quiet(events: &[surveil_world::failure::RunEvents]) -> bool {
@@ -244,6 +284,11 @@ fn summarise(
         mean_max_age: runs.iter().map(|r| r.metrics.mean_max_age).sum::<f64>() / n,
         mean_age: runs.iter().map(|r| r.metrics.mean_age).sum::<f64>() / n,
         worst_ages: worst,
+        max_weighted_age: WeightedAges::of(
+            runs.iter()
+                .filter_map(|r| r.metrics.worst_weighted_age)
+                .collect(),
+        ),
         plan_disagreeing_ticks: runs
             .iter()
             .map(|r| r.events.plan_agreement.disagreeing_ticks)

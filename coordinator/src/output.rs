@@ -96,6 +96,12 @@ pub fn table(results: &RunResults) -> String {
             "  {:24} {:>10.1} {:>8.1} {:>7} {:>7} {:>7.3}{c}\n",
             v.name, v.worst_age_mean, v.worst_age_std, v.worst_age_min, v.worst_age_max, v.ratio
         ));
+        if let Some(w) = &v.max_weighted_age {
+            out.push_str(&format!(
+                "  {:24} {:>10.1} {:>8.1} {:>7.0} {:>7.0}\n",
+                "  weighted", w.worst_mean, w.worst_std, w.worst_min, w.worst_max
+            ));
+        }
     }
     out
 }

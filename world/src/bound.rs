@@ -35,8 +35,15 @@ pub fn lower_bound(cells: usize, cell: f64, speeds: &[f64]) -> f64 {
 /// per tick counts as one cell per tick. Not a lower bound: what the
 /// evenly spaced tour reaches, beside [`lower_bound`], which nothing
 /// reaches below.
+///
+/// **Fleets.** UAVs of different speeds keep their spacing only at one
+/// common pace, the slowest member's (`agents::policy::cyclic::plan`):
+/// `steps · c / (m · min_i min(V_i, c))`. `steps · c / Σ V_i` would need
+/// every UAV at its own speed on the one tour, and the faster would close
+/// on the slower ones; it is not claimed.
 pub fn cyclic_bound(steps: usize, cell: f64, speeds: &[f64]) -> f64 {
-    steps as f64 * cell / speeds.iter().map(|v| v.min(cell)).sum::<f64>()
+    let pace = speeds.iter().map(|v| v.min(cell)).fold(cell, f64::min);
+    steps as f64 * cell / speeds.iter().map(|_| pace).sum::<f64>()
 }
 
 /// The bound that `windows` windows of the measured worst age prove:
@@ -86,6 +93,8 @@ mod tests {
         assert!((cyclic_bound(626, 0.04, &[0.04; 5]) - 125.2).abs() < 1e-9);
         assert!((cyclic_bound(626, 0.04, &[0.02; 2]) - 626.0).abs() < 1e-9);
         assert!((cyclic_bound(10, 1.0, &[3.0]) - 10.0).abs() < 1e-12);
+        // A fleet keeps the slowest pace: 2 fast and 3 at half a cell.
+        assert!((cyclic_bound(626, 1.0, &[1.0, 1.0, 0.5, 0.5, 0.5]) - 250.4).abs() < 1e-9);
     }
 
     /// One window gives `(N − m)·c/ΣV`; more windows approach the bound

@@ -17,6 +17,8 @@ fn world(uavs: u32) -> World {
         speed: 1.0,
         motion: MotionSpec::Kinematic,
         ticks: 50,
+        fleet: vec![],
+        priorities: None,
     };
     let starts: Vec<Pose> = (0..uavs)
         .map(|i| Pose {

@@ -18,6 +18,10 @@ use serde::{Deserialize, Serialize};
 pub struct Series {
     pub max_age: Vec<Tick>,
     pub mean_age: Vec<f64>,
+    /// The max weighted age per tick ([`crate::priority`]), taken at the
+    /// same instant as `max_age`; empty without priorities.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub max_weighted_age: Vec<f64>,
 }
 
 /// The figures of one run over its measurement window (ticks after the
@@ -31,6 +35,9 @@ pub struct RunMetrics {
     pub mean_max_age: f64,
     /// Mean over the window of the per-tick mean age.
     pub mean_age: f64,
+    /// The largest max weighted age over the window, with priorities.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worst_weighted_age: Option<f64>,
 }
 
 impl Series {
@@ -49,6 +56,11 @@ impl Series {
             worst_age: max.iter().copied().max().unwrap_or(0),
             mean_max_age: max.iter().map(|&a| a as f64).sum::<f64>() / n,
             mean_age: mean.iter().sum::<f64>() / n,
+            worst_weighted_age: self
+                .max_weighted_age
+                .get(skip..)
+                .filter(|w| !w.is_empty())
+                .map(|w| w.iter().copied().fold(0.0, f64::max)),
         }
     }
 }

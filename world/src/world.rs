@@ -13,6 +13,7 @@ use crate::grid::Grid;
 use crate::messages::{Command, TickMsg, UavId};
 use crate::metrics::Series;
 use crate::motion::{Motion, MotionSpec};
+use crate::priority::PrioritySpec;
 use crate::sensor::{DwellSensor, Sweep};
 use serde::{Deserialize, Serialize};
 
@@ -31,6 +32,33 @@ pub struct WorldConfig {
     pub motion: MotionSpec,
     /// Number of ticks to run.
     pub ticks: Tick,
+    /// Per-UAV vehicles of a heterogeneous fleet, by UAV id; empty when
+    /// every UAV flies `speed` with `motion` (see [`WorldConfig::vehicle`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fleet: Vec<VehicleSpec>,
+    /// Weighted areas ([`crate::priority`]); the series then also holds
+    /// the max weighted age.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub priorities: Option<PrioritySpec>,
+}
+
+/// One UAV's own vehicle in a heterogeneous fleet.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VehicleSpec {
+    /// Length units per tick; its sensing dwell is `cell / speed`.
+    pub speed: f64,
+    pub motion: MotionSpec,
+}
+
+impl WorldConfig {
+    /// Speed and motion model of UAV `i`: its fleet entry, else the
+    /// config's own.
+    pub fn vehicle(&self, i: usize) -> (f64, &MotionSpec) {
+        match self.fleet.get(i) {
+            Some(v) => (v.speed, &v.motion),
+            None => (self.speed, &self.motion),
+        }
+    }
 }
 
 struct Vehicle {
@@ -74,6 +102,8 @@ pub struct World {
     /// End-of-tick positions per UAV, when recording.
     paths: Option<Vec<Vec<Point>>>,
     scratch: Vec<TimedPoint>,
+    /// Per-cell weights, with priorities.
+    weights: Option<Vec<f64>>,
 }
 
 impl World {
@@ -89,8 +119,10 @@ impl World {
         let mut truth = initial;
         let vehicles = starts
             .iter()
-            .map(|&p| {
-                let sensor = DwellSensor::new(&cfg.grid, cfg.speed, p.pos);
+            .enumerate()
+            .map(|(i, &p)| {
+                let (speed, motion) = cfg.vehicle(i);
+                let sensor = DwellSensor::new(&cfg.grid, speed, p.pos);
                 let sweep = Sweep {
                     end: sensor.cell().into_iter().collect(),
                     passed: vec![],
@@ -99,7 +131,7 @@ impl World {
                     truth.see(c, 0);
                 }
                 Vehicle {
-                    motion: cfg.motion.build(p, cfg.speed),
+                    motion: motion.build(p, speed),
                     alive: true,
                     target: p.pos,
                     sensor,
@@ -107,8 +139,10 @@ impl World {
                 }
             })
             .collect();
+        let weights = cfg.priorities.as_ref().map(|p| p.weights(&cfg.grid));
         Self {
             cfg,
+            weights,
             truth,
             now: 0,
             vehicles,
@@ -243,6 +277,10 @@ impl World {
         // credits (instants in [now, next)), before its `end` ones.
         self.series
             .push(self.truth.max_age(next), self.truth.mean_age(next));
+        if let Some(w) = &self.weights {
+            let m = crate::priority::max_weighted_age(&self.truth, w, next);
+            self.series.max_weighted_age.push(m);
+        }
         for v in &self.vehicles {
             for &c in &v.sweep.end {
                 self.truth.see(c, next);
@@ -267,6 +305,8 @@ mod tests {
             speed,
             motion: MotionSpec::Kinematic,
             ticks,
+            fleet: vec![],
+            priorities: None,
         };
         let start = Pose {
             pos: grid.centre(0),

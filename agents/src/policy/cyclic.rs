@@ -61,6 +61,8 @@ pub struct CyclicPolicy {
     /// Own pose at the previous tick (`None` before tick 0 was handled).
     prev: Option<Pose>,
     plan: Option<Plan>,
+    /// Every UAV's speed, in a heterogeneous fleet.
+    fleet: Option<crate::decide::Fleet>,
 }
 
 impl CyclicPolicy {
@@ -70,7 +72,14 @@ impl CyclicPolicy {
             tour: None,
             prev: None,
             plan: None,
+            fleet: None,
         }
+    }
+
+    /// This policy spacing the fleet in time ([`plan::plan_fleet`]).
+    pub fn with_fleet(mut self, fleet: Option<crate::decide::Fleet>) -> Self {
+        self.fleet = fleet;
+        self
     }
 
     /// The current plan, once made.
@@ -110,7 +119,11 @@ impl Policy for CyclicPolicy {
                     predict(tour, self.plan.as_ref(), u, then, ctx.now)
                 })
                 .collect();
-            self.plan = Some(plan::plan(tour, &members, &poses, ctx.now, ctx.speed));
+            let speeds: Vec<f64> = members
+                .iter()
+                .map(|&u| crate::decide::speed_of(self.fleet.as_ref(), u, ctx.speed))
+                .collect();
+            self.plan = Some(plan::plan_fleet(tour, &members, &poses, ctx.now, &speeds));
         }
         let p = self.plan.as_ref().expect("planned above");
         let Some(s) = p.arc(self.me, ctx.now) else {

@@ -25,6 +25,13 @@
 //!
 //! With no peers heard the extra term is 0 and the policy is the
 //! single-UAV target policy.
+//!
+//! **Fleets and priorities.** In a heterogeneous fleet the nearest peer
+//! is nearest in time: peer `k` counts `d_kj·V_i/V_k`
+//! ([`crate::decide::Fleet`]). With a priority map the age is weighted,
+//! `w_j·T_j`. The pruned search ([`search`]) bounds plain ages and
+//! lengths, so in either case the policy takes the plain scan, which is
+//! exact by construction.
 
 use crate::decide::{Best, Context, Policy};
 use crate::distance::Distance;
@@ -66,6 +73,9 @@ pub struct MrpPolicy {
     /// Branch and bound ([`search`]) or the plain scan; same decisions.
     search: crate::search::SearchMode,
     scratch: std::cell::RefCell<search::MrpScratch>,
+    /// Peers' speeds and the own, when the fleet is heterogeneous.
+    fleet: Option<(crate::decide::Fleet, f64)>,
+    priority: Option<crate::decide::Weights>,
 }
 
 impl MrpPolicy {
@@ -75,7 +85,31 @@ impl MrpPolicy {
             distance,
             search: Default::default(),
             scratch: Default::default(),
+            fleet: None,
+            priority: None,
         }
+    }
+
+    /// This policy measuring peers in time with the fleet's speeds (the
+    /// own speed `speed`); a fleet of equal speeds changes nothing.
+    pub fn with_fleet(mut self, fleet: Option<crate::decide::Fleet>, speed: f64) -> Self {
+        self.fleet = fleet
+            .filter(|f| f.speeds.iter().any(|&v| v != speed))
+            .map(|f| (f, speed));
+        self
+    }
+
+    /// This policy weighting each cell's age by `weights` (by cell id).
+    pub fn with_weights(mut self, weights: Option<crate::decide::Weights>) -> Self {
+        self.priority = weights;
+        self
+    }
+
+    /// `V_i/V_k`: what peer `k`'s distance is multiplied by.
+    fn peer_scale(&self, k: surveil_world::messages::UavId) -> f64 {
+        self.fleet
+            .as_ref()
+            .map_or(1.0, |(f, own)| own / f.speed(k, *own))
     }
 
     /// This policy finding its cell by `mode`.
@@ -103,7 +137,10 @@ impl MrpPolicy {
 
     /// The chosen cell and its value.
     pub fn best(&self, ctx: &Context) -> Best {
-        if let (false, Some(model)) = (self.search.is_plain(), self.distance.model()) {
+        let exact_only = self.fleet.is_some() || self.priority.is_some();
+        if let (false, false, Some(model)) =
+            (self.search.is_plain(), exact_only, self.distance.model())
+        {
             let found = search::best(ctx, self.weights, model, &mut self.scratch.borrow_mut());
             if let Some(b) = found {
                 return b;
@@ -114,12 +151,13 @@ impl MrpPolicy {
 
     /// The reference: every cell in id order.
     pub fn scan(&self, ctx: &Context) -> Best {
-        let peers: Vec<Pose> = ctx
+        let peers: Vec<(Pose, f64)> = ctx
             .peers
             .iter()
             .filter(|(id, _)| *id != ctx.me)
-            .map(|&(_, p)| p)
+            .map(|&(id, p)| (p, self.peer_scale(id)))
             .collect();
+        let weight = |j: usize| self.priority.as_ref().map_or(1.0, |w| w[j]);
         let straight = self.distance.is_straight_line();
         let mut best = Best::NONE;
         for (j, &seen) in ctx.map.as_slice().iter().enumerate() {
@@ -129,16 +167,17 @@ impl MrpPolicy {
             let nearest_peer = if straight {
                 peers
                     .iter()
-                    .map(|p| p.pos.dist2(c))
+                    .map(|(p, k)| k * k * p.pos.dist2(c))
                     .fold(f64::INFINITY, f64::min)
                     .sqrt()
             } else {
                 peers
                     .iter()
-                    .map(|p| self.distance.dist(p, c))
+                    .map(|(p, k)| k * self.distance.dist(p, c))
                     .fold(f64::INFINITY, f64::min)
             };
-            let v = self.value(ctx, c, (ctx.now - seen) as f64, nearest_peer);
+            let age = weight(j) * (ctx.now - seen) as f64;
+            let v = self.value(ctx, c, age, nearest_peer);
             best.offer(v, j as u32, || crate::decide::heading_change(&ctx.pose, c));
         }
         best
@@ -238,6 +277,8 @@ mod tests {
             speed: V,
             motion: Default::default(),
             ticks: 80,
+            fleet: vec![],
+            priorities: None,
         };
         // UAV 0 nearer cell 0, UAV 1 nearer cell 1.
         let starts = [pose(0.8), pose(1.3)];
@@ -255,6 +296,8 @@ mod tests {
                     uav,
                     roster: 2,
                     comms: Default::default(),
+                    fleet: None,
+                    priorities: None,
                     grid,
                     r_sensor: 0.5,
                     speed: V,
@@ -332,6 +375,8 @@ mod tests {
             initial: AgeMap::for_grid(&grid),
             seed: 1,
             trial: 0,
+            fleet: None,
+            priorities: None,
         });
         (0..40)
             .map(|t| {

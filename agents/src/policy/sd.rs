@@ -28,6 +28,19 @@
 //! partitions, `max_p est(p)`, plus `1e-3 ×` their mean to break the wide
 //! plateaus of a max of integers toward partitions that are good
 //! everywhere. See [`estimate`] for the two estimators.
+//!
+//! **Fleets.** Each member's estimates use its own speed (tour and flight
+//! ticks are lengths over `V_k`), so the GA, minimising the worst
+//! estimate, gives a faster UAV a larger rectangle, and the bottleneck
+//! assignment puts it there ([`plan_fleet`]). Every agent knows every
+//! speed, so the plan stays replicated. A written `w0` is in ticks per
+//! unit distance at the scenario's `[uav] speed` and is scaled to each
+//! member's speed ([`crate::decide::Fleet`]).
+//!
+//! **Priorities.** Inside its rectangle a UAV ranks cells by weighted age
+//! `w_j·T_j` (plain scan, exact; the pruned search bounds plain ages).
+//! The partition estimate does not use the weights (not built yet: a
+//! rectangle holding heavy cells would need a shorter tour).
 
 pub mod estimate;
 pub mod restart;
@@ -84,6 +97,18 @@ pub fn plan(
     uavs: &[(UavId, Pose)],
     rng: &mut rng::ChaCha8Rng,
 ) -> Plan {
+    plan_fleet(&vec![est.clone(); uavs.len()], ga, uavs, rng)
+}
+
+/// [`plan`] with one estimator per UAV (`ests[i]` for `uavs[i]`, each
+/// with that UAV's speed): a heterogeneous fleet's plan.
+pub fn plan_fleet(
+    ests: &[Estimator],
+    ga: &GaConfig,
+    uavs: &[(UavId, Pose)],
+    rng: &mut rng::ChaCha8Rng,
+) -> Plan {
+    assert_eq!(ests.len(), uavs.len(), "one estimator per UAV");
     let m = uavs.len();
     if m == 0 {
         return Plan {
@@ -93,7 +118,7 @@ pub fn plan(
             evaluations: 0,
         };
     }
-    let grid = est.grid;
+    let grid = ests[0].grid;
     let (genes, evaluations) = if m == 1 {
         (vec![], 0)
     } else {
@@ -105,7 +130,7 @@ pub fn plan(
             let costs: Vec<Tick> = rects
                 .iter()
                 .zip(&owner)
-                .map(|(r, &i)| est.estimate(r, uavs[i].1))
+                .map(|(r, &i)| ests[i].estimate(r, uavs[i].1))
                 .collect();
             let worst = costs.iter().copied().max().unwrap_or(0) as f64;
             let mean = costs.iter().sum::<Tick>() as f64 / m as f64;
@@ -117,7 +142,8 @@ pub fn plan(
     // cost[i][p]: UAV i watching rectangle p.
     let cost: Vec<Tick> = uavs
         .iter()
-        .flat_map(|&(_, pose)| rects.iter().map(move |r| est.estimate(r, pose)))
+        .zip(ests)
+        .flat_map(|(&(_, pose), est)| rects.iter().map(move |r| est.estimate(r, pose)))
         .collect();
     let b = bottleneck::threshold(m, &cost);
     let mut owner = vec![0; m];
@@ -241,6 +267,8 @@ pub struct SdPolicy {
     plan: Option<(ViewId, Plan)>,
     restart: restart::Restart,
     scratch: crate::search::Scratch,
+    fleet: Option<crate::decide::Fleet>,
+    weights: Option<crate::decide::Weights>,
 }
 
 impl SdPolicy {
@@ -255,7 +283,31 @@ impl SdPolicy {
             plan: None,
             restart: Default::default(),
             scratch: Default::default(),
+            fleet: None,
+            weights: None,
         }
+    }
+
+    /// This policy planning with every member's own speed.
+    pub fn with_fleet(mut self, fleet: Option<crate::decide::Fleet>) -> Self {
+        self.fleet = fleet;
+        self
+    }
+
+    /// This policy weighting each cell's age by `weights` (by cell id).
+    pub fn with_weights(mut self, weights: Option<crate::decide::Weights>) -> Self {
+        self.weights = weights;
+        self
+    }
+
+    /// The estimator of UAV `uav` (own speed `speed` without a fleet).
+    fn estimator_of(&self, ctx: &Context, uav: UavId) -> Estimator {
+        let Some(f) = &self.fleet else {
+            return self.settings.estimator(*ctx.grid, ctx.speed, ctx.r_sensor);
+        };
+        let mut s = self.settings.clone();
+        s.w0 = s.w0.map(|w| w * f.own_scale(uav));
+        s.estimator(*ctx.grid, f.speed(uav, ctx.speed), ctx.r_sensor)
     }
 
     /// The current plan, once made.
@@ -301,9 +353,9 @@ impl SdPolicy {
             .copied()
             .zip(v.poses.iter().copied())
             .collect();
-        let est = self.settings.estimator(*ctx.grid, ctx.speed, ctx.r_sensor);
+        let ests: Vec<Estimator> = uavs.iter().map(|&(u, _)| self.estimator_of(ctx, u)).collect();
         let mut rng = rng::stream(self.seed, self.trial, 0, Purpose::Plan);
-        let p = plan(&est, &self.settings.ga, &uavs, &mut rng);
+        let p = plan_fleet(&ests, &self.settings.ga, &uavs, &mut rng);
         self.plan = Some((id, p));
     }
 }
@@ -324,16 +376,22 @@ impl Policy for SdPolicy {
             .filter(|r| !r.is_empty());
         // A UAV without cells of its own patrols the whole area.
         let rect = own.unwrap_or_else(|| Rect::of_grid(ctx.grid));
-        let est = self.settings.estimator(*ctx.grid, ctx.speed, ctx.r_sensor);
+        let est = self.estimator_of(ctx, self.me);
         if self.settings.restart_ages {
             self.restart.fly(own, est.tour_ticks(&rect), ctx.now);
         }
         // The pruned search reads the map's own ages; once the ages are
         // restarted (capped at the ticks since the rectangle was taken
         // over) the plain scan rates them.
-        let cell = if self.restart.caps() {
+        let cell = if self.restart.caps() || self.weights.is_some() {
             let restart = &self.restart;
-            let age = |c| restart.age(ctx.map.age(c, ctx.now), ctx.now);
+            let caps = restart.caps();
+            let w = self.weights.as_deref();
+            let age = |c: surveil_world::CellId| {
+                let a = ctx.map.age(c, ctx.now);
+                let a = if caps { restart.age(a, ctx.now) } else { a };
+                w.map_or(1.0, |w| w[c as usize]) * a as f64
+            };
             choose_in_rect(ctx.grid, &rect, &ctx.pose, est.w0, age)
         } else {
             choose_in_map(ctx, &rect, est.w0, self.settings.search, &mut self.scratch)

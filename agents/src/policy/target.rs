@@ -8,6 +8,12 @@
 //! times its nearest distance (`w0 ≤ 0`) or farthest (`w0 > 0`, flyable
 //! distances by their upper bound). The plain scan of every cell is kept
 //! as the reference ([`SearchMode::Plain`]); both decide identically.
+//!
+//! **Priorities.** With a priority map (`surveil_world::priority`) the
+//! age is weighted: `V_j = max(w_j·T_j + w0·d_ij, 0)`. The pyramid bounds
+//! plain ages only, so with weights the policy takes the plain scan
+//! (exact by construction; a per-node maximum weight would let the search
+//! prune again and is not built yet).
 
 use crate::decide::{Best, Context, Policy, heading_change};
 use crate::distance::{Metric, Model};
@@ -19,6 +25,7 @@ pub struct TargetPolicy {
     model: Model,
     search: SearchMode,
     scratch: Scratch,
+    weights: Option<crate::decide::Weights>,
 }
 
 impl TargetPolicy {
@@ -28,13 +35,20 @@ impl TargetPolicy {
             model,
             search,
             scratch: Scratch::default(),
+            weights: None,
         }
+    }
+
+    /// This policy weighting each cell's age by `weights` (by cell id).
+    pub fn with_weights(mut self, weights: Option<crate::decide::Weights>) -> Self {
+        self.weights = weights;
+        self
     }
 
     /// The chosen cell and its value.
     pub fn best(&mut self, ctx: &Context) -> Best {
         let region = CellBox::of_grid(ctx.grid);
-        if !self.search.is_plain() {
+        if !self.search.is_plain() && self.weights.is_none() {
             let q = Query {
                 grid: ctx.grid,
                 map: ctx.map,
@@ -56,17 +70,17 @@ impl TargetPolicy {
     /// The reference: every cell in id order.
     pub fn scan(&self, ctx: &Context) -> Best {
         match self.model {
-            Model::Straight(m) => scan_with(ctx, self.w0, m),
-            Model::Flyable(m) => scan_with(ctx, self.w0, m),
+            Model::Straight(m) => scan_with(ctx, self.w0, m, self.weights.as_deref()),
+            Model::Flyable(m) => scan_with(ctx, self.w0, m, self.weights.as_deref()),
         }
     }
 }
 
-fn scan_with<M: Metric>(ctx: &Context, w0: f64, m: M) -> Best {
+fn scan_with<M: Metric>(ctx: &Context, w0: f64, m: M, weights: Option<&[f64]>) -> Best {
     let mut best = Best::NONE;
     for (j, seen) in ctx.map.last_seen_iter().enumerate() {
         let c = ctx.grid.centre(j as u32);
-        let t_j = (ctx.now - seen) as f64;
+        let t_j = weights.map_or(1.0, |w| w[j]) * (ctx.now - seen) as f64;
         let v = (t_j + w0 * m.dist(&ctx.pose, c)).max(0.0);
         best.offer(v, j as u32, || heading_change(&ctx.pose, c));
     }

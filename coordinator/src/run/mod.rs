@@ -87,13 +87,20 @@ impl TrialSetup {
     }
 
     /// The configuration of UAV `uav`'s agent.
+    /// In a fleet it flies its own speed and knows everyone's.
     pub fn agent(&self, uav: UavId) -> AgentConfig {
+        let fleet = (!self.world.fleet.is_empty()).then(|| surveil_agents::decide::Fleet {
+            speeds: self.world.fleet.iter().map(|v| v.speed).collect(),
+            nominal: self.world.speed,
+        });
         AgentConfig {
             uav,
             roster: self.uavs(),
             grid: self.world.grid,
             r_sensor: self.world.r_sensor,
-            speed: self.world.speed,
+            speed: self.world.vehicle(uav as usize).0,
+            fleet,
+            priorities: self.world.priorities.clone(),
             policy: self.policy.clone(),
             initial: self.initial_map(),
             seed: self.seed,

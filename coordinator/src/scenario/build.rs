@@ -10,6 +10,7 @@ use surveil_agents::PolicySpec;
 use surveil_world::initial::InitialAges;
 use surveil_world::motion::MotionSpec;
 use surveil_world::rng::{Purpose, below, stream, uniform};
+use surveil_world::world::VehicleSpec;
 use surveil_world::{Grid, Point, Pose, WorldConfig};
 
 /// A variant resolved: its name, policy (distance models completed with
@@ -40,22 +41,51 @@ impl Scenario {
         Grid::new(nx, ny, self.cell_side())
     }
 
-    /// The lower bound on the worst age: `cells · c / (UAVs · V)` ticks
-    /// (see `surveil_world::bound`).
+    /// Every UAV's speed, by id: its `[[uav.fleet]]` group's, else
+    /// `uav.speed`.
+    pub fn speeds(&self) -> Vec<f64> {
+        if self.uav.fleet.is_empty() {
+            return vec![self.uav.speed; self.uav.count as usize];
+        }
+        self.uav
+            .fleet
+            .iter()
+            .flat_map(|g| std::iter::repeat_n(g.speed.unwrap_or(self.uav.speed), g.count as usize))
+            .collect()
+    }
+
+    /// UAV `i`'s motion model when the variant flies `motion`: its fleet
+    /// group's own, else `motion`.
+    pub fn motion_of(&self, i: usize, motion: &MotionSpec) -> MotionSpec {
+        let mut first = 0;
+        for g in &self.uav.fleet {
+            if i < first + g.count as usize {
+                return g.motion.clone().unwrap_or_else(|| motion.clone());
+            }
+            first += g.count as usize;
+        }
+        motion.clone()
+    }
+
+    /// The lower bound on the worst age: `cells · c / ΣV_i` ticks, the
+    /// paper's `cells / UAVs` at one cell per tick (see
+    /// `surveil_world::bound`; a fleet has one cell size, so one `c`).
     pub fn lower_bound(&self) -> f64 {
-        let speeds = vec![self.uav.speed; self.uav.count as usize];
-        surveil_world::bound::lower_bound(self.grid().len(), self.cell_side(), &speeds)
+        surveil_world::bound::lower_bound(self.grid().len(), self.cell_side(), &self.speeds())
     }
 
     /// The worst age of the cyclic strategy (UAVs evenly spaced on the
     /// closed tour of `surveil_world::tour`): `steps · c / (UAVs · V)`
     /// ticks, 626/m on Table 1's grid; `None` when the scenario's vehicle
-    /// has a turn radius (no flyable tour is built for it).
+    /// has a turn radius (no flyable tour is built for it). A fleet is
+    /// spaced at its slowest member's pace (`steps · c / (m · V_min)`).
     pub fn cyclic_bound(&self) -> Option<f64> {
-        if self.motion.turn_radius(self.uav.speed).is_some() {
+        let speeds = self.speeds();
+        let turns = (0..speeds.len())
+            .any(|i| self.motion_of(i, &self.motion).turn_radius(speeds[i]).is_some());
+        if turns {
             return None;
         }
-        let speeds = vec![self.uav.speed; self.uav.count as usize];
         let steps = surveil_world::tour::steps(&self.grid());
         Some(surveil_world::bound::cyclic_bound(
             steps,
@@ -152,6 +182,18 @@ impl Scenario {
     /// Everything trial `trial` of `variant` needs, for seed `seed`: the
     /// only constructor of [`TrialSetup`].
     pub fn trial(&self, variant: &ResolvedVariant, seed: u64, trial: u64) -> TrialSetup {
+        let fleet = if self.uav.fleet.is_empty() {
+            vec![]
+        } else {
+            self.speeds()
+                .into_iter()
+                .enumerate()
+                .map(|(i, speed)| VehicleSpec {
+                    speed,
+                    motion: self.motion_of(i, &variant.motion),
+                })
+                .collect()
+        };
         TrialSetup {
             seed,
             trial,
@@ -161,6 +203,8 @@ impl Scenario {
                 speed: self.uav.speed,
                 motion: variant.motion.clone(),
                 ticks: self.ticks,
+                fleet,
+                priorities: self.priorities.clone().filter(|p| !p.is_empty()),
             },
             starts: self.starts(seed, trial),
             initial: self.initial_ages(),

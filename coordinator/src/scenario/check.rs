@@ -39,7 +39,11 @@ impl Scenario {
         self.check_sizes()?;
         self.check_area()?;
         self.check_uavs()?;
+        self.check_fleet()?;
         self.check_policies()?;
+        if let Some(p) = &self.priorities {
+            p.check(&self.grid()).map_err(|e| e.within("priorities"))?;
+        }
         self.runtime.check().map_err(|e| e.within("runtime"))?;
         self.comms
             .check(self.uav.count as usize, self.ticks)
@@ -153,19 +157,7 @@ impl Scenario {
                 format!("must not exceed the {cells} cells"),
             ));
         }
-        let c = self.cell_side();
-        let (lo, hi) = SPEED_CELLS;
-        if !(u.speed.is_finite() && u.speed >= lo * c && u.speed <= hi * c) {
-            return Err(FieldError::new(
-                "uav.speed",
-                num(u.speed),
-                format!(
-                    "must be from {lo} to {hi} cells per tick ({} to {} here)",
-                    num(lo * c),
-                    num(hi * c)
-                ),
-            ));
-        }
+        self.check_speed("uav.speed", u.speed)?;
         match (u.start, u.positions.is_empty()) {
             (StartKind::Explicit, _) => {
                 if u.positions.len() != u.count as usize {
@@ -201,6 +193,78 @@ impl Scenario {
         }
     }
 
+    fn check_speed(&self, field: &str, speed: f64) -> Checked {
+        let c = self.cell_side();
+        let (lo, hi) = SPEED_CELLS;
+        if !(speed.is_finite() && speed >= lo * c && speed <= hi * c) {
+            return Err(FieldError::new(
+                field,
+                num(speed),
+                format!(
+                    "must be from {lo} to {hi} cells per tick ({} to {} here)",
+                    num(lo * c),
+                    num(hi * c)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `[[uav.fleet]]`: counts of at least 1 adding up to `uav.count`,
+    /// speeds as `uav.speed`, the one sensor size of the grid, motion
+    /// models valid at the group's speed (and the variants' models too).
+    fn check_fleet(&self) -> Checked {
+        let u = &self.uav;
+        if u.fleet.is_empty() {
+            return Ok(());
+        }
+        for (i, g) in u.fleet.iter().enumerate() {
+            let at = format!("uav.fleet[{i}]");
+            int_in(&format!("{at}.count"), g.count, 1, MAX_UAVS)?;
+            let speed = g.speed.unwrap_or(u.speed);
+            if let Some(v) = g.speed {
+                self.check_speed(&format!("{at}.speed"), v)?;
+            }
+            if let Some(r) = g.r_sensor
+                && (r - self.area.r_sensor).abs() > 1e-9 * self.area.r_sensor
+            {
+                return Err(FieldError::new(
+                    format!("{at}.r_sensor"),
+                    num(r),
+                    format!(
+                        "must equal area.r_sensor = {}: the grid has one cell size, one sensor footprint per cell (per-UAV footprints are not supported)",
+                        num(self.area.r_sensor)
+                    ),
+                ));
+            }
+            match &g.motion {
+                Some(m) => m.check(speed).map_err(|e| e.within(&format!("{at}.motion")))?,
+                None => {
+                    self.motion.check(speed).map_err(|e| e.within("motion"))?;
+                    for (k, v) in self.variants.iter().enumerate() {
+                        if let Some(m) = &v.motion {
+                            m.check(speed)
+                                .map_err(|e| e.within(&format!("variants[{k}].motion")))?;
+                        }
+                    }
+                }
+            }
+        }
+        let sum: u64 = u.fleet.iter().map(|g| u64::from(g.count)).sum();
+        if sum != u64::from(u.count) {
+            let counts: Vec<String> = u.fleet.iter().map(|g| g.count.to_string()).collect();
+            return Err(FieldError::new(
+                "uav.fleet",
+                format!("counts {} = {sum}", counts.join(" + ")),
+                format!(
+                    "must add up to uav.count = {} (UAV ids go to the groups in order)",
+                    u.count
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     fn check_policies(&self) -> Checked {
         match (&self.policy, self.variants.is_empty()) {
             (None, true) => {
@@ -229,6 +293,7 @@ impl Scenario {
                 .map_err(|e| e.within("policy"))?;
             p.check_motion(radius(&self.motion))
                 .map_err(|e| e.within("motion"))?;
+            self.check_group_motions(p)?;
         }
         let mut names: Vec<String> = vec![];
         for (i, v) in self.variants.iter().enumerate() {
@@ -248,6 +313,7 @@ impl Scenario {
             v.policy
                 .check_motion(radius(motion))
                 .map_err(|e| e.within(&table))?;
+            self.check_group_motions(&v.policy)?;
             let name = v.name.clone().unwrap_or_else(|| v.policy.name());
             check_name(&name).map_err(|e| e.within(&format!("{at}.name")))?;
             if names.contains(&name) {
@@ -258,6 +324,19 @@ impl Scenario {
                 ));
             }
             names.push(name);
+        }
+        Ok(())
+    }
+
+    /// A policy that needs a vehicle turning on the spot (`cyclic`) must
+    /// get one from every fleet group with its own motion model.
+    fn check_group_motions(&self, p: &surveil_agents::PolicySpec) -> Checked {
+        for (i, g) in self.uav.fleet.iter().enumerate() {
+            if let Some(m) = &g.motion {
+                let speed = g.speed.unwrap_or(self.uav.speed);
+                p.check_motion(m.turn_radius(speed))
+                    .map_err(|e| e.within(&format!("uav.fleet[{i}].motion")))?;
+            }
         }
         Ok(())
     }

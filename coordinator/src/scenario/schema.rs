@@ -8,6 +8,7 @@ use surveil_agents::PolicySpec;
 use surveil_world::comms::CommsSpec;
 use surveil_world::failure::FailureSpec;
 use surveil_world::motion::MotionSpec;
+use surveil_world::priority::PrioritySpec;
 
 /// Starting positions of the UAVs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -70,6 +71,32 @@ pub struct Uav {
     /// of dropped.
     #[serde(default)]
     pub positions: Vec<Vec<f64>>,
+    /// `[[uav.fleet]]`: a heterogeneous fleet as groups of like UAVs,
+    /// ids given in group order; their counts must add up to `count`.
+    /// Empty: every UAV flies `speed` with the scenario's motion model.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fleet: Vec<FleetGroup>,
+}
+
+/// `[[uav.fleet]]`: `count` UAVs sharing one airframe. Each field left
+/// out takes the scenario's value (`[uav] speed`, `[area] r_sensor`, the
+/// variant's or `[motion]` model).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FleetGroup {
+    pub count: u32,
+    /// Length units per tick.
+    #[serde(default)]
+    pub speed: Option<f64>,
+    /// Sensor footprint radius. The grid has one cell size, a footprint
+    /// each, so it must equal `[area] r_sensor`: the field is accepted to
+    /// say so, not to vary (see `check_fleet`).
+    #[serde(default)]
+    pub r_sensor: Option<f64>,
+    /// This group's vehicle model, in place of the variant's or the
+    /// scenario's for these UAVs (in every variant).
+    #[serde(default)]
+    pub motion: Option<MotionSpec>,
 }
 
 /// `[ages]`: the cells' ages at tick 0.
@@ -142,6 +169,10 @@ pub struct Scenario {
     /// partitions.
     #[serde(default)]
     pub comms: CommsSpec,
+    /// `[priorities]`: weighted areas; the objective becomes the maximum
+    /// weighted age, reported beside the plain one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub priorities: Option<PrioritySpec>,
 }
 
 fn one() -> f64 {

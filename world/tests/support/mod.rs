@@ -244,6 +244,8 @@ pub fn fly(g: Grid, v: f64, mut pilot: Pilot, disc: Disc, ticks: Tick, warmup: T
         speed: v,
         motion: MotionSpec::Kinematic,
         ticks,
+        fleet: vec![],
+        priorities: None,
     };
     let mut world = World::new(cfg, &[start], AgeMap::for_grid(&g));
     let mut twin = Kinematic::new(start, v);

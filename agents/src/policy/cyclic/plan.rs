@@ -18,6 +18,15 @@
 //! go to slots by the bottleneck assignment of [`crate::assign`], which
 //! minimises the worst of those times. The plan is the phase with the
 //! least worst time, then the least total, then the lowest phase.
+//!
+//! **Fleets: spacing in time.** Slots all advance at one rate, so that
+//! their spacing in steps is also their spacing in ticks; in a fleet of
+//! different speeds that rate is the slowest member's ([`plan_fleet`]):
+//! a faster UAV could only use its speed by closing on the slot ahead.
+//! Each member reaches its slot at its own speed. The worst age is then
+//! `⌈L/m⌉/rate_min` ticks, what `surveil_world::bound::cyclic_bound`
+//! reports for a fleet (not `L/ΣV_i`: one shared tour at one pace cannot
+//! use the faster UAVs' extra speed).
 
 use crate::assign::{self, bottleneck};
 use surveil_world::messages::UavId;
@@ -106,7 +115,11 @@ pub fn intercept(
 /// `reach[x]`: ticks a UAV at `pose` needs to meet a slot that is at arc
 /// `x` (whole steps) now, for every `x` of the tour.
 pub fn reach(tour: &Tour, pose: &Pose, speed: f64) -> Vec<Tick> {
-    let r = rate(tour, speed);
+    reach_at(tour, pose, speed, rate(tour, speed))
+}
+
+/// [`reach`] for slots advancing `r` steps a tick.
+pub fn reach_at(tour: &Tour, pose: &Pose, speed: f64, r: f64) -> Vec<Tick> {
     (0..tour.len())
         .map(|x| intercept(tour, pose.pos, x as f64, r, speed, 0).0)
         .collect()
@@ -117,12 +130,29 @@ pub fn reach(tour: &Tour, pose: &Pose, speed: f64) -> Vec<Tick> {
 /// see the module text. A pure function:
 /// every agent that calls it with the same inputs gets the same plan.
 pub fn plan(tour: &Tour, members: &[UavId], poses: &[Pose], from: Tick, speed: f64) -> Plan {
+    plan_fleet(tour, members, poses, from, &vec![speed; members.len()])
+}
+
+/// [`plan`] for members of different speeds (`speeds[i]` of
+/// `members[i]`): slots advance at the slowest member's rate.
+pub fn plan_fleet(
+    tour: &Tour,
+    members: &[UavId],
+    poses: &[Pose],
+    from: Tick,
+    speeds: &[f64],
+) -> Plan {
     assert_eq!(members.len(), poses.len(), "one pose per member");
+    assert_eq!(members.len(), speeds.len(), "one speed per member");
     let m = members.len();
     let len = tour.len() as u64;
+    let pace = speeds
+        .iter()
+        .map(|&v| rate(tour, v))
+        .fold(f64::INFINITY, f64::min);
     let mut best = Plan {
         from,
-        rate: rate(tour, speed),
+        rate: if pace.is_finite() { pace } else { 1.0 },
         slots: vec![],
         join: 0,
         len,
@@ -131,7 +161,11 @@ pub fn plan(tour: &Tour, members: &[UavId], poses: &[Pose], from: Tick, speed: f
         return best;
     }
     let offsets: Vec<u64> = (0..m as u64).map(|j| j * len / m as u64).collect();
-    let reaches: Vec<Vec<Tick>> = poses.iter().map(|p| reach(tour, p, speed)).collect();
+    let reaches: Vec<Vec<Tick>> = poses
+        .iter()
+        .zip(speeds)
+        .map(|(p, &v)| reach_at(tour, p, v, best.rate))
+        .collect();
     let mut key = (Tick::MAX, Tick::MAX);
     let mut cost = vec![0; m * m];
     for phase in 0..len.div_ceil(m as u64) {

@@ -143,7 +143,7 @@ impl Estimator {
             let here = sensor.committed(g, pose.pos);
             let target = choose_in_rect(g, rect, &pose, self.w0, |c| {
                 let seen = if Some(c) == here { Some(t) } else { None };
-                t - seen.unwrap_or_else(|| local(c).map_or(t, |k| last_seen[k]))
+                (t - seen.unwrap_or_else(|| local(c).map_or(t, |k| last_seen[k]))) as f64
             });
             path.clear();
             motion.advance(g.centre(target), &mut path);
@@ -161,18 +161,19 @@ impl Estimator {
 
 /// The target-based choice restricted to `rect`: the cell of highest
 /// `max(age + w0·d, 0)`, ties to the least heading change, then the lower
-/// id. `age(c)` gives a cell's age in ticks. `rect` must not be empty.
+/// id. `age(c)` gives a cell's age in ticks (weighted, with priorities).
+/// `rect` must not be empty.
 pub fn choose_in_rect(
     grid: &Grid,
     rect: &Rect,
     pose: &Pose,
     w0: f64,
-    age: impl Fn(CellId) -> Tick,
+    age: impl Fn(CellId) -> f64,
 ) -> CellId {
     let mut best = Best::NONE;
     for c in rect.cells(grid) {
         let at = grid.centre(c);
-        let v = (age(c) as f64 + w0 * pose.pos.dist(at)).max(0.0);
+        let v = (age(c) + w0 * pose.pos.dist(at)).max(0.0);
         best.offer(v, c, || heading_change(pose, at));
     }
     best.cell
@@ -205,7 +206,9 @@ pub fn choose_in_map(
             return b.cell;
         }
     }
-    choose_in_rect(ctx.grid, rect, &ctx.pose, w0, |c| ctx.map.age(c, ctx.now))
+    choose_in_rect(ctx.grid, rect, &ctx.pose, w0, |c| {
+        ctx.map.age(c, ctx.now) as f64
+    })
 }
 
 #[cfg(test)]
@@ -306,7 +309,7 @@ mod tests {
                 region: CellBox { x0, y0, x1: x0 + rect.w, y1: y0 + rect.h },
             };
             let fast = best_in(&q, w0, Straight, &mut Scratch::default());
-            let slow = choose_in_rect(&g, &rect, &pose, w0, |cell| c.map.age(cell, c.now));
+            let slow = choose_in_rect(&g, &rect, &pose, w0, |cell| c.map.age(cell, c.now) as f64);
             proptest::prop_assert_eq!(fast.map(|b| b.cell), Some(slow));
         }
     }
