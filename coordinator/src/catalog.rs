@@ -1,6 +1,6 @@
 //! The scenarios shipped inside the binary: the paper's experiments
 //! (`experiments/*.toml`, with the cyclic strategy's `cyclic-*` beside
-//! Table 1) and the default that `surveil run` uses when no
+//! Table 1, the heterogeneous `fleet` and the `priorities` map) and the default that `surveil run` uses when no
 //! file is given.
 
 use crate::scenario::{Scenario, ScenarioLoadError};
@@ -27,6 +27,11 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
     (
         "cyclic-crash",
         include_str!("../../experiments/cyclic-crash.toml"),
+    ),
+    ("fleet", include_str!("../../experiments/fleet.toml")),
+    (
+        "priorities",
+        include_str!("../../experiments/priorities.toml"),
     ),
     (
         "table2-1-5n",
