@@ -41,7 +41,6 @@ pub struct AgentConfig {
     pub priorities: Option<surveil_world::priority::PrioritySpec>,
 }
 
-
 pub struct Agent {
     uav: UavId,
     roster: usize,

@@ -305,7 +305,8 @@ impl PolicySpec {
                     .with_weights(weights),
             ),
             PolicySpec::Cyclic(settings) => Box::new(
-                cyclic::CyclicPolicy::new(args.uav, settings.clone()).with_fleet(args.fleet.clone()),
+                cyclic::CyclicPolicy::new(args.uav, settings.clone())
+                    .with_fleet(args.fleet.clone()),
             ),
         }
     }

@@ -177,3 +177,23 @@ fn a_faster_uav_gets_a_larger_sd_rectangle() {
     let [a, b] = cells_of([1.0, 1.0]);
     assert!(a.abs_diff(b) <= 20, "equal speeds: {a} and {b}");
 }
+
+/// Cyclic: slots of a fleet advance at the slowest member's pace, so that
+/// their spacing in steps is a spacing in time.
+#[test]
+fn cyclic_slots_advance_at_the_slowest_pace() {
+    use surveil_agents::policy::cyclic::plan::plan_fleet;
+    use surveil_world::tour::Tour;
+    let grid = Grid::new(4, 4, 1.0);
+    let tour = Tour::boustrophedon(&grid);
+    let poses: Vec<Pose> = [0, 5, 10]
+        .map(|c| Pose {
+            pos: grid.centre(c),
+            heading: 0.0,
+        })
+        .to_vec();
+    let p = plan_fleet(&tour, &[0, 1, 2], &poses, 1, &[1.0, 0.5, 2.0]);
+    assert_eq!(p.rate, 0.5);
+    let p = plan_fleet(&tour, &[0, 1, 2], &poses, 1, &[2.0, 1.5, 3.0]);
+    assert_eq!(p.rate, 1.0, "the tour is flown one cell a tick at most");
+}

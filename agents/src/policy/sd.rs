@@ -353,7 +353,10 @@ impl SdPolicy {
             .copied()
             .zip(v.poses.iter().copied())
             .collect();
-        let ests: Vec<Estimator> = uavs.iter().map(|&(u, _)| self.estimator_of(ctx, u)).collect();
+        let ests: Vec<Estimator> = uavs
+            .iter()
+            .map(|&(u, _)| self.estimator_of(ctx, u))
+            .collect();
         let mut rng = rng::stream(self.seed, self.trial, 0, Purpose::Plan);
         let p = plan_fleet(&ests, &self.settings.ga, &uavs, &mut rng);
         self.plan = Some((id, p));

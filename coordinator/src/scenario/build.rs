@@ -81,8 +81,11 @@ impl Scenario {
     /// spaced at its slowest member's pace (`steps · c / (m · V_min)`).
     pub fn cyclic_bound(&self) -> Option<f64> {
         let speeds = self.speeds();
-        let turns = (0..speeds.len())
-            .any(|i| self.motion_of(i, &self.motion).turn_radius(speeds[i]).is_some());
+        let turns = (0..speeds.len()).any(|i| {
+            self.motion_of(i, &self.motion)
+                .turn_radius(speeds[i])
+                .is_some()
+        });
         if turns {
             return None;
         }

@@ -238,7 +238,9 @@ impl Scenario {
                 ));
             }
             match &g.motion {
-                Some(m) => m.check(speed).map_err(|e| e.within(&format!("{at}.motion")))?,
+                Some(m) => m
+                    .check(speed)
+                    .map_err(|e| e.within(&format!("{at}.motion")))?,
                 None => {
                     self.motion.check(speed).map_err(|e| e.within("motion"))?;
                     for (k, v) in self.variants.iter().enumerate() {
