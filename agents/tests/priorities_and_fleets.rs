@@ -80,8 +80,8 @@ fn target_mrp_and_sd_fly_to_the_heaviest_weighted_age() {
     }
 }
 
-/// MRP's peer term in time. One row of 10 unit cells, this UAV (speed
-/// 1) at cell 0, a peer at cell 9, `w0 = −1`, `w1 = +1`; cell 5 is 60
+/// MRP's peer term in time. One row of 10 unit cells, this UAV (at
+/// speed 1) on cell 0, a peer on cell 9, `w0 = −1`, `w1 = +1`; cell 5 is 60
 /// ticks old (4 from the peer), cell 2 is 40 (7 from the peer). With the
 /// peer's distances counted times `s = V_own/V_peer`: cell 5 is worth
 /// `55 + 4s`, cell 2 `38 + 7s`. A peer ten times faster (`s = 0.1`):

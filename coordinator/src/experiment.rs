@@ -158,6 +158,9 @@ pub struct RunResults {
     /// Per variant, per tick (index `i` = tick `i + 1`): max age and mean
     /// age averaged over trials.
     pub curves: Vec<(Vec<f64>, Vec<f64>)>,
+    /// Per variant, per tick: the max weighted age averaged over trials
+    /// (each empty without priorities).
+    pub weighted: Vec<Vec<f64>>,
     /// Per variant, the paths of its first trial, when recorded.
     pub paths: Vec<Option<Vec<Vec<surveil_world::Point>>>>,
     /// The grid the run used.
@@ -217,6 +220,7 @@ pub fn run_scenario_with(
     let events = crate::recovery::events(sc);
     let mut summaries = vec![];
     let mut curves = vec![];
+    let mut weighted = vec![];
     let mut paths = vec![];
     for (v, variant) in variants.iter().enumerate() {
         let runs = &outcomes[v * trials as usize..(v + 1) * trials as usize];
@@ -227,6 +231,7 @@ pub fn run_scenario_with(
             &events,
         ));
         curves.push(mean_curves(runs));
+        weighted.push(mean_weighted(runs));
         paths.push(runs[0].paths.clone());
     }
     let summary = Summary {
@@ -250,6 +255,7 @@ pub fn run_scenario_with(
     Ok(RunResults {
         summary,
         curves,
+        weighted,
         paths,
         grid: sc.grid(),
         timing,
@@ -306,6 +312,17 @@ fn summarise(
                 .collect::<Vec<_>>(),
         ),
     }
+}
+
+fn mean_weighted(runs: &[TrialOutcome]) -> Vec<f64> {
+    let n = runs.len() as f64;
+    let mut out = vec![0.0; runs[0].series.max_weighted_age.len()];
+    for r in runs {
+        for (o, w) in out.iter_mut().zip(&r.series.max_weighted_age) {
+            *o += w / n;
+        }
+    }
+    out
 }
 
 fn mean_curves(runs: &[TrialOutcome]) -> (Vec<f64>, Vec<f64>) {

@@ -58,6 +58,15 @@ pub fn max_age_csv(results: &RunResults) -> String {
         header.push(format!("{}_max_age", v.name));
         header.push(format!("{}_mean_age", v.name));
     }
+    // With priorities only: the max weighted age of every variant.
+    let weighted: Vec<(&str, &Vec<f64>)> = (results.summary.variants.iter())
+        .zip(&results.weighted)
+        .filter(|(_, w)| !w.is_empty())
+        .map(|(v, w)| (v.name.as_str(), w))
+        .collect();
+    for (name, _) in &weighted {
+        header.push(format!("{name}_max_weighted_age"));
+    }
     w.write_record(&header).expect("in-memory CSV");
     let len = results.curves.first().map_or(0, |c| c.0.len());
     let mut row = Vec::with_capacity(header.len());
@@ -67,6 +76,9 @@ pub fn max_age_csv(results: &RunResults) -> String {
         for (max, mean) in &results.curves {
             row.push(max[i].to_string());
             row.push(mean[i].to_string());
+        }
+        for (_, w) in &weighted {
+            row.push(w[i].to_string());
         }
         w.write_record(&row).expect("in-memory CSV");
     }
@@ -163,6 +175,36 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
         &bound,
         &marks,
     )?;
+    let weighted: Vec<(String, Vec<(f64, f64)>)> = s
+        .variants
+        .iter()
+        .zip(&results.weighted)
+        .filter(|(_, w)| !w.is_empty())
+        .map(|(v, w)| {
+            let pts = w
+                .iter()
+                .enumerate()
+                .step_by(step)
+                .map(|(i, &m)| ((i + 1) as f64, m))
+                .collect();
+            (v.name.clone(), pts)
+        })
+        .collect();
+    if !weighted.is_empty() {
+        let title = format!(
+            "{}: max weighted age, mean of {} trial(s)",
+            s.scenario, s.trials
+        );
+        plot::curves_marked(
+            dir.join("max_weighted_age"),
+            &title,
+            "tick",
+            "max weighted age (ticks)",
+            &weighted,
+            &[],
+            &marks,
+        )?;
+    }
     if s.trials > 1 {
         let per: Vec<(String, Vec<f64>)> = s
             .variants
