@@ -68,6 +68,10 @@ pub struct VariantSummary {
     pub mean_age: f64,
     /// The worst age of every trial, in trial order.
     pub worst_ages: Vec<i64>,
+    /// With `[priorities]`: the worst weighted age's statistics, beside
+    /// the plain ones above (the objective of a run with priorities).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_weighted_age: Option<WeightedAges>,
     /// Ticks, summed over trials, at which the live agents' commands
     /// carried different plan hashes. For a replicated planner (`sd`) 0
     /// means every agent flew the same plan at every tick, without a
@@ -85,6 +89,42 @@ pub struct VariantSummary {
     /// ([`crate::recovery`]); left out when the scenario plans none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub recovery: Vec<crate::recovery::EventRecovery>,
+}
+
+/// The worst weighted age over the measurement window, over trials.
+#[derive(Clone, Debug, Serialize)]
+pub struct WeightedAges {
+    pub worst_mean: f64,
+    pub worst_std: f64,
+    pub worst_min: f64,
+    pub worst_max: f64,
+    /// Every trial's, in trial order.
+    pub worst: Vec<f64>,
+}
+
+impl WeightedAges {
+    /// The statistics of `worst` (one per trial); `None` when empty.
+    pub fn of(worst: Vec<f64>) -> Option<Self> {
+        if worst.is_empty() {
+            return None;
+        }
+        let (mean, std) = mean_std(&worst);
+        Some(Self {
+            worst_mean: mean,
+            worst_std: std,
+            worst_min: worst.iter().copied().fold(f64::INFINITY, f64::min),
+            worst_max: worst.iter().copied().fold(0.0, f64::max),
+            worst,
+        })
+    }
+}
+
+/// Mean and sample standard deviation (0 for one value).
+fn mean_std(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let var = x.iter().map(|&w| (w - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (mean, var.sqrt())
 }
 
 fn all_quiet(events: &[surveil_world::failure::RunEvents]) -> bool {
@@ -118,6 +158,9 @@ pub struct RunResults {
     /// Per variant, per tick (index `i` = tick `i + 1`): max age and mean
     /// age averaged over trials.
     pub curves: Vec<(Vec<f64>, Vec<f64>)>,
+    /// Per variant, per tick: the max weighted age averaged over trials
+    /// (each empty without priorities).
+    pub weighted: Vec<Vec<f64>>,
     /// Per variant, the paths of its first trial, when recorded.
     pub paths: Vec<Option<Vec<Vec<surveil_world::Point>>>>,
     /// The grid the run used.
@@ -177,6 +220,7 @@ pub fn run_scenario_with(
     let events = crate::recovery::events(sc);
     let mut summaries = vec![];
     let mut curves = vec![];
+    let mut weighted = vec![];
     let mut paths = vec![];
     for (v, variant) in variants.iter().enumerate() {
         let runs = &outcomes[v * trials as usize..(v + 1) * trials as usize];
@@ -187,6 +231,7 @@ pub fn run_scenario_with(
             &events,
         ));
         curves.push(mean_curves(runs));
+        weighted.push(mean_weighted(runs));
         paths.push(runs[0].paths.clone());
     }
     let summary = Summary {
@@ -210,6 +255,7 @@ pub fn run_scenario_with(
     Ok(RunResults {
         summary,
         curves,
+        weighted,
         paths,
         grid: sc.grid(),
         timing,
@@ -244,6 +290,11 @@ fn summarise(
         mean_max_age: runs.iter().map(|r| r.metrics.mean_max_age).sum::<f64>() / n,
         mean_age: runs.iter().map(|r| r.metrics.mean_age).sum::<f64>() / n,
         worst_ages: worst,
+        max_weighted_age: WeightedAges::of(
+            runs.iter()
+                .filter_map(|r| r.metrics.worst_weighted_age)
+                .collect(),
+        ),
         plan_disagreeing_ticks: runs
             .iter()
             .map(|r| r.events.plan_agreement.disagreeing_ticks)
@@ -261,6 +312,17 @@ fn summarise(
                 .collect::<Vec<_>>(),
         ),
     }
+}
+
+fn mean_weighted(runs: &[TrialOutcome]) -> Vec<f64> {
+    let n = runs.len() as f64;
+    let mut out = vec![0.0; runs[0].series.max_weighted_age.len()];
+    for r in runs {
+        for (o, w) in out.iter_mut().zip(&r.series.max_weighted_age) {
+            *o += w / n;
+        }
+    }
+    out
 }
 
 fn mean_curves(runs: &[TrialOutcome]) -> (Vec<f64>, Vec<f64>) {
