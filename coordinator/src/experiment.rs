@@ -94,6 +94,11 @@ pub struct VariantSummary {
 /// The worst weighted age over the measurement window, over trials.
 #[derive(Clone, Debug, Serialize)]
 pub struct WeightedAges {
+    /// `c · Σ_j w_j / ΣV_i`: no swarm keeps the weighted age below it in a
+    /// long run (`surveil_world::bound::weighted_lower_bound`).
+    pub lower_bound: f64,
+    /// `worst_mean / lower_bound`.
+    pub ratio: f64,
     pub worst_mean: f64,
     pub worst_std: f64,
     pub worst_min: f64,
@@ -103,13 +108,17 @@ pub struct WeightedAges {
 }
 
 impl WeightedAges {
-    /// The statistics of `worst` (one per trial); `None` when empty.
-    pub fn of(worst: Vec<f64>) -> Option<Self> {
+    /// The statistics of `worst` (one per trial) beside the bound; `None`
+    /// when empty or without a bound.
+    pub fn of(worst: Vec<f64>, lower_bound: Option<f64>) -> Option<Self> {
+        let lower_bound = lower_bound?;
         if worst.is_empty() {
             return None;
         }
         let (mean, std) = mean_std(&worst);
         Some(Self {
+            lower_bound,
+            ratio: mean / lower_bound,
             worst_mean: mean,
             worst_std: std,
             worst_min: worst.iter().copied().fold(f64::INFINITY, f64::min),
@@ -217,6 +226,7 @@ pub fn run_scenario_with(
     let outcomes = outcomes.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
     let lower_bound = sc.lower_bound();
     let cyclic_bound = sc.cyclic_bound();
+    let weighted_bound = sc.weighted_lower_bound();
     let events = crate::recovery::events(sc);
     let mut summaries = vec![];
     let mut curves = vec![];
@@ -227,7 +237,7 @@ pub fn run_scenario_with(
         summaries.push(summarise(
             variant,
             runs,
-            (lower_bound, cyclic_bound),
+            (lower_bound, cyclic_bound, weighted_bound),
             &events,
         ));
         curves.push(mean_curves(runs));
@@ -266,7 +276,7 @@ pub fn run_scenario_with(
 fn summarise(
     variant: &ResolvedVariant,
     runs: &[TrialOutcome],
-    (lower_bound, cyclic_bound): (f64, Option<f64>),
+    (lower_bound, cyclic_bound, weighted_bound): (f64, Option<f64>, Option<f64>),
     events: &[crate::recovery::Event],
 ) -> VariantSummary {
     let worst: Vec<i64> = runs.iter().map(|r| r.metrics.worst_age).collect();
@@ -294,6 +304,7 @@ fn summarise(
             runs.iter()
                 .filter_map(|r| r.metrics.worst_weighted_age)
                 .collect(),
+            weighted_bound,
         ),
         plan_disagreeing_ticks: runs
             .iter()

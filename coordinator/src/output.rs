@@ -110,8 +110,8 @@ pub fn table(results: &RunResults) -> String {
         ));
         if let Some(w) = &v.max_weighted_age {
             out.push_str(&format!(
-                "  {:24} {:>10.1} {:>8.1} {:>7.0} {:>7.0}\n",
-                "  weighted", w.worst_mean, w.worst_std, w.worst_min, w.worst_max
+                "  {:24} {:>10.1} {:>8.1} {:>7.0} {:>7.0} {:>7.3}\n",
+                "  weighted", w.worst_mean, w.worst_std, w.worst_min, w.worst_max, w.ratio
             ));
         }
     }
@@ -191,6 +191,11 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
         })
         .collect();
     if !weighted.is_empty() {
+        let weighted_bound: Vec<(String, f64)> = (s.variants.iter())
+            .find_map(|v| v.max_weighted_age.as_ref())
+            .map(|w| ("weighted lower bound".to_owned(), w.lower_bound))
+            .into_iter()
+            .collect();
         let title = format!(
             "{}: max weighted age, mean of {} trial(s)",
             s.scenario, s.trials
@@ -201,7 +206,7 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
             "tick",
             "max weighted age (ticks)",
             &weighted,
-            &[],
+            &weighted_bound,
             &marks,
         )?;
     }

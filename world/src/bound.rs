@@ -27,6 +27,18 @@ pub fn lower_bound(cells: usize, cell: f64, speeds: &[f64]) -> f64 {
     cells as f64 * cell / speeds.iter().sum::<f64>()
 }
 
+/// The lower bound on the maximum **weighted** age `max_j w_j·age_j`
+/// (`crate::priority`): `c · Σ_j w_j / Σ_i V_i` ticks. The counting
+/// argument of [`lower_bound`] with a window per cell: a weighted age at
+/// most `W` everywhere means cell `j` is seen in every stretch of `W/w_j`
+/// ticks, so over a long run of `L` ticks at least `L·w_j/W − 1` times,
+/// and the swarm earns at most `L·ΣV_i/c` sightings; `Σ_j w_j/W ≤ ΣV_i/c`
+/// in the limit. All weights 1 give [`lower_bound`]. Like it, nothing
+/// says it can be reached.
+pub fn weighted_lower_bound(weights: &[f64], cell: f64, speeds: &[f64]) -> f64 {
+    weights.iter().sum::<f64>() * cell / speeds.iter().sum::<f64>()
+}
+
 /// The worst age of the cyclic strategy on a closed tour of `steps`
 /// unit steps (cell side `cell`, see [`crate::tour`]): `m` UAVs evenly
 /// spaced along it, each a lap of `steps · c / V` ticks, leave `1/m` of a
@@ -123,5 +135,19 @@ mod tests {
         assert_eq!(windows(1, 100, 10), 9);
         assert_eq!(windows(1, 100, 0), 0);
         assert_eq!(windows(50, 40, 5), 0);
+    }
+
+    #[test]
+    fn the_weighted_bound_counts_each_cell_by_its_weight() {
+        let speeds = [0.04; 5];
+        let plain = vec![1.0; 625];
+        assert_eq!(
+            weighted_lower_bound(&plain, 0.04, &speeds),
+            lower_bound(625, 0.04, &speeds)
+        );
+        // Table 1's area with a road of 25 cells at weight 4: 700 / 5.
+        let mut road = plain.clone();
+        road[300..325].fill(4.0);
+        assert!((weighted_lower_bound(&road, 0.04, &speeds) - 140.0).abs() < 1e-9);
     }
 }

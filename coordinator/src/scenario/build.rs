@@ -74,6 +74,18 @@ impl Scenario {
         surveil_world::bound::lower_bound(self.grid().len(), self.cell_side(), &self.speeds())
     }
 
+    /// With `[priorities]`: the lower bound on the maximum weighted age,
+    /// `c · Σ_j w_j / ΣV_i` (`surveil_world::bound::weighted_lower_bound`).
+    pub fn weighted_lower_bound(&self) -> Option<f64> {
+        let p = self.priorities.as_ref().filter(|p| !p.is_empty())?;
+        let w = p.weights(&self.grid());
+        Some(surveil_world::bound::weighted_lower_bound(
+            &w,
+            self.cell_side(),
+            &self.speeds(),
+        ))
+    }
+
     /// The worst age of the cyclic strategy (UAVs evenly spaced on the
     /// closed tour of `surveil_world::tour`): `steps · c / (UAVs · V)`
     /// ticks, 626/m on Table 1's grid; `None` when the scenario's vehicle
