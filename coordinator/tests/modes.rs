@@ -201,3 +201,28 @@ fn cyclic_survivors_respace_evenly_after_a_crash() {
         "2 survivors after re-spacing: worst age {after}"
     );
 }
+
+/// SD with `inside = "tour"`: every UAV laps the closed tour of its own
+/// rectangle, so once all are on their tours no cell waits longer than
+/// the longest of those tours. On 12×12 cells 3 UAVs get 48-cell strips
+/// (a 48-step tour each); the paper's in-rectangle target policy leaves
+/// cells waiting longer.
+#[test]
+fn sd_with_rectangle_tours_keeps_every_cell_within_the_longest_tour() {
+    use surveil_agents::policy::sd::{SdSettings, inside::Inside};
+    let s = setup(3, 700, vec![]);
+    let run = |inside| {
+        let mut s = s.clone();
+        s.policy = surveil_agents::PolicySpec::Sd(SdSettings {
+            inside,
+            ..Default::default()
+        });
+        let o = inline::run_trial(&s);
+        assert_eq!(o.events.plan_agreement.disagreeing_ticks, 0);
+        o.series.max_age[400..700].iter().copied().max().unwrap()
+    };
+    let tour = run(Inside::Tour);
+    let target = run(Inside::Target);
+    assert!(tour <= 48, "SD with rectangle tours: worst age {tour}");
+    assert!(target > tour, "target {target}, tour {tour}");
+}

@@ -43,6 +43,7 @@
 //! rectangle holding heavy cells would need a shorter tour).
 
 pub mod estimate;
+pub mod inside;
 pub mod restart;
 pub mod view;
 
@@ -211,6 +212,10 @@ pub struct SdSettings {
     /// reactive in-rectangle policy settles into much better cycles from
     /// uniform ages ([`restart`]). Off: always the true ages.
     pub restart_ages: bool,
+    /// How a UAV covers its rectangle: the paper's target policy or, beyond
+    /// the paper, the rectangle's closed tour ([`inside`]).
+    #[serde(skip_serializing_if = "inside::Inside::is_target")]
+    pub inside: inside::Inside,
     /// How the in-rectangle choice finds its cell; decisions do not
     /// depend on it.
     #[serde(skip_serializing_if = "crate::search::SearchMode::is_pruned")]
@@ -227,6 +232,7 @@ impl Default for SdSettings {
             replan: true,
             agree: true,
             restart_ages: true,
+            inside: Default::default(),
             search: Default::default(),
         }
     }
@@ -269,6 +275,8 @@ pub struct SdPolicy {
     scratch: crate::search::Scratch,
     fleet: Option<crate::decide::Fleet>,
     weights: Option<crate::decide::Weights>,
+    /// With `inside = "tour"`: the tour of the rectangle flown now.
+    tour: Option<inside::TourFollower>,
 }
 
 impl SdPolicy {
@@ -285,6 +293,7 @@ impl SdPolicy {
             scratch: Default::default(),
             fleet: None,
             weights: None,
+            tour: None,
         }
     }
 
@@ -379,6 +388,13 @@ impl Policy for SdPolicy {
             .filter(|r| !r.is_empty());
         // A UAV without cells of its own patrols the whole area.
         let rect = own.unwrap_or_else(|| Rect::of_grid(ctx.grid));
+        if self.settings.inside == inside::Inside::Tour {
+            if self.tour.as_ref().is_none_or(|t| t.rect() != rect) {
+                self.tour = Some(inside::TourFollower::new(ctx.grid, rect));
+            }
+            let t = self.tour.as_mut().expect("set above");
+            return t.waypoint(ctx.grid, ctx.pose.pos);
+        }
         let est = self.estimator_of(ctx, self.me);
         if self.settings.restart_ages {
             self.restart.fly(own, est.tour_ticks(&rect), ctx.now);
