@@ -106,15 +106,17 @@ pub fn turn_turn(from: &Pose, to: Point, s: f64, r: f64) -> impl Iterator<Item =
     let c1 = circle_centre(from, s, r);
     let d1 = c1.dist(to);
     let start = from.heading - s * FRAC_PI_2;
-    let solutions: Vec<f64> = if d1 < r * (1.0 - ON_CIRCLE_EPS) || d1 > 3.0 * r {
-        vec![]
+    // At most two solutions, kept on the stack: this runs for every cell
+    // and peer of a flyable-distance decision.
+    let (solutions, count) = if d1 < r * (1.0 - ON_CIRCLE_EPS) || d1 > 3.0 * r {
+        ([0.0; 2], 0)
     } else {
         let cos_delta = ((3.0 * r * r + d1 * d1) / (4.0 * r * d1)).clamp(-1.0, 1.0);
         let delta = cos_delta.acos();
         let theta = angle_of(c1, to);
-        vec![theta - delta, theta + delta]
+        ([theta - delta, theta + delta], 2)
     };
-    solutions.into_iter().map(move |phi| {
+    solutions.into_iter().take(count).map(move |phi| {
         let arc = arc_angle(s, start, phi);
         let c2 = Point::new(c1.x + 2.0 * r * phi.cos(), c1.y + 2.0 * r * phi.sin());
         let second = arc_angle(-s, phi + PI, angle_of(c2, to));

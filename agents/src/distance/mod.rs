@@ -39,6 +39,11 @@ pub trait Metric: Copy {
     fn lower(&self, straight: f64) -> f64;
     /// At least `dist` to any point at most `straight` away in a line.
     fn upper(&self, straight: f64) -> f64;
+    /// At least `dist(from, q)` for every point `q` of `span`, at most
+    /// `upper` of its farthest point in a line.
+    fn upper_over(&self, from: &Pose, span: &crate::search::Span) -> f64 {
+        self.upper(span.max_dist(from.pos))
+    }
 }
 
 /// The straight line, as [`euclidean::Euclidean`] measures it.
@@ -80,6 +85,12 @@ impl Metric for Flyable {
     /// the shortest.
     fn upper(&self, straight: f64) -> f64 {
         (straight + (std::f64::consts::TAU + 1.0) * self.radius) * (1.0 + 1e-9) + 1e-9
+    }
+    /// From the turn circles' place relative to the box
+    /// ([`crate::search::flyable`]).
+    fn upper_over(&self, from: &Pose, span: &crate::search::Span) -> f64 {
+        let generic = self.upper(span.max_dist(from.pos));
+        crate::search::flyable::upper_over(from, span, self.radius, generic)
     }
 }
 

@@ -33,6 +33,7 @@
 //! constructed maps) the search declines and the caller scans.
 
 pub mod engine;
+pub mod flyable;
 pub mod geom;
 pub mod peers;
 

@@ -154,6 +154,16 @@ impl PeerIndex {
         best
     }
 
+    /// `min` over peers `k` of `f(k)`, for an `f` never below peer `k`'s
+    /// least distance to the box (∞ without peers): with `f` a peer's
+    /// greatest flyable length to the box, an upper bound on every
+    /// centre's nearest flyable length.
+    pub fn nearest_by(&self, span: &Span, f: impl Fn(usize) -> f64) -> f64 {
+        let mut best = f64::INFINITY;
+        self.rings(span, &mut best, |b, k| *b = b.min(f(k)), |b, lb| lb > *b);
+        best
+    }
+
     /// `min` over peers of their least distance to the box: a lower bound
     /// on every centre's nearest-peer distance (∞ without peers).
     pub fn nearest_min(&self, span: &Span) -> f64 {

@@ -74,9 +74,14 @@ pub fn drive_world<L: WorldLink>(
         for u in referee.end_tick(&mut world, &answers) {
             let from = injected[u as usize].unwrap_or(sent);
             detection.push((u, from.elapsed().as_secs_f64() * 1e3));
+            // A declared UAV gets no more ticks; a healthy but late agent
+            // would otherwise wait for one until its idle bound and fail
+            // the run.
+            link.forget(u)?;
         }
     }
     let run_ms = start.elapsed().as_secs_f64() * 1e3;
+    warn_late(&referee, setup.deadline_ms);
     let timing = Timing {
         mode,
         run_ms,
@@ -84,6 +89,28 @@ pub fn drive_world<L: WorldLink>(
         detection_ms: detection,
     };
     Ok(TrialOutcome::of(&world, referee, setup.warmup, timing))
+}
+
+/// Says on stderr when healthy agents were declared failed because their
+/// answers came after the deadline: the summary records them as
+/// unplanned failures, and the cause is the machine or the swarm's size,
+/// not the agents.
+fn warn_late(referee: &surveil_world::failure::Referee, deadline_ms: u64) {
+    let late: Vec<_> = referee
+        .events()
+        .failures
+        .iter()
+        .filter(|f| f.planned.is_none())
+        .collect();
+    if let Some(first) = late.first() {
+        eprintln!(
+            "surveil: warning: {} agent(s) did not answer within the {deadline_ms} ms deadline and were declared failed \
+             (unplanned failures in the summary; first: uav {} at tick {}); raise `[runtime] deadline_ms` if they were only slow",
+            late.len(),
+            first.uav,
+            first.detected
+        );
+    }
 }
 
 /// Collects `Answer(t)`s into `out` until every UAV of `pending` answered,
@@ -158,8 +185,23 @@ pub fn drive_agent<L: AgentLink>(
         }
         if !silent {
             let (update, answer) = agent.on_tick(&tick);
-            link.broadcast(&encode(&update))?;
-            link.send_command(&encode(&answer))?;
+            let failed = |op, source| RunError::AgentLink {
+                uav,
+                t: tick.t,
+                op,
+                source,
+            };
+            link.broadcast(&encode(&update))
+                .map_err(|e| failed("broadcasting its peer update", e))?;
+            match link.send_command(&encode(&answer)) {
+                Ok(()) => {}
+                // The world is gone: it stopped waiting for this answer at
+                // the deadline (declaring this agent failed, which the
+                // summary records) and the run ended. Nothing is left to
+                // answer, as when the world is gone before a tick.
+                Err(TransportError::Closed) => return Ok(()),
+                Err(e) => return Err(failed("sending its command", e)),
+            }
         }
         // After the last tick the agent stays until the world is gone:
         // its command must outlive nothing, and leaving first could drop

@@ -252,6 +252,14 @@ pub enum RunError {
     /// A transport could not be set up or used.
     #[error("transport: {0}")]
     Transport(#[from] crate::transport::TransportError),
+    /// An agent could not send what it decided.
+    #[error("agent {uav} at tick {t}, {op}: {source}")]
+    AgentLink {
+        uav: u32,
+        t: surveil_world::Tick,
+        op: &'static str,
+        source: crate::transport::TransportError,
+    },
     /// A message could not be decoded.
     #[error("undecodable {what}: {source}")]
     Decode {
@@ -268,8 +276,8 @@ pub enum RunError {
     #[error("{role} process: {detail}")]
     Child { role: String, detail: String },
     /// An agent thread panicked.
-    #[error("agent thread {uav} panicked")]
-    AgentPanic { uav: u32 },
+    #[error("agent thread {uav} panicked: {message}")]
+    AgentPanic { uav: u32, message: String },
     /// Something did not happen within its bound.
     #[error("timed out after {ms} ms waiting for {what}")]
     Timeout { what: String, ms: u64 },

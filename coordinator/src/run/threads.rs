@@ -37,8 +37,11 @@ pub fn run_trial(setup: &TrialSetup) -> Result<TrialOutcome, RunError> {
                 Ok(Err(e)) => {
                     first_err.get_or_insert(e);
                 }
-                Err(_) => {
-                    first_err.get_or_insert(RunError::AgentPanic { uav: uav as u32 });
+                Err(payload) => {
+                    first_err.get_or_insert(RunError::AgentPanic {
+                        uav: uav as u32,
+                        message: panic_message(payload.as_ref()),
+                    });
                 }
             }
         }
@@ -48,4 +51,14 @@ pub fn run_trial(setup: &TrialSetup) -> Result<TrialOutcome, RunError> {
             None => Ok(outcome),
         }
     })
+}
+
+/// The text a panic was raised with (`panic!` gives a `&str` or a
+/// `String`).
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "(no message)".into())
 }

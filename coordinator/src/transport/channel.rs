@@ -116,6 +116,12 @@ impl WorldLink for ChannelWorld {
         Ok(())
     }
 
+    /// Closes the agent's tick channel, as a crash does: its thread sees
+    /// the world gone and ends.
+    fn forget(&mut self, uav: UavId) -> Result<(), TransportError> {
+        self.crash(uav)
+    }
+
     fn agent_gone(&mut self, uav: UavId) -> bool {
         self.alive
             .get(uav as usize)

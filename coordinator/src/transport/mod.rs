@@ -55,6 +55,12 @@ pub trait WorldLink {
     fn recv_command(&mut self, until: Instant) -> Result<Option<Vec<u8>>, TransportError>;
     /// Stops an agent the way a crash does: no goodbye, nothing flushed.
     fn crash(&mut self, uav: UavId) -> Result<(), TransportError>;
+    /// The world will send this agent nothing more (it was declared
+    /// failed): a transport that can tell the agent so lets it end
+    /// instead of waiting out its idle bound. Default: nothing.
+    fn forget(&mut self, _uav: UavId) -> Result<(), TransportError> {
+        Ok(())
+    }
     /// Whether the agent's endpoint is known to be gone (it can never
     /// answer again). `false` when in doubt.
     fn agent_gone(&mut self, uav: UavId) -> bool;

@@ -98,6 +98,20 @@ impl<M: Metric> MrpValue<'_, M> {
         }
     }
 
+    /// At least the nearest peer's distance (by the metric) from every
+    /// point of the box: the straight line's `nearest_max`, or for a
+    /// flyable metric the least over peers of each one's bound over the
+    /// box from its own pose.
+    fn nearest_upper(&self, span: &Span) -> f64 {
+        if M::STRAIGHT {
+            self.metric.upper(self.index.nearest_max(span))
+        } else {
+            let (m, poses) = (self.metric, self.poses);
+            self.index
+                .nearest_by(span, |k| m.upper_over(&poses[k], span))
+        }
+    }
+
     /// At least `w1 · nearest` for every cell of the box (0 without peers,
     /// as the scan leaves the term out).
     fn peer_bound(&self, span: &Span) -> f64 {
@@ -105,7 +119,7 @@ impl<M: Metric> MrpValue<'_, M> {
             return 0.0;
         }
         if self.w.w1 >= 0.0 {
-            self.w.w1 * self.metric.upper(self.index.nearest_max(span))
+            self.w.w1 * self.nearest_upper(span)
         } else {
             self.w.w1 * self.metric.lower(self.index.nearest_min(span))
         }
@@ -126,15 +140,21 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
             return;
         }
         // Every cell's nearest peer is at most `reach` away in a line.
-        let u = self.index.nearest_max(span);
+        let u = self.nearest_upper(span);
         let reach = if M::STRAIGHT {
             u
         } else {
-            // lower(s) <= upper(u) for the nearest peer's straight-line
-            // distance s; invert `lower` generously.
-            (self.metric.upper(u) + 1e-9) / (1.0 - 1e-9) * (1.0 + 1e-9) + 1e-9
+            // lower(s) <= u for the nearest peer's straight-line distance
+            // s; invert `lower` generously.
+            (u + 1e-9) / (1.0 - 1e-9) * (1.0 + 1e-9) + 1e-9
         };
         self.index.within(span, reach, self.near);
+        if !M::STRAIGHT {
+            // Closest to the leaf first, so that `exact` skips the most
+            // flyable lengths (the order changes no minimum).
+            let d = |k: &u32| span.min_dist(self.poses[*k as usize].pos);
+            self.near.sort_by(|a, b| d(a).total_cmp(&d(b)));
+        }
     }
 
     fn row_bounds(&mut self, y: u32, x0: u32, ages: &[f64], out: &mut [f64]) {
@@ -163,10 +183,18 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
                 .fold(f64::INFINITY, f64::min)
                 .sqrt()
         } else {
-            self.near
-                .iter()
-                .map(|&k| self.metric.dist(&self.poses[k as usize], c))
-                .fold(f64::INFINITY, f64::min)
+            // A flyable length is never below `lower` of the straight
+            // line, so a peer whose line already reaches the running
+            // minimum cannot lower it: its length is not computed. The
+            // minimum of the rest is the minimum of all, bit for bit.
+            let mut nearest = f64::INFINITY;
+            for &k in self.near.iter() {
+                let p = &self.poses[k as usize];
+                if self.metric.lower(p.pos.dist(c)) < nearest {
+                    nearest = nearest.min(self.metric.dist(p, c));
+                }
+            }
+            nearest
         };
         // The scan's arithmetic, operation for operation.
         let peer_term = if nearest.is_finite() {
