@@ -160,9 +160,42 @@ pub fn shortest(from: &Pose, to: Point, r: f64) -> Path {
     best.expect("one turn circle always leaves the target outside")
 }
 
-/// Length of [`shortest`].
+/// Length of [`shortest`], bit for bit, computed with less work: the
+/// minimum of the same candidate lengths, each by the same arithmetic,
+/// taken on the target's side first, skipping a turn-then-straight
+/// candidate whose straight leg alone already reaches the minimum (its
+/// length `r·arc + leg` cannot be below `leg`). The minimum of a set does
+/// not depend on the order it is taken in. The distance policies call
+/// this for every cell and peer; the controller flies [`shortest`].
 pub fn length(from: &Pose, to: Point, r: f64) -> f64 {
-    shortest(from, to, r).length
+    let straight = from.pos.dist(to);
+    if r <= 0.0 || straight == 0.0 {
+        return straight;
+    }
+    // What `circle_centre` computes, with one `sin_cos` for both sides.
+    let (sin, cos) = from.heading.sin_cos();
+    let left = cos * (to.y - from.pos.y) - sin * (to.x - from.pos.x) >= 0.0;
+    let sides = if left { [1.0, -1.0] } else { [-1.0, 1.0] };
+    let mut best = f64::INFINITY;
+    for s in sides {
+        let c = Point::new(from.pos.x - s * r * sin, from.pos.y + s * r * cos);
+        let d = c.dist(to);
+        if d < r * (1.0 - ON_CIRCLE_EPS) {
+            continue; // no CS and no CC path on this side
+        }
+        let leg = (d * d - r * r).max(0.0).sqrt();
+        if leg < best {
+            let leave = angle_of(c, to) - s * leg.atan2(r);
+            let start = from.heading - s * FRAC_PI_2;
+            best = best.min(r * arc_angle(s, start, leave) + leg);
+        }
+        if d <= 3.0 * r {
+            for p in turn_turn(from, to, s, r) {
+                best = best.min(p.length);
+            }
+        }
+    }
+    best
 }
 
 #[cfg(test)]
@@ -291,6 +324,24 @@ mod tests {
     }
 
     proptest! {
+        /// `length` is `shortest`'s length bit for bit, also on the turn
+        /// circles, dead ahead and dead astern.
+        #[test]
+        fn length_is_the_shortest_paths_length((p, t, r) in pose_and_target(), k in 0u8..4) {
+            let t = match k {
+                0 => t,
+                1 => {
+                    // On the left turn circle, towards `t`.
+                    let c = circle_centre(&p, 1.0, r);
+                    let d = c.dist(t).max(1e-12);
+                    Point::new(c.x + r * (t.x - c.x) / d, c.y + r * (t.y - c.y) / d)
+                }
+                2 => Point::new(p.pos.x + 3.0 * p.heading.cos(), p.pos.y + 3.0 * p.heading.sin()),
+                _ => Point::new(p.pos.x - 3.0 * p.heading.cos(), p.pos.y - 3.0 * p.heading.sin()),
+            };
+            prop_assert_eq!(length(&p, t, r).to_bits(), shortest(&p, t, r).length.to_bits());
+        }
+
         #[test]
         fn never_shorter_than_the_straight_line((p, t, r) in pose_and_target()) {
             prop_assert!(length(&p, t, r) >= p.pos.dist(t) - 1e-9);

@@ -158,9 +158,16 @@ impl PeerIndex {
     /// least distance to the box (∞ without peers): with `f` a peer's
     /// greatest flyable length to the box, an upper bound on every
     /// centre's nearest flyable length.
-    pub fn nearest_by(&self, span: &Span, f: impl Fn(usize) -> f64) -> f64 {
+    /// `f` is given the least so far, which it may return for a peer that
+    /// cannot go below it.
+    pub fn nearest_by(&self, span: &Span, f: impl Fn(usize, f64) -> f64) -> f64 {
         let mut best = f64::INFINITY;
-        self.rings(span, &mut best, |b, k| *b = b.min(f(k)), |b, lb| lb > *b);
+        self.rings(
+            span,
+            &mut best,
+            |b, k| *b = b.min(f(k, *b)),
+            |b, lb| lb > *b,
+        );
         best
     }
 

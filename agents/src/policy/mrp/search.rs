@@ -107,8 +107,17 @@ impl<M: Metric> MrpValue<'_, M> {
             self.metric.upper(self.index.nearest_max(span))
         } else {
             let (m, poses) = (self.metric, self.poses);
-            self.index
-                .nearest_by(span, |k| m.upper_over(&poses[k], span))
+            // A peer whose line to the box's far corner already reaches
+            // the least bound so far cannot lower it (its flyable bound is
+            // at least that line); leaving it out keeps a valid bound.
+            self.index.nearest_by(span, |k, best| {
+                let p = &poses[k];
+                if span.max_dist(p.pos) * (1.0 - 1e-9) >= best {
+                    best
+                } else {
+                    m.upper_over(p, span)
+                }
+            })
         }
     }
 
@@ -134,13 +143,18 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
     }
 
     fn enter_leaf(&mut self, _b: &CellBox, span: &Span) {
-        self.leaf_peer = self.peer_bound(span);
         self.near.clear();
         if self.index.is_empty() {
+            self.leaf_peer = 0.0;
             return;
         }
         // Every cell's nearest peer is at most `reach` away in a line.
         let u = self.nearest_upper(span);
+        self.leaf_peer = if self.w.w1 >= 0.0 {
+            self.w.w1 * u
+        } else {
+            self.peer_bound(span)
+        };
         let reach = if M::STRAIGHT {
             u
         } else {
