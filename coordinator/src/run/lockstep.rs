@@ -208,3 +208,31 @@ pub fn drive_agent<L: AgentLink>(
         // a sample the world has not read yet.
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+    use crate::transport::channel;
+
+    /// An agent whose answer comes after the world ended the run (the
+    /// world stopped waiting at the deadline, declaring it) ends cleanly:
+    /// the run's outcome already records it, and a closed link there is
+    /// no error of the run.
+    #[test]
+    fn an_answer_after_the_world_ended_is_not_an_error() {
+        let text = "ticks = 5\n[area]\nr_sensor = 0.1\n[uav]\ncount = 1\nspeed = 0.2\n[policy]\npolicy = \"target\"\n";
+        let sc = Scenario::parse(text, std::path::Path::new("late.toml")).unwrap();
+        let setup = sc.trial(&sc.variants()[0], 1, 0);
+        let plan = FailurePlan::new(&setup.failures, setup.uavs()).unwrap();
+        let (mut world, mut agents) = channel::link(1);
+        let tick = setup.new_world().tick_messages().remove(0);
+        world.send_tick(0, &encode(&tick)).unwrap();
+        // The world is gone before the agent answers: the tick is still
+        // delivered, the answer has nowhere to go.
+        drop(world);
+        let mut link = agents.remove(0);
+        let r = drive_agent(setup.agent(0), &plan, &mut link, Duration::from_secs(5));
+        assert!(r.is_ok(), "{r:?}");
+    }
+}

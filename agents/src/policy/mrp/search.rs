@@ -6,8 +6,10 @@
 //! the target policy bounds it, and the nearest-other term
 //! `w1·min_k d_kj` by the peers' spatial index ([`PeerIndex`]): with
 //! `w1 ≥ 0` by `w1` times the least, over peers, of their greatest
-//! straight-line distance to the box (flyable distances by their upper
-//! bound); with `w1 < 0` by the least distance of any peer to the box.
+//! distance to the box (straight-line, or for flyable distances each
+//! peer's bound over the box from its own pose and heading,
+//! [`crate::search::flyable`]); with `w1 < 0` by the least distance of
+//! any peer to the box.
 //!
 //! **The exact value.** A cell's nearest peer is among the peers whose
 //! least distance to the cell's leaf block is within the block's upper
