@@ -6,8 +6,10 @@
 //! the target policy bounds it, and the nearest-other term
 //! `w1·min_k d_kj` by the peers' spatial index ([`PeerIndex`]): with
 //! `w1 ≥ 0` by `w1` times the least, over peers, of their greatest
-//! straight-line distance to the box (flyable distances by their upper
-//! bound); with `w1 < 0` by the least distance of any peer to the box.
+//! distance to the box (straight-line, or for flyable distances each
+//! peer's bound over the box from its own pose and heading,
+//! [`crate::search::flyable`]); with `w1 < 0` by the least distance of
+//! any peer to the box.
 //!
 //! **The exact value.** A cell's nearest peer is among the peers whose
 //! least distance to the cell's leaf block is within the block's upper
@@ -98,6 +100,29 @@ impl<M: Metric> MrpValue<'_, M> {
         }
     }
 
+    /// At least the nearest peer's distance (by the metric) from every
+    /// point of the box: the straight line's `nearest_max`, or for a
+    /// flyable metric the least over peers of each one's bound over the
+    /// box from its own pose.
+    fn nearest_upper(&self, span: &Span) -> f64 {
+        if M::STRAIGHT {
+            self.metric.upper(self.index.nearest_max(span))
+        } else {
+            let (m, poses) = (self.metric, self.poses);
+            // A peer whose line to the box's far corner already reaches
+            // the least bound so far cannot lower it (its flyable bound is
+            // at least that line); leaving it out keeps a valid bound.
+            self.index.nearest_by(span, |k, best| {
+                let p = &poses[k];
+                if span.max_dist(p.pos) * (1.0 - 1e-9) >= best {
+                    best
+                } else {
+                    m.upper_over(p, span)
+                }
+            })
+        }
+    }
+
     /// At least `w1 · nearest` for every cell of the box (0 without peers,
     /// as the scan leaves the term out).
     fn peer_bound(&self, span: &Span) -> f64 {
@@ -105,7 +130,7 @@ impl<M: Metric> MrpValue<'_, M> {
             return 0.0;
         }
         if self.w.w1 >= 0.0 {
-            self.w.w1 * self.metric.upper(self.index.nearest_max(span))
+            self.w.w1 * self.nearest_upper(span)
         } else {
             self.w.w1 * self.metric.lower(self.index.nearest_min(span))
         }
@@ -120,21 +145,32 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
     }
 
     fn enter_leaf(&mut self, _b: &CellBox, span: &Span) {
-        self.leaf_peer = self.peer_bound(span);
         self.near.clear();
         if self.index.is_empty() {
+            self.leaf_peer = 0.0;
             return;
         }
         // Every cell's nearest peer is at most `reach` away in a line.
-        let u = self.index.nearest_max(span);
+        let u = self.nearest_upper(span);
+        self.leaf_peer = if self.w.w1 >= 0.0 {
+            self.w.w1 * u
+        } else {
+            self.peer_bound(span)
+        };
         let reach = if M::STRAIGHT {
             u
         } else {
-            // lower(s) <= upper(u) for the nearest peer's straight-line
-            // distance s; invert `lower` generously.
-            (self.metric.upper(u) + 1e-9) / (1.0 - 1e-9) * (1.0 + 1e-9) + 1e-9
+            // lower(s) <= u for the nearest peer's straight-line distance
+            // s; invert `lower` generously.
+            (u + 1e-9) / (1.0 - 1e-9) * (1.0 + 1e-9) + 1e-9
         };
         self.index.within(span, reach, self.near);
+        if !M::STRAIGHT {
+            // Closest to the leaf first, so that `exact` skips the most
+            // flyable lengths (the order changes no minimum).
+            let d = |k: &u32| span.min_dist(self.poses[*k as usize].pos);
+            self.near.sort_by(|a, b| d(a).total_cmp(&d(b)));
+        }
     }
 
     fn row_bounds(&mut self, y: u32, x0: u32, ages: &[f64], out: &mut [f64]) {
@@ -163,10 +199,18 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
                 .fold(f64::INFINITY, f64::min)
                 .sqrt()
         } else {
-            self.near
-                .iter()
-                .map(|&k| self.metric.dist(&self.poses[k as usize], c))
-                .fold(f64::INFINITY, f64::min)
+            // A flyable length is never below `lower` of the straight
+            // line, so a peer whose line already reaches the running
+            // minimum cannot lower it: its length is not computed. The
+            // minimum of the rest is the minimum of all, bit for bit.
+            let mut nearest = f64::INFINITY;
+            for &k in self.near.iter() {
+                let p = &self.poses[k as usize];
+                if self.metric.lower(p.pos.dist(c)) < nearest {
+                    nearest = nearest.min(self.metric.dist(p, c));
+                }
+            }
+            nearest
         };
         // The scan's arithmetic, operation for operation.
         let peer_term = if nearest.is_finite() {
