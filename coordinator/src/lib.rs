@@ -29,5 +29,17 @@ pub fn is_input_error(e: &anyhow::Error) -> bool {
             || c.is::<tune::TuneError>()
             || c.is::<sweep::SweepError>()
             || c.is::<sweep::set::SetError>()
+            || refused(c)
     })
+}
+
+/// A world refused an agent (scenario hash, protocol version, UAV id).
+#[cfg(feature = "zenoh")]
+fn refused(c: &(dyn std::error::Error + 'static)) -> bool {
+    c.is::<run::zenoh::JoinRefused>()
+}
+
+#[cfg(not(feature = "zenoh"))]
+fn refused(_: &(dyn std::error::Error + 'static)) -> bool {
+    false
 }

@@ -81,7 +81,7 @@ pub fn estimate(sc: &Scenario, trials: u32, parallel: usize, mode: RunMode) -> E
         .saturating_mul(ticks)
         .saturating_mul(16);
     let processes = match mode {
-        RunMode::Processes => at_once
+        RunMode::Processes | RunMode::Zenoh => at_once
             .saturating_mul(uavs + 1)
             .saturating_mul(PROCESS_BYTES),
         _ => 0,

@@ -15,6 +15,9 @@ use surveil_coordinator::sweep::{self, Source, SweepError, SweepOptions};
 use surveil_coordinator::tune::{TuneOptions, tune_scenario};
 use surveil_coordinator::{catalog, output};
 
+#[cfg(feature = "zenoh")]
+mod zenoh_cli;
+
 #[derive(Parser)]
 #[command(
     name = "surveil",
@@ -43,6 +46,16 @@ enum Command {
     /// One world or agent process of a processes-mode run (internal).
     #[command(hide = true)]
     Child(processes::ChildArgs),
+    /// Host a scenario's world for agents on other machines (zenoh).
+    #[cfg(feature = "zenoh")]
+    World(zenoh_cli::WorldArgs),
+    /// Fly one UAV of a world started with `surveil world` (zenoh).
+    #[cfg(feature = "zenoh")]
+    Agent(zenoh_cli::AgentArgs),
+    /// The world process of a zenoh-mode trial (internal).
+    #[cfg(feature = "zenoh")]
+    #[command(hide = true)]
+    ZenohWorld(surveil_coordinator::run::zenoh::WorldChildArgs),
 }
 
 #[derive(clap::Args)]
@@ -194,6 +207,10 @@ fn main() -> ExitCode {
     if let Command::Child(args) = &cli.command {
         return child(args);
     }
+    #[cfg(feature = "zenoh")]
+    if let Command::ZenohWorld(args) = cli.command {
+        return zenoh_cli::world_child(args, one_line);
+    }
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -252,6 +269,13 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
             Ok(())
         }
         Command::Bench(args) => bench(args),
+        #[cfg(feature = "zenoh")]
+        Command::World(args) => zenoh_cli::world(args),
+        #[cfg(feature = "zenoh")]
+        Command::Agent(args) => zenoh_cli::agent(args, one_line),
+        // Handled before dispatch; kept total for the match.
+        #[cfg(feature = "zenoh")]
+        Command::ZenohWorld(args) => surveil_coordinator::run::zenoh::world_child_main(&args),
     }
 }
 

@@ -1,10 +1,13 @@
-//! Run modes. There are three, and for one setup they must produce the
+//! Run modes. There are four, and for one setup they must produce the
 //! same [`TrialOutcome`] (metrics and events; only [`Timing`] differs):
 //! - [`inline`]: world and agents driven in one thread, message by message;
 //! - [`threads`]: the world and every agent on their own thread, talking
 //!   over crossbeam channels;
 //! - [`processes`]: one world process and one process per UAV, talking
-//!   over iceoryx2 shared memory.
+//!   over iceoryx2 shared memory;
+//! - `zenoh` (cargo feature `zenoh`): one world process and one process
+//!   per UAV, talking over zenoh on the network (the loopback here; other
+//!   hosts with `surveil world` / `surveil agent`).
 //!
 //! [`lockstep`] is the world-side loop the two concurrent modes share.
 
@@ -12,6 +15,8 @@ pub mod inline;
 pub mod lockstep;
 pub mod processes;
 pub mod threads;
+#[cfg(feature = "zenoh")]
+pub mod zenoh;
 
 use serde::{Deserialize, Serialize};
 use surveil_agents::{AgentConfig, PolicySpec};
@@ -31,6 +36,9 @@ pub enum RunMode {
     Threads,
     /// A process per agent and one for the world, iceoryx2.
     Processes,
+    /// A process per agent and one for the world, zenoh over TCP on the
+    /// loopback (needs the `zenoh` cargo feature).
+    Zenoh,
 }
 
 /// Runs one trial in `mode` (processes mode with default options).
@@ -39,6 +47,10 @@ pub fn run_trial(mode: RunMode, setup: &TrialSetup) -> Result<TrialOutcome, RunE
         RunMode::Inline => Ok(inline::try_run_trial(setup)?),
         RunMode::Threads => threads::run_trial(setup),
         RunMode::Processes => processes::run_trial(setup, &processes::ProcessOptions::default()),
+        #[cfg(feature = "zenoh")]
+        RunMode::Zenoh => zenoh::run_trial(setup, &zenoh::ZenohOptions::default()),
+        #[cfg(not(feature = "zenoh"))]
+        RunMode::Zenoh => Err(RunError::NotBuilt("zenoh")),
     }
 }
 
@@ -270,6 +282,9 @@ pub enum RunError {
     /// An agent thread panicked.
     #[error("agent thread {uav} panicked")]
     AgentPanic { uav: u32 },
+    /// The mode needs a cargo feature this build lacks.
+    #[error("this surveil was built without the `{0}` cargo feature")]
+    NotBuilt(&'static str),
     /// Something did not happen within its bound.
     #[error("timed out after {ms} ms waiting for {what}")]
     Timeout { what: String, ms: u64 },

@@ -78,11 +78,11 @@ impl Default for ProcessOptions {
 }
 
 /// Where a child's error line is handed to the coordinator.
-fn error_file(run_dir: &Path, tag: &str) -> PathBuf {
+pub(super) fn error_file(run_dir: &Path, tag: &str) -> PathBuf {
     run_dir.join(format!("error-{tag}"))
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
+pub(super) fn io(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     move |source| RunError::Io {
         path: path.to_path_buf(),
         source,
@@ -90,11 +90,11 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
 }
 
 /// One child of a trial, and how it ended once reaped.
-struct Kid {
+pub(super) struct Kid {
     /// `None` for the world, else the UAV.
-    uav: Option<u32>,
-    child: Child,
-    ended: Option<ExitStatus>,
+    pub(super) uav: Option<u32>,
+    pub(super) child: Child,
+    pub(super) ended: Option<ExitStatus>,
 }
 
 impl Kid {
@@ -107,7 +107,7 @@ impl Kid {
             .map_or("world".into(), |k| format!("UAV {k} agent"))
     }
 
-    fn reap(&mut self) -> Option<ExitStatus> {
+    pub(super) fn reap(&mut self) -> Option<ExitStatus> {
         if self.ended.is_none() {
             self.ended = self.child.try_wait().ok().flatten();
         }
@@ -116,7 +116,7 @@ impl Kid {
 
     /// The run error of this child having ended with `status` (`what`
     /// says when), with the error line it handed over, if any.
-    fn failure(&self, dir: &Path, what: &str, status: ExitStatus) -> RunError {
+    pub(super) fn failure(&self, dir: &Path, what: &str, status: ExitStatus) -> RunError {
         let pid = self.child.id();
         let mut detail = format!("pid {pid} {what} with {status}");
         if let Ok(line) = std::fs::read_to_string(error_file(dir, &self.tag())) {
@@ -130,9 +130,9 @@ impl Kid {
 }
 
 /// Children of one trial; dropping it kills and reaps whatever still runs.
-struct Children {
-    world: Option<Kid>,
-    agents: Vec<Kid>,
+pub(super) struct Children {
+    pub(super) world: Option<Kid>,
+    pub(super) agents: Vec<Kid>,
 }
 
 impl Drop for Children {
@@ -279,7 +279,7 @@ fn run_in(
 /// (the world would wait [`READY_TIMEOUT`] for it). Bounded by the
 /// longest a correct run can take: start-up plus every tick at its full
 /// deadline, plus a margin.
-fn wait_world(setup: &TrialSetup, kids: &mut Children, dir: &Path) -> Result<(), RunError> {
+pub(super) fn wait_world(setup: &TrialSetup, kids: &mut Children, dir: &Path) -> Result<(), RunError> {
     let ticks = setup.world.ticks.max(0) as u64;
     let bound = READY_TIMEOUT
         + Duration::from_millis(ticks.saturating_mul(setup.deadline_ms + 100))
@@ -317,7 +317,7 @@ fn wait_world(setup: &TrialSetup, kids: &mut Children, dir: &Path) -> Result<(),
 /// completed: the world declared each failed (it is in the outcome); this
 /// says why. A planned crash's `SIGKILL` is no failure. Printed here, as
 /// a warning, because the run itself succeeded.
-fn report_agent_failures(setup: &TrialSetup, kids: &Children, dir: &Path) {
+pub(super) fn report_agent_failures(setup: &TrialSetup, kids: &Children, dir: &Path) {
     use std::os::unix::process::ExitStatusExt;
     for a in &kids.agents {
         let (Some(uav), Some(status)) = (a.uav, a.ended) else {

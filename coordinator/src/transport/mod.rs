@@ -1,14 +1,17 @@
 //! Transports: how encoded messages travel between the world and the
-//! agents in the concurrent run modes. There are two:
+//! agents in the concurrent run modes. There are three:
 //! - [`channel`]: crossbeam channels between threads of one process;
-//! - [`iceoryx`]: iceoryx2 shared-memory services between processes.
+//! - [`iceoryx`]: iceoryx2 shared-memory services between processes;
+//! - `zenoh` (cargo feature `zenoh`): zenoh sessions over the network,
+//!   between hosts.
 //!
-//! Both carry opaque bytes made by `surveil_world::messages::codec`, so a
+//! All carry opaque bytes made by `surveil_world::messages::codec`, so a
 //! transport knows nothing of the message types. The lockstep protocol
 //! needs no wake-up for peer updates: an agent publishes `PeerUpdate(t)`
 //! before `Command(t)`, and the world publishes `Tick(t+1)` only after
 //! every `Command(t)`, so when `Tick(t+1)` arrives every `PeerUpdate(t)`
-//! is already waiting (both transports deliver a send before it returns).
+//! is already waiting (channels and iceoryx2 deliver a send before it returns; zenoh keeps
+//! the same order by relaying peer updates through the world).
 //!
 //! The conformance tests in `tests.rs` are written once and run for each
 //! backend.
@@ -16,7 +19,9 @@
 pub mod channel;
 pub mod iceoryx;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
+#[cfg(feature = "zenoh")]
+pub mod zenoh;
 
 use std::time::{Duration, Instant};
 use surveil_world::messages::UavId;
@@ -33,6 +38,9 @@ pub enum TransportError {
     /// An iceoryx2 call failed; `op` names what was attempted.
     #[error("iceoryx2 {op}: {detail}")]
     Iceoryx { op: String, detail: String },
+    /// A zenoh call failed; `op` names what was attempted.
+    #[error("zenoh {op}: {detail}")]
+    Zenoh { op: String, detail: String },
     /// The peers did not all connect within the bound.
     #[error("not all endpoints connected within {0:?}: {1}")]
     NotReady(Duration, String),

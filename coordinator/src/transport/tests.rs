@@ -66,6 +66,62 @@ impl Backend for Iceoryx {
     }
 }
 
+/// A world session listening on a free loopback port, agents connecting
+/// to it, every endpoint on a session of its own as on separate hosts.
+#[cfg(feature = "zenoh")]
+struct Zenoh;
+#[cfg(feature = "zenoh")]
+impl Backend for Zenoh {
+    type W = super::zenoh::ZenohWorld;
+    type A = super::zenoh::ZenohAgent;
+    fn make(n: usize) -> Made<Self::W, Self::A> {
+        let (session, endpoint) = zenoh_support::listening();
+        let run = super::zenoh::ZenohRun {
+            run_id: super::zenoh::run_id(),
+            trial: 0,
+            agents: n,
+        };
+        let world = super::zenoh::ZenohWorld::open(&session, &run, None).expect("world end");
+        let makers = (0..n)
+            .map(|k| {
+                let (run, endpoint) = (run.clone(), endpoint.clone());
+                Box::new(move || {
+                    let s = zenoh_support::connected(&endpoint);
+                    super::zenoh::ZenohAgent::open(&s, &run, k as UavId).expect("agent end")
+                }) as AgentMaker<Self::A>
+            })
+            .collect();
+        (world, makers, Box::new(session))
+    }
+}
+
+#[cfg(feature = "zenoh")]
+pub(crate) mod zenoh_support {
+    use std::time::Duration;
+
+    /// A session listening on `tcp/127.0.0.1:<free port>`, and that endpoint.
+    pub fn listening() -> (zenoh::Session, String) {
+        let mut last = None;
+        for _ in 0..5 {
+            let port = std::net::TcpListener::bind("127.0.0.1:0")
+                .and_then(|l| l.local_addr())
+                .expect("a free port")
+                .port();
+            let endpoint = format!("tcp/127.0.0.1:{port}");
+            match crate::transport::zenoh::open(std::slice::from_ref(&endpoint), &[], Duration::ZERO) {
+                Ok(s) => return (s, endpoint),
+                Err(e) => last = Some(e),
+            }
+        }
+        panic!("cannot listen on a free port: {}", last.expect("tried"));
+    }
+
+    pub fn connected(endpoint: &str) -> zenoh::Session {
+        crate::transport::zenoh::open(&[], &[endpoint.to_string()], Duration::from_secs(10))
+            .expect("connects")
+    }
+}
+
 /// Runs `agent(uav, link)` on one thread per agent and `world(link)` here.
 fn run<B: Backend>(
     n: usize,
@@ -298,3 +354,5 @@ macro_rules! conformance {
 
 conformance!(channels, Channels);
 conformance!(iceoryx, Iceoryx);
+#[cfg(feature = "zenoh")]
+conformance!(zenoh, Zenoh);
