@@ -175,6 +175,9 @@ struct BenchArgs {
     /// Skip works with more UAVs than this.
     #[arg(long)]
     max_uavs: Option<u32>,
+    /// Leave out the table of run modes (threads, processes, zenoh).
+    #[arg(long)]
+    no_modes: bool,
 }
 
 #[derive(clap::Args)]
@@ -341,16 +344,25 @@ fn bench(args: BenchArgs) -> anyhow::Result<()> {
         numpy: args.numpy,
         numpy_script: Some(args.numpy_script),
         max_uavs: args.max_uavs,
+        no_modes: args.no_modes,
     };
-    let rows = bench::run(&opts, &mut std::io::stdout())?;
-    let differ: Vec<String> = rows
+    let report = bench::run(&opts, &mut std::io::stdout())?;
+    let mut differ: Vec<String> = report
+        .rows
         .iter()
         .filter(|r| r.identical() == Some(false))
         .map(|r| r.work.label())
         .collect();
+    differ.extend(
+        report
+            .modes
+            .iter()
+            .filter(|m| !m.identical)
+            .map(|m| format!("{:?} mode, {} UAVs", m.mode, m.uavs)),
+    );
     anyhow::ensure!(
         differ.is_empty(),
-        "pruned and plain decisions differ: {}",
+        "decisions differ (pruned against plain, or a mode against inline): {}",
         differ.join("; ")
     );
     Ok(())

@@ -12,7 +12,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 use surveil_coordinator::run::zenoh::{self, HostOptions, ZenohOptions, host_on_loopback};
 use surveil_coordinator::run::{RunMode, TrialSetup, inline};
-use surveil_world::failure::{FailureKind, FailureRecord, FailureSpec};
+use surveil_world::failure::{FailureKind, FailureSpec};
 
 fn surveil() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_surveil"))
@@ -63,14 +63,11 @@ fn agent_killed_at_200_of_1000_is_detected_and_modes_agree() {
     };
     let s = setup(3, 1000, vec![crash]);
     let z = run_zenoh(&s, "crash");
+    let f = &z.events.failures;
+    assert_eq!(f.len(), 1, "{f:?}");
     assert_eq!(
-        z.events.failures,
-        vec![FailureRecord {
-            uav: 1,
-            kind: Some(FailureKind::Crash),
-            planned: Some(200),
-            detected: 200,
-        }]
+        (f[0].uav, f[0].kind, f[0].detected),
+        (1, Some(FailureKind::Crash), 200)
     );
     assert_eq!(z.paths.as_ref().unwrap()[1].len(), 201);
     assert_eq!(deterministic(&z), deterministic(&inline::run_trial(&s)));

@@ -7,10 +7,12 @@
 //! UAV's end-of-tick position must agree bit for bit. It also reports the
 //! peak memory per map copy per cell, and (with `--numpy`) runs the
 //! numpy implementation of the same model beside the Rust one
-//! ([`numpy`]).
+//! ([`numpy`]), and times the concurrent run modes for 3 and 10 agents
+//! ([`modes`]).
 //!
 //! A run is timed from building its world and agents to its last tick.
 
+pub mod modes;
 pub mod numpy;
 
 use crate::run::TrialOutcome;
@@ -90,6 +92,8 @@ pub struct BenchOptions {
     pub numpy_script: Option<PathBuf>,
     /// Skip the works with more than this many UAVs.
     pub max_uavs: Option<u32>,
+    /// Skip the run-mode table ([`modes`]).
+    pub no_modes: bool,
 }
 
 /// One timed run.
@@ -170,8 +174,25 @@ pub fn map_bytes(side: u32) -> u64 {
     surveil_world::AgeMap::bytes_for(side, side)
 }
 
-/// Runs the works, printing a line per work as it finishes.
-pub fn run(opts: &BenchOptions, out: &mut dyn Write) -> anyhow::Result<Vec<Row>> {
+/// What `surveil bench` measured.
+#[derive(Clone, Debug)]
+pub struct Report {
+    pub rows: Vec<Row>,
+    pub modes: Vec<modes::ModeRow>,
+}
+
+/// Runs the works, printing a line per work as it finishes, then the
+/// run-mode table.
+pub fn run(opts: &BenchOptions, out: &mut dyn Write) -> anyhow::Result<Report> {
+    let rows = run_works(opts, out)?;
+    let modes = match opts.no_modes {
+        true => vec![],
+        false => modes::run(opts.quick, opts.max_uavs, out)?,
+    };
+    Ok(Report { rows, modes })
+}
+
+fn run_works(opts: &BenchOptions, out: &mut dyn Write) -> anyhow::Result<Vec<Row>> {
     writeln!(
         out,
         "{:<26} {:>6} {:>14} {:>14} {:>9}  decisions",

@@ -279,7 +279,11 @@ fn run_in(
 /// (the world would wait [`READY_TIMEOUT`] for it). Bounded by the
 /// longest a correct run can take: start-up plus every tick at its full
 /// deadline, plus a margin.
-pub(super) fn wait_world(setup: &TrialSetup, kids: &mut Children, dir: &Path) -> Result<(), RunError> {
+pub(super) fn wait_world(
+    setup: &TrialSetup,
+    kids: &mut Children,
+    dir: &Path,
+) -> Result<(), RunError> {
     let ticks = setup.world.ticks.max(0) as u64;
     let bound = READY_TIMEOUT
         + Duration::from_millis(ticks.saturating_mul(setup.deadline_ms + 100))

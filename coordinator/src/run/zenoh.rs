@@ -11,7 +11,7 @@
 //!
 //! `surveil world SCENARIO --listen ...` ([`serve_scenario`]) hosts a whole
 //! scenario, one trial after another, for agents started by hand
-//! ([`join::run_agent`]); see `docs/multi-host.md`.
+//! ([`join::run_agent`]); see the README, "Running a swarm across machines".
 
 mod host;
 pub mod join;
@@ -20,7 +20,9 @@ pub use host::{Host, HostOptions};
 pub use join::{AgentError, AgentOptions, JoinRefused, PROTOCOL, run_agent, scenario_hash};
 
 use super::lockstep::READY_TIMEOUT;
-use super::processes::{Children, Kid, READY_FILE, error_file, io, report_agent_failures, wait_world};
+use super::processes::{
+    Children, Kid, READY_FILE, error_file, io, report_agent_failures, wait_world,
+};
 use super::{RunError, RunMode, TrialOutcome, TrialSetup};
 use crate::experiment::{RunOptions, RunResults, run_scenario_with};
 use crate::scenario::Scenario;
@@ -119,8 +121,10 @@ fn run_in(setup: &TrialSetup, opts: &ZenohOptions, dir: &Path) -> Result<TrialOu
     let endpoint = wait_endpoint(dir, &mut kids)?;
     for k in 0..setup.uavs() as u32 {
         let args = ["agent", "--connect", &endpoint, "--uav", &k.to_string()];
-        kids.agents
-            .push(spawn(Some(k), args.iter().map(|s| s.to_string()).collect())?);
+        kids.agents.push(spawn(
+            Some(k),
+            args.iter().map(|s| s.to_string()).collect(),
+        )?);
     }
     wait_world(setup, &mut kids, dir)?;
     let grace = Instant::now() + opts.exit_grace;

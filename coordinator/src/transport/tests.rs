@@ -108,7 +108,11 @@ pub(crate) mod zenoh_support {
                 .expect("a free port")
                 .port();
             let endpoint = format!("tcp/127.0.0.1:{port}");
-            match crate::transport::zenoh::open(std::slice::from_ref(&endpoint), &[], Duration::ZERO) {
+            match crate::transport::zenoh::open(
+                std::slice::from_ref(&endpoint),
+                &[],
+                Duration::ZERO,
+            ) {
                 Ok(s) => return (s, endpoint),
                 Err(e) => last = Some(e),
             }

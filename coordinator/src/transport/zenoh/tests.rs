@@ -36,7 +36,10 @@ fn agent(endpoint: &str, run: &ZenohRun, k: UavId, tag: u8) {
         // By tick r the peer's r updates are all here (its update of
         // tick r too, if it answered first).
         heard += peers.len();
-        assert!(heard >= rounds, "agent {k} of run {tag}: {heard} updates by tick {rounds}");
+        assert!(
+            heard >= rounds,
+            "agent {k} of run {tag}: {heard} updates by tick {rounds}"
+        );
         a.broadcast(&[tag]).unwrap();
         let mut cmd = vec![tag, k as u8];
         cmd.extend_from_slice(&tick);
