@@ -61,10 +61,10 @@ pub struct AgentArgs {
     #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u64).range(1..86_400))]
     wait: u64,
     /// The coordinator's pid, for agents it starts (internal).
-    #[arg(long, hide = true, requires = "run_dir")]
+    #[arg(long, hide = true)]
     parent: Option<u32>,
     /// The coordinator's run directory, for agents it starts (internal).
-    #[arg(long, hide = true, requires = "parent")]
+    #[arg(long, hide = true)]
     run_dir: Option<PathBuf>,
 }
 

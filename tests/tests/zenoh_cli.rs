@@ -29,17 +29,21 @@ fn free_endpoint() -> String {
     format!("tcp/127.0.0.1:{}", l.local_addr().unwrap().port())
 }
 
-fn summary(scenario: &Path, mode: &str, out: &Path) -> Vec<u8> {
-    let status = Command::new(surveil_bin())
+/// `surveil run SCENARIO --trials 2 --mode MODE --json`: its stdout.
+fn summary(scenario: &Path, mode: &str) -> Vec<u8> {
+    let out = Command::new(surveil_bin())
         .arg("run")
         .arg(scenario)
-        .args(["--mode", mode, "--quiet", "--trials", "2", "--out"])
-        .arg(out)
-        .stdout(Stdio::null())
-        .status()
+        .args(["--mode", mode, "--trials", "2", "--json"])
+        .stdin(Stdio::null())
+        .output()
         .unwrap();
-    assert!(status.success(), "surveil run --mode {mode} failed");
-    std::fs::read(out.join("summary.json")).unwrap()
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success(),
+        "surveil run --mode {mode} failed: {err}"
+    );
+    out.stdout
 }
 
 fn world(scenario: &Path, endpoint: &str, extra: &[&str]) -> Child {
@@ -78,16 +82,44 @@ fn one_line_exit_2(out: &Output, needle: &str) {
     assert!(err.contains(needle), "{needle:?} not in {err}");
 }
 
+/// The shape of `experiments/failures/table1-5-*.toml`, small: MRP and
+/// SD, a crash that SD re-plans around, 30 % of peer updates lost.
+const FAILURES_AND_LOSS: &str = r#"name = "zenoh-it"
+seed = 2008
+trials = 1
+ticks = 300
+warmup = 100
+[area]
+r_sensor = 0.05
+[uav]
+count = 3
+speed = 0.1
+start = "random"
+[[variants]]
+name = "mrp"
+policy = { policy = "mrp" }
+[[variants]]
+name = "sd"
+policy = { policy = "sd" }
+[[failures]]
+uav = 2
+tick = 120
+kind = "crash"
+[comms]
+loss = { model = "iid", rate = 0.3 }
+"#;
+
 #[test]
-fn mode_zenoh_writes_the_summary_of_inline() {
+fn mode_zenoh_prints_the_summary_of_inline_with_a_crash_and_loss() {
     let dir = scratch("zenoh-mode");
-    let sc = scenario(
-        &dir,
-        400,
-        "[[failures]]\nuav = 2\ntick = 100\nkind = \"crash\"\n",
+    let sc = dir.join("failures-and-loss.toml");
+    std::fs::write(&sc, FAILURES_AND_LOSS).unwrap();
+    let inline = summary(&sc, "inline");
+    let zenoh = summary(&sc, "zenoh");
+    assert_eq!(
+        String::from_utf8_lossy(&zenoh),
+        String::from_utf8_lossy(&inline)
     );
-    let inline = summary(&sc, "inline", &dir.join("inline"));
-    assert_eq!(summary(&sc, "zenoh", &dir.join("zenoh")), inline);
 }
 
 #[test]
