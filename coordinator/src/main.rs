@@ -15,6 +15,9 @@ use surveil_coordinator::sweep::{self, Source, SweepError, SweepOptions};
 use surveil_coordinator::tune::{TuneOptions, tune_scenario};
 use surveil_coordinator::{catalog, output};
 
+#[cfg(feature = "zenoh")]
+mod zenoh_cli;
+
 #[derive(Parser)]
 #[command(
     name = "surveil",
@@ -43,6 +46,16 @@ enum Command {
     /// One world or agent process of a processes-mode run (internal).
     #[command(hide = true)]
     Child(processes::ChildArgs),
+    /// Host a scenario's world for agents on other machines (zenoh).
+    #[cfg(feature = "zenoh")]
+    World(zenoh_cli::WorldArgs),
+    /// Fly one UAV of a world started with `surveil world` (zenoh).
+    #[cfg(feature = "zenoh")]
+    Agent(zenoh_cli::AgentArgs),
+    /// The world process of a zenoh-mode trial (internal).
+    #[cfg(feature = "zenoh")]
+    #[command(hide = true)]
+    ZenohWorld(surveil_coordinator::run::zenoh::WorldChildArgs),
 }
 
 #[derive(clap::Args)]
@@ -162,6 +175,9 @@ struct BenchArgs {
     /// Skip works with more UAVs than this.
     #[arg(long)]
     max_uavs: Option<u32>,
+    /// Leave out the table of run modes (threads, processes, zenoh).
+    #[arg(long)]
+    no_modes: bool,
 }
 
 #[derive(clap::Args)]
@@ -193,6 +209,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Command::Child(args) = &cli.command {
         return child(args);
+    }
+    #[cfg(feature = "zenoh")]
+    if let Command::ZenohWorld(args) = cli.command {
+        return zenoh_cli::world_child(args, one_line);
     }
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -252,6 +272,13 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
             Ok(())
         }
         Command::Bench(args) => bench(args),
+        #[cfg(feature = "zenoh")]
+        Command::World(args) => zenoh_cli::world(args),
+        #[cfg(feature = "zenoh")]
+        Command::Agent(args) => zenoh_cli::agent(args, one_line),
+        // Handled before dispatch; kept total for the match.
+        #[cfg(feature = "zenoh")]
+        Command::ZenohWorld(args) => surveil_coordinator::run::zenoh::world_child_main(&args),
     }
 }
 
@@ -317,16 +344,25 @@ fn bench(args: BenchArgs) -> anyhow::Result<()> {
         numpy: args.numpy,
         numpy_script: Some(args.numpy_script),
         max_uavs: args.max_uavs,
+        no_modes: args.no_modes,
     };
-    let rows = bench::run(&opts, &mut std::io::stdout())?;
-    let differ: Vec<String> = rows
+    let report = bench::run(&opts, &mut std::io::stdout())?;
+    let mut differ: Vec<String> = report
+        .rows
         .iter()
         .filter(|r| r.identical() == Some(false))
         .map(|r| r.work.label())
         .collect();
+    differ.extend(
+        report
+            .modes
+            .iter()
+            .filter(|m| !m.identical)
+            .map(|m| format!("{:?} mode, {} UAVs", m.mode, m.uavs)),
+    );
     anyhow::ensure!(
         differ.is_empty(),
-        "pruned and plain decisions differ: {}",
+        "decisions differ (pruned against plain, or a mode against inline): {}",
         differ.join("; ")
     );
     Ok(())
