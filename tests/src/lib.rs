@@ -4,8 +4,9 @@
 //! `env!("CARGO_BIN_EXE_surveil")` exists only for tests of the package
 //! that owns the binary, so [`surveil_bin`] builds it instead (a no-op
 //! when up to date) with the cargo that runs the tests, with the profile
-//! the tests were built with (`test`, or `release` under `--release`), and
-//! returns `target/<profile dir>/surveil`.
+//! the tests were built with (`test`, or `release` under `--release`) and
+//! the `zenoh` feature when this crate has it, and returns
+//! `target/<profile dir>/surveil`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -35,6 +36,11 @@ pub fn surveil_bin() -> &'static Path {
         // The profile the tests were built with, so the build reuses their
         // artifacts instead of compiling every dependency again.
         cmd.args(["--profile", if release { "release" } else { "test" }]);
+        // The features the tests were built with (`--all-features` turns on
+        // this crate's `zenoh`), so the binary has the commands they run.
+        if cfg!(feature = "zenoh") {
+            cmd.args(["--features", "zenoh"]);
+        }
         let status = cmd.status().expect("running cargo build");
         assert!(status.success(), "cargo build of surveil failed");
         profile_dir.join("surveil")
