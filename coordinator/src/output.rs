@@ -133,6 +133,14 @@ const PATH_TICKS: usize = 2000;
 /// Points per curve in the pictures (the CSV keeps every tick).
 const CURVE_POINTS: usize = 1500;
 
+/// Every `step`-th value of a per-tick curve as `(tick, value)` points
+/// (the curve's index 0 is tick 1).
+fn thinned(curve: &[f64], step: usize) -> Vec<(f64, f64)> {
+    (curve.iter().enumerate().step_by(step))
+        .map(|(i, &m)| ((i + 1) as f64, m))
+        .collect()
+}
+
 /// Writes the run's pictures: the trial-averaged max-age curves against the
 /// lower bound (with a marker at each planned failure and partition),
 /// every trial's worst age, and the first trial's paths.
@@ -149,15 +157,7 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
         .variants
         .iter()
         .zip(&results.curves)
-        .map(|(v, (max, _))| {
-            let pts = max
-                .iter()
-                .enumerate()
-                .step_by(step)
-                .map(|(i, &m)| ((i + 1) as f64, m))
-                .collect();
-            (v.name.clone(), pts)
-        })
+        .map(|(v, (max, _))| (v.name.clone(), thinned(max, step)))
         .collect();
     let title = format!("{}: max age, mean of {} trial(s)", s.scenario, s.trials);
     // Planned failures and partitions, where the curve is expected to move.
@@ -180,15 +180,7 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
         .iter()
         .zip(&results.weighted)
         .filter(|(_, w)| !w.is_empty())
-        .map(|(v, w)| {
-            let pts = w
-                .iter()
-                .enumerate()
-                .step_by(step)
-                .map(|(i, &m)| ((i + 1) as f64, m))
-                .collect();
-            (v.name.clone(), pts)
-        })
+        .map(|(v, w)| (v.name.clone(), thinned(w, step)))
         .collect();
     if !weighted.is_empty() {
         let weighted_bound: Vec<(String, f64)> = (s.variants.iter())
