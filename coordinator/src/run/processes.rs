@@ -98,6 +98,23 @@ pub(super) struct Kid {
 }
 
 impl Kid {
+    /// Starts `cmd` (stdin closed) as the world (`uav` `None`) or an agent.
+    pub(super) fn start(cmd: &mut Command, uav: Option<u32>) -> Result<Kid, RunError> {
+        let role = if uav.is_some() { "agent" } else { "world" };
+        let child = cmd
+            .stdin(Stdio::null())
+            .spawn()
+            .map_err(|e| RunError::Child {
+                role: role.into(),
+                detail: format!("cannot start {}: {e}", cmd.get_program().to_string_lossy()),
+            })?;
+        Ok(Kid {
+            uav,
+            child,
+            ended: None,
+        })
+    }
+
     fn tag(&self) -> String {
         self.uav.map_or("world".into(), |k| format!("agent-{k}"))
     }
@@ -224,23 +241,13 @@ fn run_in(
     let me = std::process::id().to_string();
     let spawn = |uav: Option<u32>, extra: Vec<String>| -> Result<Kid, RunError> {
         let role = if uav.is_some() { "agent" } else { "world" };
-        let child = Command::new(&exe)
-            .args(["child", "--role", role, "--parent", &me, "--run-dir"])
+        let mut cmd = Command::new(&exe);
+        cmd.args(["child", "--role", role, "--parent", &me, "--run-dir"])
             .arg(dir)
             .args(extra)
             .env(PREFIX_ENV, &run.prefix)
-            .envs(opts.child_env.iter().map(|(k, v)| (k, v)))
-            .stdin(Stdio::null())
-            .spawn()
-            .map_err(|e| RunError::Child {
-                role: role.into(),
-                detail: format!("cannot start {}: {e}", exe.display()),
-            })?;
-        Ok(Kid {
-            uav,
-            child,
-            ended: None,
-        })
+            .envs(opts.child_env.iter().map(|(k, v)| (k, v)));
+        Kid::start(&mut cmd, uav)
     };
     let mut kids = Children {
         world: None,

@@ -27,7 +27,7 @@ use super::{RunError, RunMode, TrialOutcome, TrialSetup};
 use crate::experiment::{RunOptions, RunResults, run_scenario_with};
 use crate::scenario::Scenario;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 use std::time::{Duration, Instant};
 use surveil_world::failure::FailurePlan;
 
@@ -97,21 +97,10 @@ fn run_in(setup: &TrialSetup, opts: &ZenohOptions, dir: &Path) -> Result<TrialOu
     let me = std::process::id().to_string();
     let run_dir = dir.display().to_string();
     let spawn = |uav: Option<u32>, args: Vec<String>| -> Result<Kid, RunError> {
-        let role = if uav.is_some() { "agent" } else { "world" };
-        let child = Command::new(&exe)
-            .args(args)
-            .args(["--parent", &me, "--run-dir", &run_dir])
-            .stdin(Stdio::null())
-            .spawn()
-            .map_err(|e| RunError::Child {
-                role: role.into(),
-                detail: format!("cannot start {}: {e}", exe.display()),
-            })?;
-        Ok(Kid {
-            uav,
-            child,
-            ended: None,
-        })
+        let mut cmd = Command::new(&exe);
+        cmd.args(args)
+            .args(["--parent", &me, "--run-dir", &run_dir]);
+        Kid::start(&mut cmd, uav)
     };
     let mut kids = Children {
         world: None,
