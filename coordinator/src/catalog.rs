@@ -1,7 +1,8 @@
 //! The scenarios shipped inside the binary: the paper's experiments
-//! (`experiments/*.toml`, with the cyclic strategy's `cyclic-*` beside
-//! Table 1, the heterogeneous `fleet` and the `priorities` map) and the default that `surveil run` uses when no
-//! file is given.
+//! (`experiments/*.toml`) and those beyond it ([`BEYOND_PAPER`]: the
+//! cyclic strategy's `cyclic-*` beside Table 1, the heterogeneous `fleet`
+//! and the `priorities` map), and the default that `surveil run` uses
+//! when no file is given.
 
 use crate::scenario::{Scenario, ScenarioLoadError};
 use std::path::Path;
@@ -82,6 +83,17 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         include_str!("../../experiments/table2-10-15n.toml"),
     ),
 ];
+
+/// The shipped experiments that go beyond the paper (their descriptions
+/// say so): the cyclic strategy's, the heterogeneous fleet and the
+/// priority map. `surveil reproduce paper` leaves them out, `beyond`
+/// runs them, `all` runs both.
+pub const BEYOND_PAPER: &[&str] = &["cyclic-table1", "cyclic-crash", "fleet", "priorities"];
+
+/// True for one of the paper's own figures or tables.
+pub fn in_paper(name: &str) -> bool {
+    !BEYOND_PAPER.contains(&name)
+}
 
 /// The scenario `surveil run` runs without a file: the paper's Fig. 8
 /// setting (one UAV, 25×25 cells, lower bound 625).

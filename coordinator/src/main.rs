@@ -84,8 +84,9 @@ struct RunArgs {
 #[derive(clap::Args)]
 struct ReproduceArgs {
     /// Experiment or study name (see `surveil list`), a group such as
-    /// `table1`, `paper` (the paper's experiments), `studies`, or `all`
-    /// (both).
+    /// `table1`, `paper` (the paper's figures and tables), `beyond` (the
+    /// shipped experiments beyond the paper), `studies`, or `all` (every
+    /// experiment, then the studies).
     #[arg(default_value = "all")]
     name: String,
     /// Folder for the results (one sub-folder per experiment).

@@ -28,17 +28,26 @@ pub enum Reproducible {
     Study(&'static str),
 }
 
-/// What `name` stands for: `all` (the paper's experiments, then the
-/// studies), `paper`, `studies`, one experiment or study, or a group of
-/// experiments (`table1` is every `table1-*`).
+/// What `name` stands for: `all` (every shipped experiment, then the
+/// studies), `paper` (the paper's figures and tables), `beyond` (the
+/// experiments beyond the paper, [`catalog::BEYOND_PAPER`]), `studies`,
+/// one experiment or study, or a group of experiments (`table1` is every
+/// `table1-*`).
 pub fn select(name: &str) -> Result<Vec<Reproducible>, UnknownExperiment> {
-    let paper = catalog::EXPERIMENTS
+    let shipped = catalog::EXPERIMENTS
         .iter()
         .map(|(n, _)| Reproducible::Experiment(n));
+    let of = |paper: bool| {
+        catalog::EXPERIMENTS
+            .iter()
+            .filter(move |(n, _)| catalog::in_paper(n) == paper)
+            .map(|(n, _)| Reproducible::Experiment(n))
+    };
     let studies = study::names().map(Reproducible::Study);
     match name {
-        "all" => return Ok(paper.chain(studies).collect()),
-        "paper" => return Ok(paper.collect()),
+        "all" => return Ok(shipped.chain(studies).collect()),
+        "paper" => return Ok(of(true).collect()),
+        "beyond" => return Ok(of(false).collect()),
         "studies" => return Ok(studies.collect()),
         _ => {}
     }
@@ -57,7 +66,7 @@ pub fn select(name: &str) -> Result<Vec<Reproducible>, UnknownExperiment> {
         let names = catalog::EXPERIMENTS.iter().map(|(n, _)| *n);
         let known = names
             .chain(study::names())
-            .chain(["paper", "studies", "all"]);
+            .chain(["paper", "beyond", "studies", "all"]);
         return Err(UnknownExperiment {
             name: name.to_owned(),
             known: known.collect::<Vec<_>>().join(", "),
@@ -199,18 +208,50 @@ mod tests {
     }
 
     #[test]
-    fn all_is_the_paper_then_the_studies() {
+    fn all_is_every_experiment_then_the_studies() {
         let all = select("all").unwrap();
         let paper = select("paper").unwrap();
+        let beyond = select("beyond").unwrap();
         let studies = select("studies").unwrap();
-        assert_eq!(paper.len(), catalog::EXPERIMENTS.len());
-        assert!(
-            paper
-                .iter()
-                .all(|r| matches!(r, Reproducible::Experiment(_)))
+        assert_eq!(
+            paper.len() + beyond.len(),
+            catalog::EXPERIMENTS.len(),
+            "{paper:?} {beyond:?}"
         );
+        assert_eq!(beyond.len(), catalog::BEYOND_PAPER.len());
         assert!(!studies.is_empty());
         assert!(studies.iter().all(|r| matches!(r, Reproducible::Study(_))));
-        assert_eq!(all, [paper, studies].concat());
+        let experiments: Vec<_> = all
+            .iter()
+            .copied()
+            .filter(|r| matches!(r, Reproducible::Experiment(_)))
+            .collect();
+        assert_eq!(experiments.len(), catalog::EXPERIMENTS.len());
+        assert!(paper.iter().chain(&beyond).all(|r| experiments.contains(r)));
+        assert_eq!(all[experiments.len()..], studies[..]);
+    }
+
+    /// `paper` is what the descriptions call the paper's: each of its
+    /// experiments' descriptions starts with "Paper", each of `beyond`'s
+    /// with "Beyond the paper".
+    #[test]
+    fn the_paper_group_is_the_papers_own_experiments() {
+        for (r, lead) in select("paper")
+            .unwrap()
+            .into_iter()
+            .map(|r| (r, "Paper "))
+            .chain(
+                select("beyond")
+                    .unwrap()
+                    .into_iter()
+                    .map(|r| (r, "Beyond the paper")),
+            )
+        {
+            let Reproducible::Experiment(name) = r else {
+                panic!("{r:?}")
+            };
+            let d = catalog::scenario(name).unwrap().description.unwrap();
+            assert!(d.starts_with(lead), "{name}: {d}");
+        }
     }
 }

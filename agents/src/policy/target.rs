@@ -119,7 +119,7 @@ impl<M: Metric> TargetValue<M> {
 }
 
 impl<M: Metric> Valuation for TargetValue<M> {
-    fn node_bound(&mut self, _b: &CellBox, span: &Span, oldest: f64) -> f64 {
+    fn node_bound(&mut self, _b: &CellBox, span: &Span, oldest: f64, _theta: f64) -> f64 {
         let p = self.pose.pos;
         let own = self.own_bound(span.min_dist(p), span.max_dist(p));
         search::clamp_bound(oldest + own, oldest.abs() + own.abs())
@@ -140,7 +140,7 @@ impl<M: Metric> Valuation for TargetValue<M> {
         );
     }
 
-    fn exact(&mut self, x: u32, y: u32, age: f64, _k: usize) -> f64 {
+    fn exact(&mut self, x: u32, y: u32, age: f64, _theta: f64) -> f64 {
         let c: Point = self.grid.centre_of(x, y);
         (age + self.w0 * self.metric.dist(&self.pose, c)).max(0.0)
     }

@@ -127,6 +127,7 @@ pub fn best<V: Valuation>(q: &Query, v: &mut V, s: &mut Scratch) -> Option<Best>
         &root,
         &root.centres(q.grid),
         age_of(q, levels[top].get(0, 0)),
+        f64::NEG_INFINITY,
     );
     s.heap.push(Node {
         key,
@@ -151,15 +152,21 @@ pub fn best<V: Valuation>(q: &Query, v: &mut V, s: &mut Scratch) -> Option<Best>
         }
         let below = &levels[k - 1];
         push_children(q, &n, &mut s.heap, |b, ci, cj| {
-            let key = v.node_bound(b, &b.centres(q.grid), age_of(q, below.get(ci, cj)));
+            let oldest = age_of(q, below.get(ci, cj));
+            let key = v.node_bound(b, &b.centres(q.grid), oldest, theta);
             (key >= theta).then_some(key)
         });
     }
     resolve(q, s, best, theta)
 }
 
-/// Evaluates the cells of one leaf block: cheap bounds for a whole row,
-/// the exact value only where the bound reaches the window.
+/// Evaluates the cells of one leaf block: cheap bounds for the whole
+/// block, row by row, then the exact value of each cell whose bound
+/// reaches the threshold, the highest bound first (so the threshold
+/// rises before the weaker cells are reached; a full sort by bound was
+/// measured no faster), then id order. Every cell whose value reaches the
+/// final threshold is still evaluated, since its bound is at least its
+/// value.
 fn leaf<V: Valuation>(
     q: &Query,
     v: &mut V,
@@ -171,28 +178,34 @@ fn leaf<V: Valuation>(
     let b = node_box(q, 0, n.i, n.j);
     v.enter_leaf(&b, &b.centres(q.grid));
     let (nx, w) = (q.grid.nx, (b.x1 - b.x0) as usize);
-    s.ages.resize(w, 0.0);
-    s.bounds.resize(w, 0.0);
+    let cells = w * (b.y1 - b.y0) as usize;
+    s.ages.resize(cells, 0.0);
+    s.bounds.resize(cells, 0.0);
     let stored = q.map.stored();
-    for y in b.y0..b.y1 {
+    let base_age = (q.now - q.map.base()) as f64;
+    for (r, y) in (b.y0..b.y1).enumerate() {
         let row = &stored[(y * nx + b.x0) as usize..(y * nx + b.x1) as usize];
-        let base_age = (q.now - q.map.base()) as f64;
-        for (a, &st) in s.ages.iter_mut().zip(row) {
+        let ages = &mut s.ages[r * w..(r + 1) * w];
+        for (a, &st) in ages.iter_mut().zip(row) {
             // Exact: both are integers far below 2^53.
             *a = base_age - st as f64;
         }
-        v.row_bounds(y, b.x0, &s.ages, &mut s.bounds);
-        for k in 0..w {
-            if s.bounds[k] < *theta {
-                continue;
-            }
-            let val = v.exact(b.x0 + k as u32, y, s.ages[k], k);
-            if val >= *theta {
-                s.cands.push((val, y * nx + b.x0 + k as u32));
-                if val > *best {
-                    *best = val;
-                    *theta = val - WINDOW * tol(val);
-                }
+        v.row_bounds(y, b.x0, ages, &mut s.bounds[r * w..(r + 1) * w]);
+    }
+    // The cell of the highest bound first, then the rest in id order.
+    let first = (0..cells).fold(0, |m, i| if s.bounds[i] > s.bounds[m] { i } else { m });
+    let rest = (0..cells).filter(|&i| i != first);
+    for i in std::iter::once(first).chain(rest) {
+        if s.bounds[i] < *theta {
+            continue;
+        }
+        let (x, y) = (b.x0 + (i % w) as u32, b.y0 + (i / w) as u32);
+        let val = v.exact(x, y, s.ages[i], *theta);
+        if val >= *theta {
+            s.cands.push((val, y * nx + x));
+            if val > *best {
+                *best = val;
+                *theta = val - WINDOW * tol(val);
             }
         }
     }

@@ -80,8 +80,12 @@ pub struct Query<'a> {
 /// called with the region's cells only.
 pub trait Valuation {
     /// At least the value of every cell of `b` (centres spanning `span`)
-    /// whose age is at most `oldest`; never below 0.
-    fn node_bound(&mut self, b: &CellBox, span: &Span, oldest: f64) -> f64;
+    /// whose age is at most `oldest`; never below 0. `theta` is the
+    /// search's threshold (it only rises): a node whose bound is below it
+    /// is dropped, so any valid bound below `theta` may be returned in
+    /// place of a tighter one (a cheap bound first, the costly one only
+    /// when the cheap one reaches `theta`; the search is the same).
+    fn node_bound(&mut self, b: &CellBox, span: &Span, oldest: f64, theta: f64) -> f64;
 
     /// Called before the rows of a leaf block are evaluated.
     fn enter_leaf(&mut self, _b: &CellBox, _span: &Span) {}
@@ -91,8 +95,12 @@ pub trait Valuation {
     fn row_bounds(&mut self, y: u32, x0: u32, ages: &[f64], out: &mut [f64]);
 
     /// The value of cell `(x, y)` of age `age`, bit for bit as the plain
-    /// scan computes it; `k` is its index in the last `row_bounds` call.
-    fn exact(&mut self, x: u32, y: u32, age: f64, k: usize) -> f64;
+    /// scan computes it (cells of the current leaf, in any order).
+    /// When that value is below `theta` (the search's threshold, which
+    /// only rises, so such a cell never counts), any value below `theta`
+    /// may be returned instead: a valuation may stop computing as soon
+    /// as it knows the cell cannot reach `theta`.
+    fn exact(&mut self, x: u32, y: u32, age: f64, theta: f64) -> f64;
 }
 
 /// `max(raw, 0)` for a bound, with a relative margin for rounding.

@@ -138,10 +138,21 @@ impl<M: Metric> MrpValue<'_, M> {
 }
 
 impl<M: Metric> Valuation for MrpValue<'_, M> {
-    fn node_bound(&mut self, _b: &CellBox, span: &Span, oldest: f64) -> f64 {
+    fn node_bound(&mut self, _b: &CellBox, span: &Span, oldest: f64, theta: f64) -> f64 {
         let own = self.own_bound(span);
-        let peer = self.peer_bound(span);
-        search::clamp_bound(oldest + own + peer, oldest.abs() + own.abs() + peer.abs())
+        let bound = |peer: f64| {
+            search::clamp_bound(oldest + own + peer, oldest.abs() + own.abs() + peer.abs())
+        };
+        if !M::STRAIGHT && self.w.w1 >= 0.0 && !self.index.is_empty() {
+            // The pose-free bound of the nearest peer's flyable length
+            // first: when it already drops the node, the per-peer bounds
+            // (most of a search's cost) are not needed.
+            let loose = bound(self.w.w1 * self.metric.upper(self.index.nearest_max(span)));
+            if loose < theta {
+                return loose;
+            }
+        }
+        bound(self.peer_bound(span))
     }
 
     fn enter_leaf(&mut self, _b: &CellBox, span: &Span) {
@@ -189,9 +200,26 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
         );
     }
 
-    fn exact(&mut self, x: u32, y: u32, age: f64, _k: usize) -> f64 {
+    fn exact(&mut self, x: u32, y: u32, age: f64, theta: f64) -> f64 {
         let c: Point = self.grid.centre_of(x, y);
         let own = self.metric.dist(&self.pose, c);
+        // The scan's arithmetic, operation for operation: `(base + w1·n)
+        // .max(0)`, `w1·n` left out without peers. Rounding is monotone,
+        // so with `leaf_peer ≥ w1·n` the value is at most `(base +
+        // leaf_peer).max(0)`, and with `w1 ≥ 0` at most the value for any
+        // `n'` ≥ the nearest distance `n`: once either is below `theta`
+        // the cell cannot count and the rest is not computed (the search
+        // only needs values that reach `theta`, [`Valuation::exact`]).
+        let base = age + self.w.w0 * own;
+        let value = |n: f64| {
+            let peer_term = if n.is_finite() { self.w.w1 * n } else { 0.0 };
+            (base + peer_term).max(0.0)
+        };
+        // (`leaf_peer` with the rows' margin for rounding in the bound.)
+        let cap = self.leaf_peer + self.leaf_peer.abs() * 1e-12;
+        if (base + cap).max(0.0) < theta {
+            return f64::NEG_INFINITY;
+        }
         let nearest = if M::STRAIGHT {
             self.near
                 .iter()
@@ -203,22 +231,20 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
             // line, so a peer whose line already reaches the running
             // minimum cannot lower it: its length is not computed. The
             // minimum of the rest is the minimum of all, bit for bit.
+            let stop_early = self.w.w1 >= 0.0;
             let mut nearest = f64::INFINITY;
             for &k in self.near.iter() {
                 let p = &self.poses[k as usize];
                 if self.metric.lower(p.pos.dist(c)) < nearest {
                     nearest = nearest.min(self.metric.dist(p, c));
+                    if stop_early && value(nearest) < theta {
+                        return f64::NEG_INFINITY;
+                    }
                 }
             }
             nearest
         };
-        // The scan's arithmetic, operation for operation.
-        let peer_term = if nearest.is_finite() {
-            self.w.w1 * nearest
-        } else {
-            0.0
-        };
-        (age + self.w.w0 * own + peer_term).max(0.0)
+        value(nearest)
     }
 }
 
