@@ -104,8 +104,14 @@ pub fn turn_straight(from: &Pose, to: Point, s: f64, r: f64) -> Option<Path> {
 /// from the target (up to two solutions).
 pub fn turn_turn(from: &Pose, to: Point, s: f64, r: f64) -> impl Iterator<Item = Path> {
     let c1 = circle_centre(from, s, r);
-    let d1 = c1.dist(to);
     let start = from.heading - s * FRAC_PI_2;
+    turn_turn_on(c1, start, to, s, r)
+}
+
+/// [`turn_turn`] from the first circle's centre `c1` and the pose's angle
+/// `start` about it.
+fn turn_turn_on(c1: Point, start: f64, to: Point, s: f64, r: f64) -> impl Iterator<Item = Path> {
+    let d1 = c1.dist(to);
     // At most two solutions, kept on the stack: this runs for every cell
     // and peer of a flyable-distance decision.
     let (solutions, count) = if d1 < r * (1.0 - ON_CIRCLE_EPS) || d1 > 3.0 * r {
@@ -168,34 +174,73 @@ pub fn shortest(from: &Pose, to: Point, r: f64) -> Path {
 /// not depend on the order it is taken in. The distance policies call
 /// this for every cell and peer; the controller flies [`shortest`].
 pub fn length(from: &Pose, to: Point, r: f64) -> f64 {
-    let straight = from.pos.dist(to);
-    if r <= 0.0 || straight == 0.0 {
-        return straight;
+    Prepared::new(from, r).length(to)
+}
+
+/// A pose's turn circles, computed once for the lengths to many points
+/// ([`length`] is `Prepared::new(from, r).length(to)`).
+#[derive(Clone, Copy, Debug)]
+pub struct Prepared {
+    pos: Point,
+    sin: f64,
+    cos: f64,
+    r: f64,
+    /// Per side `[+1, −1]`: the circle's centre and the pose's angle
+    /// about it.
+    centre: [Point; 2],
+    start: [f64; 2],
+}
+
+impl Prepared {
+    pub fn new(from: &Pose, r: f64) -> Self {
+        // What `circle_centre` computes, with one `sin_cos` for both sides.
+        let (sin, cos) = from.heading.sin_cos();
+        let side = |s: f64| Point::new(from.pos.x - s * r * sin, from.pos.y + s * r * cos);
+        Prepared {
+            pos: from.pos,
+            sin,
+            cos,
+            r,
+            centre: [side(1.0), side(-1.0)],
+            start: [from.heading - FRAC_PI_2, from.heading + FRAC_PI_2],
+        }
     }
-    // What `circle_centre` computes, with one `sin_cos` for both sides.
-    let (sin, cos) = from.heading.sin_cos();
-    let left = cos * (to.y - from.pos.y) - sin * (to.x - from.pos.x) >= 0.0;
-    let sides = if left { [1.0, -1.0] } else { [-1.0, 1.0] };
-    let mut best = f64::INFINITY;
-    for s in sides {
-        let c = Point::new(from.pos.x - s * r * sin, from.pos.y + s * r * cos);
-        let d = c.dist(to);
-        if d < r * (1.0 - ON_CIRCLE_EPS) {
-            continue; // no CS and no CC path on this side
+
+    /// [`length`] to `to`.
+    pub fn length(&self, to: Point) -> f64 {
+        self.length_at(to, self.pos.dist(to))
+    }
+
+    /// [`length`] to `to`, given `straight = from.pos.dist(to)` (which the
+    /// caller has often computed already).
+    pub fn length_at(&self, to: Point, straight: f64) -> f64 {
+        let (r, sin, cos) = (self.r, self.sin, self.cos);
+        if r <= 0.0 || straight == 0.0 {
+            return straight;
         }
-        let leg = (d * d - r * r).max(0.0).sqrt();
-        if leg < best {
-            let leave = angle_of(c, to) - s * leg.atan2(r);
-            let start = from.heading - s * FRAC_PI_2;
-            best = best.min(r * arc_angle(s, start, leave) + leg);
-        }
-        if d <= 3.0 * r {
-            for p in turn_turn(from, to, s, r) {
-                best = best.min(p.length);
+        let left = cos * (to.y - self.pos.y) - sin * (to.x - self.pos.x) >= 0.0;
+        let sides = if left { [0, 1] } else { [1, 0] };
+        let mut best = f64::INFINITY;
+        for i in sides {
+            let s = if i == 0 { 1.0 } else { -1.0 };
+            let c = self.centre[i];
+            let d = c.dist(to);
+            if d < r * (1.0 - ON_CIRCLE_EPS) {
+                continue; // no CS and no CC path on this side
+            }
+            let leg = (d * d - r * r).max(0.0).sqrt();
+            if leg < best {
+                let leave = angle_of(c, to) - s * leg.atan2(r);
+                best = best.min(r * arc_angle(s, self.start[i], leave) + leg);
+            }
+            if d <= 3.0 * r {
+                for p in turn_turn_on(c, self.start[i], to, s, r) {
+                    best = best.min(p.length);
+                }
             }
         }
+        best
     }
-    best
 }
 
 #[cfg(test)]

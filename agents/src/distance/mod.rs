@@ -44,6 +44,13 @@ pub trait Metric: Copy {
     fn upper_over(&self, from: &Pose, span: &crate::search::Span) -> f64 {
         self.upper(span.max_dist(from.pos))
     }
+    /// What [`Metric::dist`] needs of a pose, computed once for many
+    /// points (nothing for the straight line).
+    type Prepared: Copy;
+    fn prepare(&self, from: &Pose) -> Self::Prepared;
+    /// `dist(from, to)` bit for bit, from `prepare(from)` and
+    /// `straight = from.pos.dist(to)`.
+    fn dist_at(&self, from: &Self::Prepared, to: Point, straight: f64) -> f64;
 }
 
 /// The straight line, as [`euclidean::Euclidean`] measures it.
@@ -59,6 +66,11 @@ impl Metric for Straight {
         straight
     }
     fn upper(&self, straight: f64) -> f64 {
+        straight
+    }
+    type Prepared = ();
+    fn prepare(&self, _from: &Pose) {}
+    fn dist_at(&self, _from: &(), _to: Point, straight: f64) -> f64 {
         straight
     }
 }
@@ -91,6 +103,13 @@ impl Metric for Flyable {
     fn upper_over(&self, from: &Pose, span: &crate::search::Span) -> f64 {
         let generic = self.upper(span.max_dist(from.pos));
         crate::search::flyable::upper_over(from, span, self.radius, generic)
+    }
+    type Prepared = surveil_world::dubins::Prepared;
+    fn prepare(&self, from: &Pose) -> Self::Prepared {
+        surveil_world::dubins::Prepared::new(from, self.radius)
+    }
+    fn dist_at(&self, from: &Self::Prepared, to: Point, straight: f64) -> f64 {
+        from.length_at(to, straight)
     }
 }
 

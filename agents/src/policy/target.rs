@@ -94,16 +94,19 @@ pub fn best_in<M: Metric>(q: &Query, w0: f64, m: M, s: &mut Scratch) -> Option<B
         w0,
         metric: m,
         pose: q.pose,
+        own: m.prepare(&q.pose),
         grid: *q.grid,
     };
     search::engine::best(q, &mut v, s)
 }
 
 /// `max(age + w0·d, 0)` for the search.
-pub struct TargetValue<M> {
+pub struct TargetValue<M: Metric> {
     pub w0: f64,
     pub metric: M,
     pub pose: Pose,
+    /// `metric.prepare(&pose)`.
+    pub own: M::Prepared,
     pub grid: Grid,
 }
 
@@ -142,7 +145,8 @@ impl<M: Metric> Valuation for TargetValue<M> {
 
     fn exact(&mut self, x: u32, y: u32, age: f64, _theta: f64) -> f64 {
         let c: Point = self.grid.centre_of(x, y);
-        (age + self.w0 * self.metric.dist(&self.pose, c)).max(0.0)
+        let straight = self.pose.pos.dist(c);
+        (age + self.w0 * self.metric.dist_at(&self.own, c, straight)).max(0.0)
     }
 }
 

@@ -53,6 +53,15 @@ impl CellBox {
     }
 }
 
+/// `√(dx² + dy²)` within a few ulps of `hypot` (far inside [`SLACK`]) at
+/// a fraction of its cost; `hypot` itself where the squares would lose
+/// precision to underflow (lengths below about 1e-150).
+#[inline]
+fn norm(dx: f64, dy: f64) -> f64 {
+    let s = dx * dx + dy * dy;
+    if s >= 1e-300 { s.sqrt() } else { dx.hypot(dy) }
+}
+
 /// An axis-aligned box of the plane, `lo ≤ hi` on both axes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Span {
@@ -66,15 +75,39 @@ impl Span {
     pub fn min_dist(&self, p: Point) -> f64 {
         let dx = (self.lo.x - p.x).max(0.0).max(p.x - self.hi.x);
         let dy = (self.lo.y - p.y).max(0.0).max(p.y - self.hi.y);
-        dx.hypot(dy) * (1.0 - SLACK)
+        norm(dx, dy) * (1.0 - SLACK)
     }
 
     /// Greatest straight-line distance from `p` to the box, never below
     /// any `p.dist(c)` for `c` inside it.
     pub fn max_dist(&self, p: Point) -> f64 {
+        let (dx, dy) = self.far_offsets(p);
+        norm(dx, dy) * (1.0 + SLACK)
+    }
+
+    /// The offsets from `p` to the box's farthest corner, per axis.
+    #[inline]
+    fn far_offsets(&self, p: Point) -> (f64, f64) {
         let dx = (p.x - self.lo.x).abs().max((self.hi.x - p.x).abs());
         let dy = (p.y - self.lo.y).abs().max((self.hi.y - p.y).abs());
-        dx.hypot(dy) * (1.0 + SLACK)
+        (dx, dy)
+    }
+
+    /// The square `dx² + dy²` under [`Span::max_dist`], which is
+    /// increasing in it ([`Span::max_dist_of2`] turns it into the same
+    /// value), so the least `max_dist` of many points takes one root.
+    #[inline]
+    pub fn max_dist2(&self, p: Point) -> f64 {
+        let (dx, dy) = self.far_offsets(p);
+        dx * dx + dy * dy
+    }
+
+    /// [`Span::max_dist`] of a point whose [`Span::max_dist2`] is `s`,
+    /// bit for bit; `None` where `max_dist` takes `hypot` instead (a
+    /// square below 1e-300).
+    #[inline]
+    pub fn max_dist_of2(s: f64) -> Option<f64> {
+        (s >= 1e-300).then(|| s.sqrt() * (1.0 + SLACK))
     }
 
     pub fn corners(&self) -> [Point; 4] {

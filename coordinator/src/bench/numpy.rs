@@ -13,6 +13,9 @@ use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use surveil_agents::search::SearchMode;
 
+/// Runs of each side per work; the fastest counts.
+const REPEATS: usize = 3;
+
 /// The script's default place, relative to the repository root.
 pub const DEFAULT_SCRIPT: &str = "experiments/baselines/numpy_mrp.py";
 
@@ -81,14 +84,25 @@ pub fn compare(opts: &BenchOptions, out: &mut dyn Write) -> anyhow::Result<()> {
             ticks,
             plain: false,
         };
-        let np = run_script(&script, &work)?;
-        let rust = time_run(&work.scenario(), SearchMode::Pruned);
+        // Each side REPEATS times, interleaved, the fastest of each kept:
+        // a shared machine only ever slows a run down.
+        let (mut np_s, mut rust_s) = (f64::INFINITY, f64::INFINITY);
+        let (mut np, mut rust) = (None, None);
+        for _ in 0..REPEATS {
+            let n = run_script(&script, &work)?;
+            np_s = np_s.min(n.seconds);
+            let r = time_run(&work.scenario(), SearchMode::Pruned);
+            rust_s = rust_s.min(r.seconds);
+            np.get_or_insert(n);
+            rust.get_or_insert(r);
+        }
+        let (np, rust) = (np.expect("REPEATS ≥ 1"), rust.expect("REPEATS ≥ 1"));
         let same = np.max_age == rust.outcome.series.max_age;
-        let np_rate = ticks as f64 / np.seconds.max(1e-12);
-        let rust_rate = rust.ticks_per_s(ticks);
+        let np_rate = ticks as f64 / np_s.max(1e-12);
+        let rust_rate = ticks as f64 / rust_s.max(1e-12);
         writeln!(
             out,
-            "numpy {}: {np_rate:.0} ticks/s; surveil {rust_rate:.0} ticks/s: {:.1}x; max-age series {}",
+            "numpy {}: {np_rate:.0} ticks/s; surveil {rust_rate:.0} ticks/s: {:.1}x (fastest of {REPEATS} each); max-age series {}",
             work.label(),
             rust_rate / np_rate,
             if same {

@@ -64,26 +64,33 @@ fn run<M: Metric>(q: &Query, w: MrpWeights, m: M, s: &mut MrpScratch) -> Option<
         poses,
         near,
     } = s;
+    // Nothing is allocated for the straight line (its `Prepared` is `()`).
+    let prepared: Vec<M::Prepared> = poses.iter().map(|p| m.prepare(p)).collect();
     let mut v = MrpValue {
         w,
         metric: m,
         pose: q.pose,
+        own: m.prepare(&q.pose),
         grid: *q.grid,
         index,
         poses,
+        prepared: &prepared,
         near,
         leaf_peer: 0.0,
     };
     search::engine::best(q, &mut v, scratch)
 }
 
-struct MrpValue<'a, M> {
+struct MrpValue<'a, M: Metric> {
     w: MrpWeights,
     metric: M,
     pose: Pose,
+    own: M::Prepared,
     grid: Grid,
     index: &'a PeerIndex,
     poses: &'a [Pose],
+    /// `metric.prepare` of each of `poses`.
+    prepared: &'a [M::Prepared],
     /// The peers that may be nearest to a cell of the current leaf.
     near: &'a mut Vec<u32>,
     /// The peer term's bound over the current leaf.
@@ -202,7 +209,7 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
 
     fn exact(&mut self, x: u32, y: u32, age: f64, theta: f64) -> f64 {
         let c: Point = self.grid.centre_of(x, y);
-        let own = self.metric.dist(&self.pose, c);
+        let own = self.metric.dist_at(&self.own, c, self.pose.pos.dist(c));
         // The scan's arithmetic, operation for operation: `(base + w1·n)
         // .max(0)`, `w1·n` left out without peers. Rounding is monotone,
         // so with `leaf_peer ≥ w1·n` the value is at most `(base +
@@ -234,9 +241,10 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
             let stop_early = self.w.w1 >= 0.0;
             let mut nearest = f64::INFINITY;
             for &k in self.near.iter() {
-                let p = &self.poses[k as usize];
-                if self.metric.lower(p.pos.dist(c)) < nearest {
-                    nearest = nearest.min(self.metric.dist(p, c));
+                let straight = self.poses[k as usize].pos.dist(c);
+                if self.metric.lower(straight) < nearest {
+                    let prepared = &self.prepared[k as usize];
+                    nearest = nearest.min(self.metric.dist_at(prepared, c, straight));
                     if stop_early && value(nearest) < theta {
                         return f64::NEG_INFINITY;
                     }
