@@ -32,7 +32,8 @@ which the bench's identical max-age series show did not happen.
 
 Input: one JSON object on stdin (side, cell, speed, ticks, w0, w1, starts =
 [[x, y, heading], ...]). Output: one JSON object on stdout: the wall time
-of the tick loop in seconds and the max age of every tick.
+of the tick loop in seconds, its CPU time, and the max age of every
+tick.
 """
 
 import json
@@ -226,10 +227,11 @@ def simulate(cfg):
 
 def main():
     cfg = json.load(sys.stdin)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     max_age = simulate(cfg)
     seconds = time.perf_counter() - start
-    json.dump({"seconds": seconds, "max_age": max_age}, sys.stdout)
+    cpu_seconds = time.process_time() - cpu
+    json.dump({"seconds": seconds, "cpu_seconds": cpu_seconds, "max_age": max_age}, sys.stdout)
 
 
 if __name__ == "__main__":

@@ -62,6 +62,13 @@ pub struct Scratch {
     cands: Vec<(f64, u32)>,
     ages: Vec<f64>,
     bounds: Vec<f64>,
+    /// The last answer: evaluated first in the next search (a reactive
+    /// policy's best cell seldom moves from one tick to the next), so
+    /// that the threshold starts high and most blocks are dropped
+    /// unopened. Only the amount of work depends on it, not the answer.
+    hint: Option<u32>,
+    /// The cell evaluated ahead of the search (not offered again).
+    seeded: Option<u32>,
 }
 
 /// The cells of node `(i, j)` of pyramid level `k` (0 = the leaf blocks),
@@ -115,6 +122,12 @@ fn age_of(q: &Query, stored: u32) -> f64 {
 /// dense to prove the answer from a part of the map (the caller then
 /// scans; never seen outside constructed cases).
 pub fn best<V: Valuation>(q: &Query, v: &mut V, s: &mut Scratch) -> Option<Best> {
+    let found = search(q, v, s);
+    s.hint = found.as_ref().map(|b| b.cell);
+    found
+}
+
+fn search<V: Valuation>(q: &Query, v: &mut V, s: &mut Scratch) -> Option<Best> {
     if !q.map.fits(q.grid) || q.region.is_empty() {
         return None;
     }
@@ -136,6 +149,22 @@ pub fn best<V: Valuation>(q: &Query, v: &mut V, s: &mut Scratch) -> Option<Best>
         j: 0,
     });
     let (mut best, mut theta) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    s.seeded = None;
+    if let Some(cell) = s.hint.filter(|&c| (c as usize) < q.grid.len()) {
+        let (x, y) = (cell % q.grid.nx, cell / q.grid.nx);
+        if q.region.contains(x, y) {
+            // The value any leaf would give it: an ordinary candidate.
+            let shift = levels[0].span_shift;
+            let b = node_box(q, 0, x >> shift, y >> shift);
+            v.enter_leaf(&b, &b.centres(q.grid));
+            let age = (q.now - q.map.base()) as f64 - q.map.stored()[cell as usize] as f64;
+            let val = v.exact(x, y, age, f64::NEG_INFINITY);
+            s.cands.push((val, cell));
+            s.seeded = Some(cell);
+            best = val;
+            theta = val - WINDOW * tol(val);
+        }
+    }
     while let Some(n) = s.heap.pop() {
         if n.key < theta {
             break;
@@ -200,6 +229,9 @@ fn leaf<V: Valuation>(
             continue;
         }
         let (x, y) = (b.x0 + (i % w) as u32, b.y0 + (i / w) as u32);
+        if s.seeded == Some(y * nx + x) {
+            continue; // already a candidate
+        }
         let val = v.exact(x, y, s.ages[i], *theta);
         if val >= *theta {
             s.cands.push((val, y * nx + x));

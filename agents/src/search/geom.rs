@@ -34,6 +34,10 @@ impl CellBox {
         self.x0 >= self.x1 || self.y0 >= self.y1
     }
 
+    pub fn contains(&self, x: u32, y: u32) -> bool {
+        (self.x0..self.x1).contains(&x) && (self.y0..self.y1).contains(&y)
+    }
+
     /// The part of `self` inside `other`.
     pub fn clip(&self, other: &CellBox) -> CellBox {
         CellBox {

@@ -99,8 +99,20 @@ pub struct BenchOptions {
 /// One timed run.
 #[derive(Clone, Debug)]
 pub struct Timed {
+    /// Wall time.
     pub seconds: f64,
+    /// CPU time of the running thread (the run is single-threaded): what
+    /// a loaded machine does not inflate as much as the wall time.
+    pub cpu_seconds: f64,
     pub outcome: TrialOutcome,
+}
+
+/// CPU time of the calling thread, in seconds.
+pub fn thread_cpu_seconds() -> f64 {
+    use nix::time::{ClockId, clock_gettime};
+    clock_gettime(ClockId::CLOCK_THREAD_CPUTIME_ID)
+        .map(|t| t.tv_sec() as f64 + t.tv_nsec() as f64 * 1e-9)
+        .unwrap_or(f64::NAN)
 }
 
 impl Timed {
@@ -115,10 +127,11 @@ pub fn time_run(sc: &Scenario, search: SearchMode) -> Timed {
     let v = sc.variant_with(&v.name, &v.policy.clone().with_search(search));
     let mut setup = sc.trial(&v, sc.seed, 0);
     setup.record_paths = true;
-    let start = Instant::now();
+    let (start, cpu) = (Instant::now(), thread_cpu_seconds());
     let outcome = inline::try_run_trial(&setup).expect("no failures planned");
     Timed {
         seconds: start.elapsed().as_secs_f64(),
+        cpu_seconds: thread_cpu_seconds() - cpu,
         outcome,
     }
 }

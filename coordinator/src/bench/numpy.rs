@@ -24,6 +24,8 @@ pub const DEFAULT_SCRIPT: &str = "experiments/baselines/numpy_mrp.py";
 pub struct NumpyRun {
     /// Wall time of its tick loop.
     pub seconds: f64,
+    /// CPU time of its process over the same loop.
+    pub cpu_seconds: f64,
     /// Max age per tick, index `i` = tick `i + 1`, as `surveil` records it.
     pub max_age: Vec<i64>,
 }
@@ -86,25 +88,26 @@ pub fn compare(opts: &BenchOptions, out: &mut dyn Write) -> anyhow::Result<()> {
         };
         // Each side REPEATS times, interleaved, the fastest of each kept:
         // a shared machine only ever slows a run down.
-        let (mut np_s, mut rust_s) = (f64::INFINITY, f64::INFINITY);
+        let (mut np_s, mut rust_s) = ([f64::INFINITY; 2], [f64::INFINITY; 2]);
         let (mut np, mut rust) = (None, None);
         for _ in 0..REPEATS {
             let n = run_script(&script, &work)?;
-            np_s = np_s.min(n.seconds);
+            np_s = [np_s[0].min(n.seconds), np_s[1].min(n.cpu_seconds)];
             let r = time_run(&work.scenario(), SearchMode::Pruned);
-            rust_s = rust_s.min(r.seconds);
+            rust_s = [rust_s[0].min(r.seconds), rust_s[1].min(r.cpu_seconds)];
             np.get_or_insert(n);
             rust.get_or_insert(r);
         }
         let (np, rust) = (np.expect("REPEATS ≥ 1"), rust.expect("REPEATS ≥ 1"));
         let same = np.max_age == rust.outcome.series.max_age;
-        let np_rate = ticks as f64 / np_s.max(1e-12);
-        let rust_rate = ticks as f64 / rust_s.max(1e-12);
+        let rate = |s: f64| ticks as f64 / s.max(1e-12);
+        let (np_rate, rust_rate) = (rate(np_s[0]), rate(rust_s[0]));
         writeln!(
             out,
-            "numpy {}: {np_rate:.0} ticks/s; surveil {rust_rate:.0} ticks/s: {:.1}x (fastest of {REPEATS} each); max-age series {}",
+            "numpy {}: {np_rate:.0} ticks/s; surveil {rust_rate:.0} ticks/s: {:.1}x wall, {:.1}x CPU time (fastest of {REPEATS} each); max-age series {}",
             work.label(),
             rust_rate / np_rate,
+            np_s[1] / rust_s[1],
             if same {
                 "identical".to_owned()
             } else {

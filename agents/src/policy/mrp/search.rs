@@ -150,13 +150,21 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
         let bound = |peer: f64| {
             search::clamp_bound(oldest + own + peer, oldest.abs() + own.abs() + peer.abs())
         };
-        if !M::STRAIGHT && self.w.w1 >= 0.0 && !self.index.is_empty() {
-            // The pose-free bound of the nearest peer's flyable length
-            // first: when it already drops the node, the per-peer bounds
-            // (most of a search's cost) are not needed.
-            let loose = bound(self.w.w1 * self.metric.upper(self.index.nearest_max(span)));
+        if self.w.w1 >= 0.0 && !self.index.is_empty() {
+            // Cheap bounds first, each valid: when one already drops the
+            // node, the tighter ones (most of a search's cost) are not
+            // needed. One peer's greatest distance bounds the nearest's.
+            let one = self.metric.upper(span.max_dist(self.index.point(0)));
+            let loose = bound(self.w.w1 * one);
             if loose < theta {
                 return loose;
+            }
+            if !M::STRAIGHT {
+                // The pose-free bound of the nearest flyable length.
+                let loose = bound(self.w.w1 * self.metric.upper(self.index.nearest_max(span)));
+                if loose < theta {
+                    return loose;
+                }
             }
         }
         bound(self.peer_bound(span))
@@ -342,6 +350,8 @@ mod tests {
                 let plain = slow.best(&ctx);
                 prop_assert!(same(&pruned, &plain), "seed {seed}: pruned {pruned:?}, plain {plain:?}");
                 prop_assert!(same(&fast.best(&ctx), &plain));
+                // Again, starting from its own answer (the search's hint).
+                prop_assert!(same(&fast.best(&ctx), &plain), "seed {seed}: from its hint");
             }
         }
     }

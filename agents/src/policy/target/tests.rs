@@ -37,14 +37,18 @@ fn both(c: &crate::search::testkit::Case, pose: Pose, w0: f64, model: Model) -> 
         region: CellBox::of_grid(&c.grid),
     };
     let mut s = Scratch::default();
-    let fast = match model {
+    let mut search = || match model {
         Model::Straight(m) => best_in(&q, w0, m, &mut s),
         Model::Flyable(m) => best_in(&q, w0, m, &mut s),
     };
-    (
-        fast.expect("the search declined an ordinary case"),
-        p.scan(&ctx(c, pose)),
-    )
+    let fast = search().expect("the search declined an ordinary case");
+    // Again, starting from its own answer (the search's hint).
+    let again = search().expect("the search declined an ordinary case");
+    assert!(
+        same(&fast, &again),
+        "from its hint: {again:?}, first {fast:?}"
+    );
+    (fast, p.scan(&ctx(c, pose)))
 }
 
 proptest! {
