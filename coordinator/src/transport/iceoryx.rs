@@ -3,13 +3,24 @@
 //! Services of one run, every name under `surveil/<run id>/` so that two
 //! runs on one machine never see each other:
 //! - `tick/<k>`: world → agent `k`, one publisher, one subscriber;
-//! - `cmd/<k>`: agent `k` → world (one service per agent, so the world
-//!   can tell *which* agent died from its publisher count);
-//! - `peer`: every agent publishes, every agent subscribes;
+//! - `cmd/<k>`: agent `k` → world, its peer updates and its commands,
+//!   each sample tagged by its first byte (one service per agent, so the
+//!   world can tell *which* agent died from its publisher count);
+//! - `peer`: world → every agent: the peer updates of a step, relayed in
+//!   one sample (a bundle) published before the next step's ticks;
 //! - events `tick-ready` (world wakes all agents once per step) and
 //!   `cmd-ready` (each agent wakes the world after its command). Peer
 //!   updates need no event: see the lockstep argument in the module
 //!   above.
+//!
+//! The world relays peer updates, as it does over zenoh, because iceoryx2
+//! connects every publisher of a service to every subscriber, each pair
+//! with shared memory of its own: agents publishing to one another would
+//! make n² connections (10⁴ at 100 agents, set up during tick 0 and torn
+//! down, slowly, at the end), where the relay makes 3n. The order stays
+//! the lockstep's: an agent's update precedes its command on its `cmd`
+//! service, so once the world has every `Command(t)` it holds every
+//! `PeerUpdate(t)`, and it publishes them before any `Tick(t+1)`.
 //!
 //! Payloads are `[u8]` slices holding codec bytes, with a dynamic
 //! (power-of-two) allocation so a large tick never fails to loan. Every
@@ -206,17 +217,17 @@ impl IoxServices {
                 1,
                 4,
             )?);
+            // A peer update and a command a step.
             topics.push(create_topic(
                 &node,
                 run.name(&format!("cmd/{k}"))?,
                 1,
                 1,
-                4,
+                8,
             )?);
         }
-        // A reader holds at most n - 1 updates of one tick; 2n + 2 covers
-        // a late peer's update of the previous tick on top.
-        topics.push(create_topic(&node, run.name("peer")?, n, n, 2 * n + 2)?);
+        // One bundle a step, read at the next tick; 4 is slack.
+        topics.push(create_topic(&node, run.name("peer")?, 1, n, 4)?);
         let events = vec![
             create_event(&node, run.name("tick-ready")?, 1, n)?,
             create_event(&node, run.name("cmd-ready")?, n, 1)?,
@@ -313,19 +324,42 @@ fn subscriber(t: &Topic) -> Result<Subscriber<Svc, [u8], ()>, TransportError> {
         .map_err(iox("create subscriber"))
 }
 
+/// First byte of a `cmd/<k>` sample: a peer update, to be relayed.
+const PEER: u8 = 1;
+/// First byte of a `cmd/<k>` sample: a command, for the world.
+const COMMAND: u8 = 2;
+
+/// Appends `msg` to a bundle of peer updates: its length (4 bytes, little
+/// endian), then its bytes.
+fn bundle_push(bundle: &mut Vec<u8>, msg: &[u8]) {
+    let len = u32::try_from(msg.len()).expect("a peer update under 4 GB");
+    bundle.extend_from_slice(&len.to_le_bytes());
+    bundle.extend_from_slice(msg);
+}
+
+/// The messages of a bundle made by [`bundle_push`]; `None` if it is cut.
+fn bundle_split(mut bundle: &[u8], out: &mut Vec<Vec<u8>>) -> Option<()> {
+    while !bundle.is_empty() {
+        let (len, rest) = bundle.split_first_chunk::<4>()?;
+        let len = u32::from_le_bytes(*len) as usize;
+        let msg = rest.get(..len)?;
+        out.push(msg.to_vec());
+        bundle = &rest[len..];
+    }
+    Some(())
+}
+
+/// Sends `tag` followed by `msg` as one sample.
+fn send_tagged(p: &Publisher<Svc, [u8], ()>, tag: u8, msg: &[u8]) -> Result<(), TransportError> {
+    let mut framed = Vec::with_capacity(msg.len() + 1);
+    framed.push(tag);
+    framed.extend_from_slice(msg);
+    send(p, &framed)
+}
+
 fn send(p: &Publisher<Svc, [u8], ()>, msg: &[u8]) -> Result<(), TransportError> {
     let sample = p.loan_slice_uninit(msg.len()).map_err(iox("loan"))?;
     sample.write_from_slice(msg).send().map_err(iox("send"))?;
-    Ok(())
-}
-
-fn drain(
-    s: &Subscriber<Svc, [u8], ()>,
-    out: &mut impl Extend<Vec<u8>>,
-) -> Result<(), TransportError> {
-    while let Some(sample) = s.receive().map_err(iox("receive"))? {
-        out.extend(Some(sample.payload().to_vec()));
-    }
     Ok(())
 }
 
@@ -349,3 +383,24 @@ mod ends;
 pub use ends::{IoxAgent, IoxWorld};
 #[path = "iceoryx_sweep.rs"]
 pub mod sweep;
+
+#[cfg(test)]
+mod bundle_tests {
+    use super::{bundle_push, bundle_split};
+
+    #[test]
+    fn a_bundle_gives_back_its_messages_in_order_and_a_cut_one_fails() {
+        let msgs: Vec<Vec<u8>> = vec![vec![1, 2, 3], vec![], vec![9; 300]];
+        let mut bundle = vec![];
+        for m in &msgs {
+            bundle_push(&mut bundle, m);
+        }
+        let mut out = vec![];
+        assert_eq!(bundle_split(&bundle, &mut out), Some(()));
+        assert_eq!(out, msgs);
+        for cut in [1, 4, 6, bundle.len() - 1] {
+            let mut out = vec![];
+            assert_eq!(bundle_split(&bundle[..cut], &mut out), None, "cut at {cut}");
+        }
+    }
+}

@@ -3,7 +3,8 @@
 
 use super::*;
 
-/// The world's end: publishes ticks, collects commands, kills agents.
+/// The world's end: publishes ticks, collects commands, relays peer
+/// updates, kills agents.
 pub struct IoxWorld {
     run: IoxRun,
     ticks: Vec<Publisher<Svc, [u8], ()>>,
@@ -11,6 +12,9 @@ pub struct IoxWorld {
     cmds: Vec<Subscriber<Svc, [u8], ()>>,
     cmd_topics: Vec<Topic>,
     peer_topic: Topic,
+    peer_out: Publisher<Svc, [u8], ()>,
+    /// Peer updates received since the last relay (see [`bundle_push`]).
+    relay: Vec<u8>,
     tick_ready: Notifier<Svc>,
     tick_ready_svc: EventFactory<Svc>,
     cmd_ready: Listener<Svc>,
@@ -48,7 +52,9 @@ impl IoxWorld {
             tick_topics,
             cmds,
             cmd_topics,
+            peer_out: publisher(&peer_topic)?,
             peer_topic,
+            relay: vec![],
             tick_ready: tick_ready_svc
                 .notifier_builder()
                 .create()
@@ -79,8 +85,8 @@ impl IoxWorld {
         }
         let peer = self.peer_topic.dynamic_config();
         let (p, s) = (peer.number_of_publishers(), peer.number_of_subscribers());
-        if p < n || s < n {
-            gaps.push(format!("peer: {p}/{n} publishers, {s}/{n} subscribers"));
+        if p < 1 || s < n {
+            gaps.push(format!("peer: {p}/1 publishers, {s}/{n} subscribers"));
         }
         let l = self.tick_ready_svc.dynamic_config().number_of_listeners();
         let m = self.cmd_ready_svc.dynamic_config().number_of_notifiers();
@@ -106,6 +112,11 @@ impl WorldLink for IoxWorld {
     }
 
     fn send_tick(&mut self, uav: UavId, msg: &[u8]) -> Result<(), TransportError> {
+        // The first tick of a step: the updates of the last go out first.
+        if !self.relay.is_empty() {
+            send(&self.peer_out, &self.relay)?;
+            self.relay.clear();
+        }
         let p = self
             .ticks
             .get(uav as usize)
@@ -126,7 +137,13 @@ impl WorldLink for IoxWorld {
             // Drain before waiting: a notification that came in between
             // is still counted, so no wake-up is lost.
             for s in &self.cmds {
-                drain(s, &mut self.pending)?;
+                while let Some(sample) = s.receive().map_err(iox("receive"))? {
+                    match sample.payload().split_first() {
+                        Some((&PEER, msg)) => bundle_push(&mut self.relay, msg),
+                        Some((&COMMAND, msg)) => self.pending.push_back(msg.to_vec()),
+                        _ => {}
+                    }
+                }
             }
             if !self.pending.is_empty() {
                 continue;
@@ -173,7 +190,6 @@ pub struct IoxAgent {
     tick: Subscriber<Svc, [u8], ()>,
     tick_topic: Topic,
     tick_ready: Listener<Svc>,
-    peer_out: Publisher<Svc, [u8], ()>,
     peer_in: Subscriber<Svc, [u8], ()>,
     cmd: Publisher<Svc, [u8], ()>,
     cmd_ready: Notifier<Svc>,
@@ -205,7 +221,6 @@ impl IoxAgent {
                 .create()
                 .map_err(iox("create listener"))?,
             tick_topic,
-            peer_out: publisher(&peer)?,
             peer_in: subscriber(&peer)?,
             cmd: publisher(&cmd_topic)?,
             cmd_ready: cmd_ready
@@ -246,17 +261,23 @@ impl AgentLink for IoxAgent {
     }
 
     fn drain_peers(&mut self, out: &mut Vec<Vec<u8>>) -> Result<(), TransportError> {
-        drain(&self.peer_in, out)
+        while let Some(sample) = self.peer_in.receive().map_err(iox("receive peers"))? {
+            bundle_split(sample.payload(), out).ok_or_else(|| TransportError::Iceoryx {
+                op: "receive peers".into(),
+                detail: "a cut bundle of peer updates".into(),
+            })?;
+        }
+        Ok(())
     }
 
     fn broadcast(&mut self, msg: &[u8]) -> Result<(), TransportError> {
-        // The publisher's own subscriber gets it too; receivers drop
-        // their own updates (`Agent::hear` ignores `from == self`).
-        send(&self.peer_out, msg)
+        // Relayed by the world to every agent, this one too; receivers
+        // drop their own updates (the radio ignores `from == self`).
+        send_tagged(&self.cmd, PEER, msg)
     }
 
     fn send_command(&mut self, msg: &[u8]) -> Result<(), TransportError> {
-        send(&self.cmd, msg)?;
+        send_tagged(&self.cmd, COMMAND, msg)?;
         self.cmd_ready.notify().map_err(iox("notify"))?;
         Ok(())
     }

@@ -10,8 +10,9 @@
 //! needs no wake-up for peer updates: an agent publishes `PeerUpdate(t)`
 //! before `Command(t)`, and the world publishes `Tick(t+1)` only after
 //! every `Command(t)`, so when `Tick(t+1)` arrives every `PeerUpdate(t)`
-//! is already waiting (channels and iceoryx2 deliver a send before it returns; zenoh keeps
-//! the same order by relaying peer updates through the world).
+//! is already waiting (channels deliver a send before it returns; iceoryx2
+//! and zenoh keep the same order by relaying peer updates through the
+//! world, which publishes those of a step before the next step's ticks).
 //!
 //! The conformance tests in `tests.rs` are written once and run for each
 //! backend.
