@@ -51,19 +51,24 @@ impl Backend for Iceoryx {
     type W = IoxWorld;
     type A = IoxAgent;
     fn make(n: usize) -> Made<IoxWorld, IoxAgent> {
-        super::iceoryx::quiet_logs();
-        let run = IoxRun::new(n, "surveil_conf_");
-        let services = IoxServices::create(&run).expect("services");
-        let world = IoxWorld::open(&run, vec![None; n]).expect("world end");
-        let makers = (0..n)
-            .map(|k| {
-                let run = run.clone();
-                Box::new(move || IoxAgent::open(&run, k as UavId).expect("agent end"))
-                    as AgentMaker<IoxAgent>
-            })
-            .collect();
-        (world, makers, Box::new(services))
+        iceoryx_make(IoxRun::new(n, "surveil_conf_"))
     }
+}
+
+/// The world's end and agent openers of the iceoryx2 run `run`.
+fn iceoryx_make(run: IoxRun) -> Made<IoxWorld, IoxAgent> {
+    super::iceoryx::quiet_logs();
+    let n = run.agents;
+    let services = IoxServices::create(&run).expect("services");
+    let world = IoxWorld::open(&run, vec![None; n]).expect("world end");
+    let makers = (0..n)
+        .map(|k| {
+            let run = run.clone();
+            Box::new(move || IoxAgent::open(&run, k as UavId).expect("agent end"))
+                as AgentMaker<IoxAgent>
+        })
+        .collect();
+    (world, makers, Box::new(services))
 }
 
 /// A world session listening on a free loopback port, agents connecting
@@ -132,7 +137,16 @@ fn run<B: Backend>(
     agent: impl Fn(UavId, &mut B::A) + Sync,
     world: impl FnOnce(&mut B::W),
 ) {
-    let (mut w, makers, _keep) = B::make(n);
+    run_made(B::make(n), agent, world);
+}
+
+/// [`run`] with endpoints already made.
+fn run_made<W: WorldLink, A: AgentLink>(
+    made: Made<W, A>,
+    agent: impl Fn(UavId, &mut A) + Sync,
+    world: impl FnOnce(&mut W),
+) {
+    let (mut w, makers, _keep) = made;
     std::thread::scope(|s| {
         let agent = &agent;
         let handles: Vec<_> = makers
@@ -354,6 +368,53 @@ macro_rules! conformance {
             }
         }
     };
+}
+
+/// iceoryx2 connects every publisher of a service to every subscriber,
+/// each pair with a shared-memory file of its own: a run has one such
+/// connection per tick, command and relayed-peer port pair, 3 a UAV.
+/// Agents publishing to one another would add a connection per pair of
+/// agents (n², 10⁴ at 100 UAVs), which made 100-process runs unusable.
+#[test]
+fn an_iceoryx_run_makes_three_connections_a_uav_not_one_a_pair() {
+    let n = 12;
+    let run = IoxRun::new(n, "surveil_conf_");
+    let mine = run.file_prefix();
+    let connections = || {
+        std::fs::read_dir("/dev/shm")
+            .expect("the shared-memory folder")
+            .flatten()
+            .filter(|e| {
+                let name = e.file_name().to_string_lossy().into_owned();
+                name.starts_with(&mine) && name.ends_with(".connection")
+            })
+            .count()
+    };
+    let mut counted = None;
+    run_made(
+        iceoryx_make(run.clone()),
+        |k, a| {
+            for _ in 0..2 {
+                recv_tick(a);
+                a.drain_peers(&mut vec![]).unwrap();
+                a.broadcast(&[k as u8]).unwrap();
+                a.send_command(&[k as u8]).unwrap();
+            }
+            linger(a);
+        },
+        |w| {
+            // Two steps: every port has sent once (the relay in the second).
+            for round in 0..2 {
+                for k in 0..n as UavId {
+                    w.send_tick(k, &[round]).unwrap();
+                }
+                w.wake_agents().unwrap();
+                assert_eq!(commands(w, n).len(), n);
+            }
+            counted = Some(connections());
+        },
+    );
+    assert_eq!(counted, Some(3 * n), "connections of {n} UAVs");
 }
 
 conformance!(channels, Channels);
