@@ -152,6 +152,25 @@ pub(super) struct Children {
     pub(super) agents: Vec<Kid>,
 }
 
+impl Children {
+    /// Reaps agents as they exit, until all have or `grace` has passed.
+    /// Every agent is looked at each round: one that is stuck must not
+    /// hide how those after it ended.
+    pub(super) fn wait_agents(&mut self, grace: Duration) {
+        let until = Instant::now() + grace;
+        loop {
+            let mut running = false;
+            for a in &mut self.agents {
+                running |= a.reap().is_none();
+            }
+            if !running || Instant::now() >= until {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+}
+
 impl Drop for Children {
     fn drop(&mut self) {
         for k in self.world.iter_mut().chain(self.agents.iter_mut()) {
@@ -267,10 +286,7 @@ fn run_in(
         vec![format!("--agent-pids={}", pids.join(","))],
     )?);
     wait_world(setup, &mut kids, dir)?;
-    let grace = Instant::now() + opts.exit_grace;
-    while kids.agents.iter_mut().any(|a| a.reap().is_none()) && Instant::now() < grace {
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    kids.wait_agents(opts.exit_grace);
     report_agent_failures(setup, &kids, dir);
     drop(kids); // kills and reaps any agent still there
     let out_path = dir.join("outcome.json");
@@ -327,11 +343,20 @@ pub(super) fn wait_world(
 /// Reports, once each, the agents that ended badly during a run that
 /// completed: the world declared each failed (it is in the outcome); this
 /// says why. A planned crash's `SIGKILL` is no failure. Printed here, as
-/// a warning, because the run itself succeeded.
+/// a warning, because the run itself succeeded. An agent still running
+/// after the exit grace (about to be killed) is reported too: agents
+/// leave as soon as the world is gone, so one that stays is stuck.
 pub(super) fn report_agent_failures(setup: &TrialSetup, kids: &Children, dir: &Path) {
     use std::os::unix::process::ExitStatusExt;
     for a in &kids.agents {
-        let (Some(uav), Some(status)) = (a.uav, a.ended) else {
+        let Some(uav) = a.uav else {
+            continue;
+        };
+        let Some(status) = a.ended else {
+            eprintln!(
+                "surveil: warning: UAV {uav} agent process: pid {} still running after the world ended; killed",
+                a.child.id()
+            );
             continue;
         };
         let planned = setup

@@ -116,10 +116,7 @@ fn run_in(setup: &TrialSetup, opts: &ZenohOptions, dir: &Path) -> Result<TrialOu
         )?);
     }
     wait_world(setup, &mut kids, dir)?;
-    let grace = Instant::now() + opts.exit_grace;
-    while kids.agents.iter_mut().any(|a| a.reap().is_none()) && Instant::now() < grace {
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    kids.wait_agents(opts.exit_grace);
     report_agent_failures(setup, &kids, dir);
     drop(kids); // kills and reaps any agent still there
     let out_path = dir.join("outcome.json");
