@@ -190,6 +190,18 @@ fn recv_tick<A: AgentLink>(a: &mut A) -> Vec<u8> {
 }
 
 /// Collects `n` commands (bounded) as a set.
+/// The world's side of two lockstep steps: a tick to each of the `n`
+/// agents, the wake-up, then every agent's command.
+fn two_steps<W: WorldLink>(w: &mut W, n: usize) {
+    for round in 0..2 {
+        for k in 0..n as UavId {
+            w.send_tick(k, &[round]).unwrap();
+        }
+        w.wake_agents().unwrap();
+        assert_eq!(commands(w, n).len(), n);
+    }
+}
+
 fn commands<W: WorldLink>(w: &mut W, n: usize) -> BTreeSet<Vec<u8>> {
     let until = Instant::now() + BOUND;
     let mut got = BTreeSet::new();
@@ -244,15 +256,7 @@ fn peer_updates_precede_the_next_tick<B: Backend>() {
             a.send_command(&[k as u8]).unwrap();
             linger(a);
         },
-        |w| {
-            for round in 0..2 {
-                for k in 0..n as UavId {
-                    w.send_tick(k, &[round]).unwrap();
-                }
-                w.wake_agents().unwrap();
-                assert_eq!(commands(w, n).len(), n);
-            }
-        },
+        |w| two_steps(w, n),
     );
     let seen = seen.into_inner().unwrap();
     assert_eq!(seen.len(), n);
@@ -404,13 +408,7 @@ fn an_iceoryx_run_makes_three_connections_a_uav_not_one_a_pair() {
         },
         |w| {
             // Two steps: every port has sent once (the relay in the second).
-            for round in 0..2 {
-                for k in 0..n as UavId {
-                    w.send_tick(k, &[round]).unwrap();
-                }
-                w.wake_agents().unwrap();
-                assert_eq!(commands(w, n).len(), n);
-            }
+            two_steps(w, n);
             counted = Some(connections());
         },
     );
