@@ -349,12 +349,13 @@ fn bundle_split(mut bundle: &[u8], out: &mut Vec<Vec<u8>>) -> Option<()> {
     Some(())
 }
 
-/// Sends `tag` followed by `msg` as one sample.
+/// Sends `tag` followed by `msg` as one sample, written straight into
+/// the loaned memory.
 fn send_tagged(p: &Publisher<Svc, [u8], ()>, tag: u8, msg: &[u8]) -> Result<(), TransportError> {
-    let mut framed = Vec::with_capacity(msg.len() + 1);
-    framed.push(tag);
-    framed.extend_from_slice(msg);
-    send(p, &framed)
+    let sample = p.loan_slice_uninit(msg.len() + 1).map_err(iox("loan"))?;
+    let byte = |i: usize| if i == 0 { tag } else { msg[i - 1] };
+    sample.write_from_fn(byte).send().map_err(iox("send"))?;
+    Ok(())
 }
 
 fn send(p: &Publisher<Svc, [u8], ()>, msg: &[u8]) -> Result<(), TransportError> {
