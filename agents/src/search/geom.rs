@@ -85,33 +85,9 @@ impl Span {
     /// Greatest straight-line distance from `p` to the box, never below
     /// any `p.dist(c)` for `c` inside it.
     pub fn max_dist(&self, p: Point) -> f64 {
-        let (dx, dy) = self.far_offsets(p);
-        norm(dx, dy) * (1.0 + SLACK)
-    }
-
-    /// The offsets from `p` to the box's farthest corner, per axis.
-    #[inline]
-    fn far_offsets(&self, p: Point) -> (f64, f64) {
         let dx = (p.x - self.lo.x).abs().max((self.hi.x - p.x).abs());
         let dy = (p.y - self.lo.y).abs().max((self.hi.y - p.y).abs());
-        (dx, dy)
-    }
-
-    /// The square `dx² + dy²` under [`Span::max_dist`], which is
-    /// increasing in it ([`Span::max_dist_of2`] turns it into the same
-    /// value), so the least `max_dist` of many points takes one root.
-    #[inline]
-    pub fn max_dist2(&self, p: Point) -> f64 {
-        let (dx, dy) = self.far_offsets(p);
-        dx * dx + dy * dy
-    }
-
-    /// [`Span::max_dist`] of a point whose [`Span::max_dist2`] is `s`,
-    /// bit for bit; `None` where `max_dist` takes `hypot` instead (a
-    /// square below 1e-300).
-    #[inline]
-    pub fn max_dist_of2(s: f64) -> Option<f64> {
-        (s >= 1e-300).then(|| s.sqrt() * (1.0 + SLACK))
+        norm(dx, dy) * (1.0 + SLACK)
     }
 
     pub fn corners(&self) -> [Point; 4] {

@@ -159,20 +159,6 @@ impl PeerIndex {
     /// `min` over peers of their greatest distance to the box: an upper
     /// bound on every centre's nearest-peer distance (∞ without peers).
     pub fn nearest_max(&self, span: &Span) -> f64 {
-        if self.points.len() <= LINEAR {
-            // `max_dist` is increasing in its squared length: the least
-            // square, then one root (the same value as the least root).
-            let least = self
-                .points
-                .iter()
-                .map(|&p| span.max_dist2(p))
-                .fold(f64::INFINITY, f64::min);
-            if let Some(d) = Span::max_dist_of2(least) {
-                return d;
-            }
-            let all = self.points.iter().map(|&p| span.max_dist(p));
-            return all.fold(f64::INFINITY, f64::min);
-        }
         let mut best = f64::INFINITY;
         self.rings(
             span,
