@@ -24,6 +24,10 @@ use crate::search::peers::PeerIndex;
 use crate::search::{self, CellBox, Query, Scratch, Span, Valuation};
 use surveil_world::{Grid, Point, Pose};
 
+/// Relative margin on the leaf's peer bound for the rounding of the
+/// values it bounds (the rows' bounds and `exact`'s early stop).
+const PEER_MARGIN: f64 = 1e-12;
+
 /// Buffers kept between decisions.
 #[derive(Debug, Default)]
 pub struct MrpScratch {
@@ -201,7 +205,7 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
 
     fn row_bounds(&mut self, y: u32, x0: u32, ages: &[f64], out: &mut [f64]) {
         let peer = self.leaf_peer;
-        let extra = [peer, peer.abs() * 1e-12];
+        let extra = [peer, peer.abs() * PEER_MARGIN];
         search::geom::own_row_bounds(
             &self.grid,
             &self.pose,
@@ -230,8 +234,7 @@ impl<M: Metric> Valuation for MrpValue<'_, M> {
             let peer_term = if n.is_finite() { self.w.w1 * n } else { 0.0 };
             (base + peer_term).max(0.0)
         };
-        // (`leaf_peer` with the rows' margin for rounding in the bound.)
-        let cap = self.leaf_peer + self.leaf_peer.abs() * 1e-12;
+        let cap = self.leaf_peer + self.leaf_peer.abs() * PEER_MARGIN;
         if (base + cap).max(0.0) < theta {
             return f64::NEG_INFINITY;
         }
