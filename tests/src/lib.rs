@@ -9,7 +9,7 @@
 //! `target/<profile dir>/surveil`.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Child, Command};
 use std::sync::OnceLock;
 
 /// The `surveil` binary, built once per test process.
@@ -207,5 +207,17 @@ pub fn has_object(v: &serde_json::Value, fields: &[(&str, serde_json::Value)]) -
         }
         serde_json::Value::Array(a) => a.iter().any(|x| has_object(x, fields)),
         _ => false,
+    }
+}
+
+/// Children of one test, killed and reaped on drop.
+pub struct Procs(pub Vec<Child>);
+
+impl Drop for Procs {
+    fn drop(&mut self) {
+        for c in &mut self.0 {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
     }
 }

@@ -12,18 +12,6 @@ use surveil_tests::*;
 
 const BOUND: Duration = Duration::from_secs(120);
 
-/// Children of one test, killed and reaped on drop.
-struct Procs(Vec<Child>);
-
-impl Drop for Procs {
-    fn drop(&mut self) {
-        for c in &mut self.0 {
-            let _ = c.kill();
-            let _ = c.wait();
-        }
-    }
-}
-
 fn free_endpoint() -> String {
     let l = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
     format!("tcp/127.0.0.1:{}", l.local_addr().unwrap().port())

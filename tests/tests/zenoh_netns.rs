@@ -9,7 +9,7 @@
 
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use surveil_tests::*;
@@ -120,18 +120,8 @@ impl Drop for Netns {
     }
 }
 
-/// Processes of one test, killed and reaped on drop (before the
-/// namespaces they live in go: declare this after the [`Netns`]).
-struct Procs(Vec<Child>);
-
-impl Drop for Procs {
-    fn drop(&mut self) {
-        for c in &mut self.0 {
-            let _ = c.kill();
-            let _ = c.wait();
-        }
-    }
-}
+// `Procs` (surveil_tests): declare it after the [`Netns`], so the
+// processes are killed before the namespaces they live in go.
 
 /// Waits (bounded) for process `i` to end and returns whether it succeeded.
 fn wait_ok(procs: &mut Procs, i: usize, what: &str) -> bool {
