@@ -151,11 +151,8 @@ pub fn default_scenario() -> Result<(Scenario, String), ScenarioLoadError> {
 /// A scenario file, or a shipped experiment by name when no such file
 /// exists; with the name its results carry.
 pub fn scenario_or_file(arg: &str) -> Result<(Scenario, String), ScenarioLoadError> {
-    let path = Path::new(arg);
-    if !path.exists() && find(arg).is_some() {
-        return Ok((scenario(arg)?, arg.to_owned()));
-    }
-    Scenario::load_named(path)
+    let source = crate::scenario::Source::file_or_shipped(arg)?;
+    Ok((source.load()?, source.name))
 }
 
 /// One line per shipped experiment: its name and the first line of its

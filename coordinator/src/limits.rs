@@ -105,7 +105,7 @@ pub fn estimate(sc: &Scenario, trials: u32, parallel: usize, mode: RunMode) -> E
 /// Environment variable capping the memory a run may plan to use, in
 /// bytes: for machines where `/proc/meminfo` shows more than a process may
 /// take (a container's cgroup limit), and for tests.
-pub const MEMORY_LIMIT_ENV: &str = "SURVEIL_MEMORY_LIMIT";
+pub const MEMORY_LIMIT_ENV: &str = crate::env::MEMORY_LIMIT;
 
 /// The memory a run may use, in bytes: `MemAvailable` from
 /// `/proc/meminfo`, capped by [`MEMORY_LIMIT_ENV`]; `None` where neither
@@ -118,9 +118,8 @@ pub fn available_memory() -> Option<u64> {
             let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
             Some(kib * 1024)
         });
-    let cap = std::env::var(MEMORY_LIMIT_ENV)
-        .ok()
-        .and_then(|v| v.trim().parse::<u64>().ok());
+    // A malformed value is refused by `env::check` at start-up.
+    let cap = crate::env::memory_limit().ok().flatten();
     match (meminfo, cap) {
         (Some(m), Some(c)) => Some(m.min(c)),
         (m, c) => m.or(c),

@@ -215,7 +215,10 @@ fn main() -> ExitCode {
     if let Command::ZenohWorld(args) = cli.command {
         return zenoh_cli::world_child(args, one_line);
     }
-    match dispatch(cli) {
+    match surveil_coordinator::env::check()
+        .map_err(anyhow::Error::from)
+        .and_then(|()| dispatch(cli))
+    {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("surveil: error: {}", one_line(&e));
@@ -285,10 +288,14 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
     args.common.apply()?;
+    if let Some(dir) = &args.out {
+        output::check_out_dir(dir)?;
+    }
     let (sc, name) = match &args.scenario {
         Some(path) => Scenario::load_named(path)?,
         None => catalog::default_scenario()?,
     };
+    warn(args.scenario.as_deref(), &sc);
     let opts = RunOptions {
         seed: args.seed,
         trials: args.trials,
@@ -310,8 +317,19 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// A scenario's doubtful settings, on stderr (`file: ` first).
+fn warn(file: Option<&std::path::Path>, sc: &Scenario) {
+    for w in sc.warnings() {
+        match file {
+            Some(f) => eprintln!("surveil: warning: {}: {w}", f.display()),
+            None => eprintln!("surveil: warning: {w}"),
+        }
+    }
+}
+
 fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
     args.common.apply()?;
+    output::check_out_dir(&args.out)?;
     let opts = ReproduceOptions {
         out: args.out,
         trials: args.trials,
@@ -384,6 +402,7 @@ fn run_sweep(args: SweepArgs) -> anyhow::Result<()> {
         let source = Source::file_or_shipped(&args.scenario)?;
         sweep::prepare(&source, &args.set, args.trials)?
     };
+    output::check_out_dir(&args.out)?;
     let opts = SweepOptions {
         out: args.out,
         resume: args.resume,

@@ -119,6 +119,44 @@ pub fn table(results: &RunResults) -> String {
 }
 
 /// Writes summary, curves and plots into `dir` (created if missing).
+/// `--out` names something that cannot be the output folder.
+#[derive(Debug, thiserror::Error)]
+#[error("--out {}: {reason}", path.display())]
+pub struct OutDirError {
+    pub path: std::path::PathBuf,
+    pub reason: String,
+}
+
+/// Checks, before any work, that `dir` can be the output folder: an
+/// existing folder, or a path whose nearest existing ancestor is a folder
+/// (it is created when the results are written).
+pub fn check_out_dir(dir: &Path) -> Result<(), OutDirError> {
+    let bad = |reason: String| OutDirError {
+        path: dir.to_owned(),
+        reason,
+    };
+    let mut at = dir;
+    loop {
+        match std::fs::metadata(at) {
+            Ok(m) if m.is_dir() => return Ok(()),
+            Ok(_) if at == dir => return Err(bad("is a file, not a folder".into())),
+            Ok(_) => return Err(bad(format!("{} is a file, not a folder", at.display()))),
+            // Missing, or under something that is not a folder: look up.
+            Err(e)
+                if e.kind() != std::io::ErrorKind::NotFound
+                    && e.kind() != std::io::ErrorKind::NotADirectory =>
+            {
+                return Err(bad(format!("cannot use {}: {e}", at.display())));
+            }
+            Err(_) => {}
+        }
+        match at.parent() {
+            Some(p) if !p.as_os_str().is_empty() => at = p,
+            _ => return Ok(()),
+        }
+    }
+}
+
 pub fn write_all(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     write_atomic(&dir.join("summary.json"), summary_json(results).as_bytes())?;

@@ -20,9 +20,10 @@ pub mod run;
 pub mod set;
 pub mod study;
 
+pub use crate::scenario::Source;
 use crate::scenario::{Scenario, ScenarioLoadError};
 use set::{Parameter, SetError};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 pub use output::SweepResults;
 pub use run::{SweepOptions, run_sweep};
@@ -70,73 +71,6 @@ impl From<ScenarioLoadError> for SweepError {
     fn from(e: ScenarioLoadError) -> Self {
         SweepError::Scenario(Box::new(e))
     }
-}
-
-/// Reads a weights file a scenario names: the path it is reported under
-/// and its text, or why not.
-pub type WeightsReader = dyn Fn(&str) -> Result<(PathBuf, String), String> + Send + Sync;
-
-/// Where a sweep's scenario comes from.
-pub struct Source {
-    /// The name the results carry.
-    pub name: String,
-    /// The file that errors name.
-    pub path: PathBuf,
-    pub text: String,
-    /// Resolves the scenario's weights files.
-    pub weights: Box<WeightsReader>,
-}
-
-impl Source {
-    /// A scenario file; weights files are read relative to its folder,
-    /// and its name is its `name` field, else its stem (as `surveil run`).
-    pub fn file(path: &Path) -> Result<Self, ScenarioLoadError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioLoadError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
-        let dir = path.parent().map(Path::to_owned).unwrap_or_default();
-        let stem = path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("scenario");
-        let name = named(&text).unwrap_or_else(|| stem.to_owned());
-        Ok(Source {
-            name,
-            path: path.to_owned(),
-            text,
-            weights: Box::new(move |w| {
-                let p = dir.join(w);
-                std::fs::read_to_string(&p)
-                    .map(|t| (p.clone(), t))
-                    .map_err(|e| e.to_string())
-            }),
-        })
-    }
-
-    /// A shipped experiment (`table1-5`), with its weights from the binary.
-    pub fn shipped(name: &str) -> Option<Self> {
-        Some(Source {
-            name: name.to_owned(),
-            path: PathBuf::from(format!("experiments/{name}.toml")),
-            text: crate::catalog::find(name)?.to_owned(),
-            weights: Box::new(crate::catalog::weights),
-        })
-    }
-
-    /// A file, or a shipped experiment by name when no such file exists.
-    pub fn file_or_shipped(arg: &str) -> Result<Self, ScenarioLoadError> {
-        match Source::shipped(arg) {
-            Some(s) if !Path::new(arg).exists() => Ok(s),
-            _ => Source::file(Path::new(arg)),
-        }
-    }
-}
-
-/// The `name` field of scenario text, if it has one.
-fn named(text: &str) -> Option<String> {
-    let doc: toml::Table = text.parse().ok()?;
-    doc.get("name")?.as_str().map(str::to_owned)
 }
 
 /// One point of the grid: its values and its checked scenario.

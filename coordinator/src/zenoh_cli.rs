@@ -69,6 +69,9 @@ pub struct AgentArgs {
 }
 
 pub fn world(args: WorldArgs) -> anyhow::Result<()> {
+    if let Some(dir) = &args.out {
+        output::check_out_dir(dir)?;
+    }
     let (sc, name) = match &args.scenario {
         Some(path) => Scenario::load_named(path)?,
         None => catalog::default_scenario()?,

@@ -225,3 +225,35 @@ fn g_after_a_kill_at_an_early_moment_the_next_run_removes_everything() {
         assert_eq!(run_folders(&dir), Vec::<PathBuf>::new(), "kill at {at}");
     }
 }
+
+/// Regression: an agent killed by a signal was reported as "did not
+/// answer within the deadline … raise `deadline_ms`". It is reported as
+/// ended by that signal, and not as late. The kill comes after the world
+/// is ready (its run folder's `ready` file) and long before the end (UAV
+/// 0 is silent, so every tick waits out the 300 ms deadline).
+#[test]
+fn h_an_agent_killed_by_a_signal_is_reported_as_killed_not_late() {
+    let dir = scratch("signal");
+    let sc = stalled(&dir, 300);
+    let mut cmd = command(&sc, "processes", &dir.join("out"), "svit_h_", &dir);
+    let mut child = cmd.stderr(Stdio::piped()).spawn().unwrap();
+    wait_until("the world to be ready", || {
+        run_folders(&dir).iter().any(|f| f.join("ready").exists())
+    });
+    let agent1 = children(child.id())
+        .into_iter()
+        .find(|(_, line)| line.contains("--role agent") && line.contains("--uav 1"))
+        .expect("agent 1 runs");
+    let killed = Command::new("kill")
+        .args(["-KILL", &agent1.0.to_string()])
+        .status();
+    assert!(killed.unwrap().success());
+    let mut err = String::new();
+    std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut err).unwrap();
+    assert!(child.wait().unwrap().success(), "{err}");
+    assert!(
+        err.contains("UAV 1 agent") && err.contains("SIGKILL"),
+        "{err}"
+    );
+    assert!(!err.contains("did not answer"), "{err}");
+}

@@ -106,14 +106,13 @@ fn sweep_writes_its_files_and_repeats_them_across_thread_counts() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// The arguments of a sweep whose first point is quick and whose others
-/// take long enough to interrupt.
-fn long_sweep<'a>(file: &'a str, out: &'a str) -> Vec<&'a str> {
+/// The arguments of a four-point sweep, one point at a time.
+fn four_points<'a>(file: &'a str, out: &'a str) -> Vec<&'a str> {
     vec![
         "sweep",
         file,
         "--set",
-        "ticks=100,50000,50001,50002",
+        "ticks=100,150,200,250",
         "--threads",
         "1",
         "--quiet",
@@ -122,6 +121,10 @@ fn long_sweep<'a>(file: &'a str, out: &'a str) -> Vec<&'a str> {
     ]
 }
 
+/// The sweep is interrupted where the test chooses, not after a sleep:
+/// the hook `SURVEIL_TEST_SWEEP_HOLD=2` makes it hold after its second
+/// saved point and say so, and the test sends SIGINT then. So exactly
+/// two points are saved on any machine, and resuming runs the other two.
 #[test]
 fn an_interrupted_sweep_resumes_to_the_same_bytes() {
     let dir = scratch("sweep-resume");
@@ -132,42 +135,56 @@ fn an_interrupted_sweep_resumes_to_the_same_bytes() {
         full.to_str().unwrap(),
         cut.to_str().unwrap(),
     );
-    ok(&surveil(&long_sweep(file, full_s)));
+    ok(&surveil(&four_points(file, full_s)));
 
     let mut child = Command::new(surveil_bin())
-        .args(long_sweep(file, cut_s))
+        .args(four_points(file, cut_s))
+        .env("SURVEIL_TEST_SWEEP_HOLD", "2")
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let first = cut.join("points/000.json");
-    let started = std::time::Instant::now();
-    while !first.exists() {
-        assert!(started.elapsed().as_secs() < 120, "no point finished");
-        std::thread::sleep(std::time::Duration::from_millis(5));
+    let stderr = child.stderr.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        use std::io::BufRead;
+        for line in std::io::BufReader::new(stderr)
+            .lines()
+            .map_while(Result::ok)
+        {
+            let _ = tx.send(line);
+        }
+    });
+    let until = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    loop {
+        let left = until.saturating_duration_since(std::time::Instant::now());
+        match rx.recv_timeout(left) {
+            Ok(line) if line.contains("holding after 2 saved point(s)") => break,
+            Ok(_) => {}
+            Err(e) => {
+                let _ = child.kill();
+                panic!("the sweep never held after 2 points: {e}");
+            }
+        }
     }
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status();
     assert!(kill.unwrap().success());
-    let status = child.wait().unwrap();
-    assert!(
-        !status.success(),
-        "the sweep ended before it was interrupted"
-    );
+    assert!(!child.wait().unwrap().success(), "SIGINT ends a sweep");
     assert!(!cut.join("sweep.json").exists());
     let saved = std::fs::read_dir(cut.join("points")).unwrap().flatten();
     let saved = saved
         .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
         .count();
-    assert!((1..4).contains(&saved), "{saved} points saved");
+    assert_eq!(saved, 2, "points saved before the interruption");
 
-    let mut args = long_sweep(file, cut_s);
+    let mut args = four_points(file, cut_s);
     args.push("--resume");
     let o = surveil(&args);
     ok(&o);
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains(&format!("({saved} resumed)")), "{err}");
+    assert!(err.contains("(2 resumed)"), "{err}");
     for f in ["sweep.json", "sweep.csv"] {
         assert_eq!(read(&full.join(f)), read(&cut.join(f)), "{f} differs");
     }

@@ -54,6 +54,10 @@ pub fn drive_world<L: WorldLink>(
     let mut detection = vec![];
     let mut injected: Vec<Option<Instant>> = vec![None; n];
     let mut answers: Vec<Answer> = Vec::with_capacity(n);
+    // Unplanned declarations of agents whose link was still up: late
+    // answers, not ended processes (those are reported with their exit
+    // status by whoever reaps them).
+    let mut late: Vec<(UavId, surveil_world::Tick)> = vec![];
     let start = Instant::now();
     while !world.finished() {
         let t = world.now();
@@ -72,6 +76,10 @@ pub fn drive_world<L: WorldLink>(
             latency.push(sent.elapsed().as_secs_f64() * 1e6);
         }
         for u in referee.end_tick(&mut world, &answers) {
+            let planned = setup.failures.iter().any(|f| f.uav == u && f.tick <= t);
+            if !planned && !link.agent_gone(u) {
+                late.push((u, t));
+            }
             let from = injected[u as usize].unwrap_or(sent);
             detection.push((u, from.elapsed().as_secs_f64() * 1e3));
             // A declared UAV gets no more ticks; a healthy but late agent
@@ -81,7 +89,7 @@ pub fn drive_world<L: WorldLink>(
         }
     }
     let run_ms = start.elapsed().as_secs_f64() * 1e3;
-    warn_late(&referee, setup.deadline_ms);
+    warn_late(&late, setup.deadline_ms);
     let timing = Timing {
         mode,
         run_ms,
@@ -91,24 +99,18 @@ pub fn drive_world<L: WorldLink>(
     Ok(TrialOutcome::of(&world, referee, setup.warmup, timing))
 }
 
-/// Says on stderr when healthy agents were declared failed because their
-/// answers came after the deadline: the summary records them as
-/// unplanned failures, and the cause is the machine or the swarm's size,
-/// not the agents.
-fn warn_late(referee: &surveil_world::failure::Referee, deadline_ms: u64) {
-    let late: Vec<_> = referee
-        .events()
-        .failures
-        .iter()
-        .filter(|f| f.planned.is_none())
-        .collect();
-    if let Some(first) = late.first() {
+/// Says on stderr when healthy agents (`late`: UAV and tick, their link
+/// still up) were declared failed because their answers came after the
+/// deadline: the summary records them as unplanned failures, and the
+/// cause is the machine or the swarm's size, not the agents. An agent
+/// whose process ended (killed by a signal, say) is not late: its link
+/// says it is gone, and its exit status is reported where it is reaped.
+fn warn_late(late: &[(UavId, surveil_world::Tick)], deadline_ms: u64) {
+    if let Some(&(uav, tick)) = late.first() {
         eprintln!(
             "surveil: warning: {} agent(s) did not answer within the {deadline_ms} ms deadline and were declared failed \
-             (unplanned failures in the summary; first: uav {} at tick {}); raise `[runtime] deadline_ms` if they were only slow",
+             (unplanned failures in the summary; first: uav {uav} at tick {tick}); raise `[runtime] deadline_ms` if they were only slow",
             late.len(),
-            first.uav,
-            first.detected
         );
     }
 }

@@ -38,7 +38,7 @@ use surveil_world::failure::{FailureKind, FailurePlan};
 /// Environment variable naming the iceoryx2 file prefix of runs started
 /// from this process (and inherited by its children), so that tests can
 /// isolate runs and check that nothing of theirs is left behind.
-pub const PREFIX_ENV: &str = "SURVEIL_IOX_PREFIX";
+pub const PREFIX_ENV: &str = crate::env::IOX_PREFIX;
 
 /// Written into the run directory by the world once every agent is
 /// connected, just before tick 0.
@@ -70,7 +70,11 @@ impl Default for ProcessOptions {
         Self {
             exe: None,
             run_root: std::env::temp_dir(),
-            prefix: std::env::var(PREFIX_ENV).unwrap_or_else(|_| iceoryx::DEFAULT_PREFIX.into()),
+            // A malformed value is refused by `env::check` at start-up.
+            prefix: crate::env::iox_prefix()
+                .ok()
+                .flatten()
+                .unwrap_or_else(|| iceoryx::DEFAULT_PREFIX.into()),
             exit_grace: Duration::from_secs(5),
             child_env: vec![],
         }

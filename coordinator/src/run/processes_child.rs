@@ -25,7 +25,7 @@ use surveil_world::failure::FailurePlan;
 /// of (`iceoryx2 wait: InterruptSignal`, marked as injected): a typed
 /// error wrapped in another, so that a test also sees how it is printed.
 /// Unset (always, outside tests), it changes nothing.
-pub const CHILD_EXIT_ENV: &str = "SURVEIL_TEST_CHILD_EXIT";
+pub const CHILD_EXIT_ENV: &str = crate::env::TEST_CHILD_EXIT;
 
 /// Which child this process is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -83,8 +83,8 @@ pub fn hand_to_coordinator(args: &ChildArgs, line: &str) -> bool {
 
 /// The injected start-up failure, if [`CHILD_EXIT_ENV`] names this child.
 fn injected_failure(args: &ChildArgs) -> Result<(), RunError> {
-    match std::env::var(CHILD_EXIT_ENV) {
-        Ok(who) if who == args.tag() => Err(RunError::Transport(TransportError::Iceoryx {
+    match crate::env::test_child_exit().ok().flatten() {
+        Some(who) if who == args.tag() => Err(RunError::Transport(TransportError::Iceoryx {
             op: "wait".into(),
             detail: format!("InterruptSignal (injected: {CHILD_EXIT_ENV}={who})"),
         })),

@@ -226,7 +226,7 @@ impl Scenario {
                 self.check_speed(&format!("{at}.speed"), v)?;
             }
             if let Some(r) = g.r_sensor
-                && (r - self.area.r_sensor).abs() > 1e-9 * self.area.r_sensor
+                && (r.is_nan() || (r - self.area.r_sensor).abs() > 1e-9 * self.area.r_sensor)
             {
                 return Err(FieldError::new(
                     format!("{at}.r_sensor"),

@@ -4,6 +4,7 @@
 //! applied here too, so a loaded scenario is complete and checked.
 
 use super::Scenario;
+use super::source::Source;
 use crate::weights::WeightsFile;
 use std::path::{Path, PathBuf};
 use surveil_world::check::FieldError;
@@ -15,7 +16,7 @@ pub enum ScenarioLoadError {
     #[error("{}: cannot read: {source}", path.display())]
     Read {
         path: PathBuf,
-        source: std::io::Error,
+        source: super::source::ReadError,
     },
     /// The file is not valid TOML or does not match the scenario schema
     /// (unknown field, wrong type, missing field).
@@ -56,24 +57,14 @@ pub type ReadWeights<'a> = dyn Fn(&str) -> Result<(PathBuf, String), String> + '
 impl Scenario {
     /// Reads, completes (weights files) and checks a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioLoadError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioLoadError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
-        Self::parse(&text, path)
+        Source::file(path)?.load()
     }
 
     /// A scenario file and the name its results carry: its `name`, else
     /// the file's stem.
     pub fn load_named(path: &Path) -> Result<(Self, String), ScenarioLoadError> {
-        let sc = Self::load(path)?;
-        let stem = path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("scenario")
-            .to_owned();
-        let name = sc.name.clone().unwrap_or(stem);
-        Ok((sc, name))
+        let source = Source::file(path)?;
+        Ok((source.load()?, source.name))
     }
 
     /// Parses and checks scenario text; `path` names it in errors, and
@@ -82,7 +73,7 @@ impl Scenario {
         let dir = path.parent().map(Path::to_owned).unwrap_or_default();
         Self::parse_with(text, path, &|name| {
             let p = dir.join(name);
-            std::fs::read_to_string(&p)
+            super::source::read_input(&p)
                 .map(|t| (p.clone(), t))
                 .map_err(|e| e.to_string())
         })

@@ -4,6 +4,8 @@
 //!   line and field;
 //! - [`check`]: what every value may be (each spec's own `check()` plus
 //!   the rules that span tables and the size limits);
+//! - [`source`]: where the text comes from (a file or a shipped
+//!   experiment), and the one reader of input files;
 //! - [`build`]: the grid, the variants and the one constructor of a
 //!   trial's setup.
 
@@ -11,7 +13,10 @@ pub mod build;
 pub mod check;
 pub mod load;
 pub mod schema;
+pub mod source;
+mod warnings;
 
 pub use build::ResolvedVariant;
 pub use load::ScenarioLoadError;
 pub use schema::{Ages, AgesKind, Area, Scenario, StartKind, Uav, Variant};
+pub use source::Source;

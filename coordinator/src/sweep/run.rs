@@ -131,7 +131,7 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> anyhow::Result<SweepResu
     let dir = &opts.out;
     let manifest = Manifest::of(sweep);
     let mut done = match opts.resume {
-        true => resume(dir, &manifest, &sweep.points)?,
+        true => Some(resume(dir, &manifest, &sweep.points)?),
         false => None,
     };
     match done {
@@ -157,6 +157,8 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> anyhow::Result<SweepResu
         bar.inc(1);
         Ok(out)
     };
+    let hold = crate::env::test_sweep_hold().ok().flatten();
+    let saved = std::sync::atomic::AtomicU64::new(0);
     let finished: Vec<anyhow::Result<(usize, PointResult)>> = todo
         .par_iter()
         .map(|p| {
@@ -176,6 +178,10 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> anyhow::Result<SweepResu
             let mut bytes = serde_json::to_vec_pretty(&file).expect("a point serialises");
             bytes.push(b'\n');
             write_atomic(&point_path(dir, p.index, sweep.points.len()), &bytes)?;
+            let n = saved.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+            if hold == Some(n) {
+                hold_for_test(n);
+            }
             // The saved form, which a resumed sweep reads back: both build
             // the final files from the same bytes.
             let back: PointFile = serde_json::from_slice(&bytes).expect("a point reads back");
@@ -200,6 +206,20 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> anyhow::Result<SweepResu
     Ok(results)
 }
 
+/// The test hook [`crate::env::TEST_SWEEP_HOLD`]: after the `n`-th saved
+/// point, says so on stderr and holds until the process is interrupted,
+/// so that a test interrupts a sweep at a point it chose rather than
+/// racing the machine.
+fn hold_for_test(n: u64) -> ! {
+    eprintln!(
+        "surveil: holding after {n} saved point(s) ({})",
+        crate::env::TEST_SWEEP_HOLD
+    );
+    loop {
+        std::thread::sleep(std::time::Duration::from_secs(3600));
+    }
+}
+
 /// A fresh folder: the points of any earlier sweep removed, the manifest
 /// written.
 fn start(dir: &Path, manifest: &Manifest) -> anyhow::Result<()> {
@@ -216,19 +236,33 @@ fn start(dir: &Path, manifest: &Manifest) -> anyhow::Result<()> {
 }
 
 /// The saved points of the sweep in `dir`, when its manifest is `new`;
-/// `None` when there is no manifest (nothing to resume). A point file that
+/// refused when there is no manifest or another one. A point file that
 /// is missing, unreadable or of another scenario is run again.
 fn resume(
     dir: &Path,
     new: &Manifest,
     points: &[Point],
-) -> Result<Option<Vec<Option<PointResult>>>, SweepError> {
+) -> Result<Vec<Option<PointResult>>, SweepError> {
     let refuse = |reason: String| SweepError::Resume {
         dir: dir.to_owned(),
         reason,
     };
-    let Ok(bytes) = std::fs::read(dir.join("manifest.json")) else {
-        return Ok(None);
+    // Only a folder a sweep started: the manifest is written before its
+    // first point, so a folder without one holds nothing to resume (and
+    // writing into it would mix a sweep into someone else's files).
+    let bytes = match std::fs::read(dir.join("manifest.json")) {
+        Ok(b) => b,
+        Err(_) if !dir.is_dir() => {
+            return Err(refuse(
+                "no such folder: nothing to resume; run without --resume".into(),
+            ));
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(refuse(
+                "no sweep was started here (no manifest.json); run without --resume, or choose the folder of the interrupted sweep".into(),
+            ));
+        }
+        Err(e) => return Err(refuse(format!("cannot read manifest.json: {e}"))),
     };
     let old: Manifest = serde_json::from_slice(&bytes)
         .map_err(|e| refuse(format!("manifest.json is not a sweep manifest ({e})")))?;
@@ -243,7 +277,7 @@ fn resume(
             (f.index == p.index && f.fingerprint == p.fingerprint).then_some(f.result)
         })
         .collect();
-    Ok(Some(saved))
+    Ok(saved)
 }
 
 /// `DIR/points/NNN.json`, numbered with as many digits as the largest

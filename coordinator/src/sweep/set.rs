@@ -244,12 +244,32 @@ pub fn apply(doc: &mut DocumentMut, path: &FieldPath, value: &Value) -> Result<(
     for (i, seg) in path.0.iter().enumerate() {
         let at = FieldPath(path.0[..i].to_vec()).to_string();
         let set = (i + 1 == n).then_some(value);
+        if let (Some(Segment::Index(k)), Segment::Key(key)) = (path.0.get(i + 1), seg)
+            && !has(&node, key)
+        {
+            let list = FieldPath(path.0[..=i].to_vec());
+            return Err(format!(
+                "`{list}` is not in the scenario, so it has no entry {k}: write its entries there first (`[[{list}]]`)"
+            ));
+        }
         match step(node, seg, set, &at)? {
             Some(next) => node = next,
             None => return Ok(()),
         }
     }
     unreachable!("a path has at least one segment and its last one sets the value")
+}
+
+/// Whether `node` is a table holding `key`.
+fn has(node: &Node, key: &str) -> bool {
+    match node {
+        Node::Table(t) => t.get(key).is_some(),
+        Node::Item(Item::Table(t)) => t.get(key).is_some(),
+        Node::Item(Item::Value(Value::InlineTable(t))) => t.get(key).is_some(),
+        Node::Value(Value::InlineTable(t)) => t.get(key).is_some(),
+        // Not a table: `step` says what it is.
+        _ => true,
+    }
 }
 
 /// One step of [`apply`]: into `seg` of `node`, or, with `set`, writing

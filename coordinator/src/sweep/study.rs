@@ -97,7 +97,7 @@ impl Study {
     /// A study file on disk; its scenario and weights files are read
     /// relative to it.
     pub fn load(path: &Path) -> Result<Self, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError::Study {
+        let text = crate::scenario::source::read_input(path).map_err(|e| SweepError::Study {
             path: path.to_owned(),
             reason: format!("cannot read: {e}"),
         })?;

@@ -68,7 +68,7 @@ const KILL: u8 = b'K';
 /// The environment variable that shortens the zenoh lease (ms), for tests
 /// that take a link down: the default 10 s makes an outage that outlasts
 /// it slow to provoke.
-pub const LEASE_ENV: &str = "SURVEIL_ZENOH_LEASE_MS";
+pub const LEASE_ENV: &str = crate::env::ZENOH_LEASE_MS;
 
 /// 10 s, zenoh's default: how long a silent link lives before its session
 /// is closed (and the tokens it carried disappear). Long against the
@@ -130,9 +130,10 @@ pub fn config(
     connect: &[String],
     connect_timeout: Duration,
 ) -> Result<zenoh::Config, TransportError> {
-    let lease = std::env::var(LEASE_ENV)
+    // A malformed value is refused by `env::check` at start-up.
+    let lease = crate::env::zenoh_lease_ms()
         .ok()
-        .and_then(|v| v.parse::<u64>().ok())
+        .flatten()
         .unwrap_or(DEFAULT_LEASE_MS);
     use serde_json::json;
     let settings = [
