@@ -14,6 +14,8 @@ pub mod recovery;
 pub mod reproduce;
 pub mod run;
 pub mod scenario;
+#[cfg(feature = "zenoh")]
+pub mod serve;
 pub mod sweep;
 pub mod transport;
 pub mod tune;

@@ -7,8 +7,9 @@ use std::process::ExitCode;
 use std::time::Duration;
 use surveil_coordinator::experiment::RunOptions;
 use surveil_coordinator::run::RunMode;
-use surveil_coordinator::run::zenoh::{self as net, HostOptions, WorldChildArgs, WorldOptions};
+use surveil_coordinator::run::zenoh::{self as net, HostOptions, WorldChildArgs};
 use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::serve::{WorldOptions, serve_scenario};
 use surveil_coordinator::{catalog, output};
 
 #[derive(clap::Args)]
@@ -96,7 +97,7 @@ pub fn world(args: WorldArgs) -> anyhow::Result<()> {
             origin: args.scenario.as_ref().map(|p| p.display().to_string()),
         },
     };
-    let results = net::serve_scenario(&sc, &name, &opts)?;
+    let results = serve_scenario(&sc, &name, &opts)?;
     if let Some(dir) = &args.out {
         output::write_all(&results, dir)?;
     }

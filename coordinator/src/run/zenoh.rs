@@ -9,9 +9,10 @@
 //! the agent process by the world, detected through the agent's zenoh
 //! token or the deadline.
 //!
-//! `surveil world SCENARIO --listen ...` ([`serve_scenario`]) hosts a whole
-//! scenario, one trial after another, for agents started by hand
-//! ([`join::run_agent`]); see the README, "Running a swarm across machines".
+//! `surveil world SCENARIO --listen ...` (`crate::serve`) hosts a whole
+//! scenario, one trial after another, with a [`Host`] of this module, for
+//! agents started by hand ([`join::run_agent`]); see the README, "Running
+//! a swarm across machines".
 
 mod host;
 pub mod join;
@@ -23,9 +24,7 @@ use super::lockstep::READY_TIMEOUT;
 use super::processes::{
     Children, Kid, READY_FILE, error_file, io, report_agent_failures, wait_world,
 };
-use super::{RunError, RunMode, TrialOutcome, TrialSetup};
-use crate::experiment::{RunOptions, RunResults, run_scenario_with};
-use crate::scenario::Scenario;
+use super::{RunError, TrialOutcome, TrialSetup};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -219,47 +218,4 @@ pub fn host_on_loopback(
         }
     }
     Err(last.expect("tried at least once"))
-}
-
-/// What `surveil world` needs beyond the scenario.
-#[derive(Clone, Debug)]
-pub struct WorldOptions {
-    pub host: HostOptions,
-    pub run: RunOptions,
-}
-
-/// Hosts every trial of a scenario for agents that join over the network,
-/// one trial at a time, and returns the results `surveil run` would give.
-pub fn serve_scenario(
-    sc: &Scenario,
-    name: &str,
-    opts: &WorldOptions,
-) -> anyhow::Result<RunResults> {
-    let seed = opts.run.seed.unwrap_or(sc.seed);
-    let trials = opts.run.trials.unwrap_or(sc.trials) as u64;
-    let variants = sc.variants();
-    let setups: Vec<TrialSetup> = variants
-        .iter()
-        .flat_map(|v| (0..trials).map(move |t| (v, t)))
-        .map(|(v, t)| sc.trial(v, seed, t))
-        .collect();
-    let hash = scenario_hash(&setups);
-    let uavs = sc.uav.count as usize;
-    let host = Host::open(opts.host.clone(), hash, uavs, setups.len() as u64)?;
-    if opts.host.verbose {
-        eprintln!(
-            "surveil world: {name}: {uavs} UAVs, {} trials, scenario hash {}; listening on {}; \
-             waiting up to {} s per trial for `surveil agent --connect ENDPOINT --uav K` (K = 0..{})",
-            setups.len(),
-            host.hash(),
-            opts.host.listen.join(", "),
-            opts.host.wait_agents.as_secs(),
-            uavs.saturating_sub(1),
-        );
-    }
-    let run = RunOptions {
-        mode: RunMode::Zenoh,
-        ..opts.run.clone()
-    };
-    run_scenario_with(sc, name, &run, &|s| Ok(host.run_trial(s)?))
 }
