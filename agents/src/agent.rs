@@ -100,6 +100,18 @@ impl Agent {
         &self.map
     }
 
+    /// From now on, keeps every raise of a cell in the agent's map, for a
+    /// trace of its belief ([`Agent::take_learned`]).
+    pub fn keep_learned(&mut self) {
+        self.map.keep_journal();
+    }
+
+    /// Moves the cells its map raised since the last call into `out`, as
+    /// `(cell, last-seen tick)` in the order learned.
+    pub fn take_learned(&mut self, out: &mut Vec<(surveil_world::CellId, Tick)>) {
+        self.map.take_journal(out);
+    }
+
     /// Whom the agent believes alive.
     pub fn membership(&self) -> &Membership {
         &self.membership

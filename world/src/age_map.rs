@@ -40,6 +40,9 @@ pub struct AgeMap {
     pyramid: Pyramid,
     /// Sum of `seen`, for the mean age.
     sum: u64,
+    /// Every raise of a cell, `(cell, new last-seen tick)`, while kept
+    /// ([`AgeMap::keep_journal`]): how a trace follows an agent's belief.
+    journal: Option<Vec<(CellId, Tick)>>,
 }
 
 /// What a map serialises to: the pyramid and the sum are derived.
@@ -94,6 +97,7 @@ impl AgeMap {
             seen,
             pyramid,
             sum,
+            journal: None,
         }
     }
 
@@ -224,6 +228,23 @@ impl AgeMap {
         self.sum += (rel - old) as u64;
         let (ix, iy) = (cell % self.nx, cell / self.nx);
         self.pyramid.raised(self.nx, &self.seen, ix, iy, old);
+        if let Some(j) = &mut self.journal {
+            j.push((cell, at));
+        }
+    }
+
+    /// From now on, keeps every raise of a cell until it is taken
+    /// ([`AgeMap::take_journal`]). Costs nothing until asked.
+    pub fn keep_journal(&mut self) {
+        self.journal.get_or_insert_with(Vec::new);
+    }
+
+    /// Moves the raises kept since the last call into `out`, in the order
+    /// they happened (nothing when no journal is kept).
+    pub fn take_journal(&mut self, out: &mut Vec<(CellId, Tick)>) {
+        if let Some(j) = &mut self.journal {
+            out.append(j);
+        }
     }
 
     /// Element-wise max with another map of the same grid.
@@ -235,6 +256,9 @@ impl AgeMap {
             let rel = at - self.base;
             if rel > *slot as Tick {
                 *slot = u32::try_from(rel).expect("merged tick beyond the age map's range");
+                if let Some(j) = &mut self.journal {
+                    j.push((c as CellId, at));
+                }
             }
         }
         self.sum = self.seen.iter().map(|&s| s as u64).sum();

@@ -31,6 +31,7 @@
 use crate::age_map::Tick;
 use crate::messages::{Answer, Command, UavId};
 use crate::reports::{Declaration, MessageCounts, Recovery, RecoveryKind, Suspicions, Tally};
+use crate::trace::{EventKind, Recorder, Trace};
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 
@@ -195,6 +196,8 @@ pub struct Referee {
     partition_ends: Vec<Tick>,
     tally: Tally,
     events: RunEvents,
+    /// What happened each tick, when asked ([`Referee::record_trace`]).
+    recorder: Option<Box<Recorder>>,
 }
 
 impl Referee {
@@ -205,7 +208,16 @@ impl Referee {
             partition_ends: vec![],
             tally: Tally::new(uav_count),
             events: RunEvents::default(),
+            recorder: None,
         }
+    }
+
+    /// Also records a [`Trace`] of the run: every UAV every tick, every
+    /// sighting, failure and link event, and the starts and ends of
+    /// `partitions`. It changes nothing the referee decides.
+    pub fn record_trace(mut self, partitions: &[crate::comms::Partition]) -> Self {
+        self.recorder = Some(Box::new(Recorder::new(partitions)));
+        self
     }
 
     /// Also records when plans agree again after each of these ticks (the
@@ -225,9 +237,19 @@ impl Referee {
     /// world and returns them, so the runtime stops those agents before
     /// publishing the tick.
     pub fn begin_tick(&mut self, world: &mut World) -> Vec<UavId> {
-        let crashes: Vec<UavId> = self.plan.crashes_at(world.now()).collect();
+        let now = world.now();
+        let crashes: Vec<UavId> = self.plan.crashes_at(now).collect();
         for &u in &crashes {
             world.fail(u);
+        }
+        if let Some(r) = &mut self.recorder {
+            for s in self.plan.specs().iter().filter(|s| s.tick == now) {
+                let kind = match s.kind {
+                    FailureKind::Crash => EventKind::Crash,
+                    FailureKind::Silent => EventKind::Silent,
+                };
+                r.event(now, kind, Some(s.uav), None);
+            }
         }
         crashes
     }
@@ -282,6 +304,9 @@ impl Referee {
                 declared_by: self.tally.holding(u),
             });
             ev.deadline_misses += 1;
+            if let Some(r) = &mut self.recorder {
+                r.event(now, EventKind::Failed, Some(u), None);
+            }
             let out = &mut ev.plan_agreement.recoveries;
             self.tally.open(out, RecoveryKind::Failure, Some(u), now);
         }
@@ -315,7 +340,13 @@ impl Referee {
         let out = &mut ev.plan_agreement.recoveries;
         self.tally.agreement(out, &hashes, now);
         let commands: Vec<Command> = accepted.iter().map(|a| a.command.clone()).collect();
+        if let Some(r) = &mut self.recorder {
+            r.before_step(world, &accepted);
+        }
         world.step(&commands);
+        if let Some(r) = &mut self.recorder {
+            r.after_step(world);
+        }
         missing
     }
 
@@ -325,6 +356,11 @@ impl Referee {
 
     pub fn into_events(self) -> RunEvents {
         self.events
+    }
+
+    /// The events and, when recorded, the trace.
+    pub fn into_parts(self) -> (RunEvents, Option<Trace>) {
+        (self.events, self.recorder.map(|r| r.into_trace()))
     }
 }
 

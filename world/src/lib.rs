@@ -24,6 +24,7 @@ pub mod reports;
 pub mod rng;
 pub mod sensor;
 pub mod tour;
+pub mod trace;
 pub mod world;
 
 pub use age_map::{AgeMap, Tick};

@@ -198,6 +198,11 @@ impl World {
         self.vehicles[uav as usize].motion.pose()
     }
 
+    /// The point UAV `uav` flies toward: its last accepted command's.
+    pub fn target(&self, uav: UavId) -> Point {
+        self.vehicles[uav as usize].target
+    }
+
     pub fn is_alive(&self, uav: UavId) -> bool {
         self.vehicles[uav as usize].alive
     }
