@@ -30,6 +30,9 @@ pub struct RunOptions {
     /// Where the scenario came from (its file), for error messages;
     /// default: its name.
     pub origin: Option<String>,
+    /// Write a trace of every trial ([`crate::trace`]); it changes no
+    /// figure of the results.
+    pub trace: Option<crate::trace::TraceOptions>,
 }
 
 impl Default for RunOptions {
@@ -42,6 +45,7 @@ impl Default for RunOptions {
             mode: RunMode::Inline,
             force: false,
             origin: None,
+            trace: None,
         }
     }
 }
@@ -201,11 +205,20 @@ pub fn run_scenario_with(
 ) -> anyhow::Result<RunResults> {
     let seed = opts.seed.unwrap_or(sc.seed);
     let trials = opts.trials.unwrap_or(sc.trials);
+    let origin = opts.origin.as_deref().unwrap_or(name);
     if !opts.force {
         let available = crate::limits::available_memory();
         let parallel = rayon::current_num_threads();
-        let origin = opts.origin.as_deref().unwrap_or(name);
         crate::limits::check_memory(sc, origin, trials, parallel, opts.mode, available)?;
+    }
+    if let Some(t) = &opts.trace {
+        if !crate::trace::BUILT {
+            return Err(crate::trace::TraceError::NotBuilt.into());
+        }
+        if !opts.force {
+            crate::trace::check_size(sc, origin, trials, opts.mode, &t.beliefs, &t.out)?;
+        }
+        crate::trace::clear(&t.out)?;
     }
     let variants = sc.variants();
     let jobs: Vec<(usize, u64)> = (0..variants.len())
@@ -217,7 +230,26 @@ pub fn run_scenario_with(
         .map(|&(v, t)| {
             let mut setup = sc.trial(&variants[v], seed, t);
             setup.record_paths = opts.record_paths && t == 0;
-            let out = runner(&setup);
+            setup.trace = opts.trace.as_ref().map(|o| o.request(sc.uav.count));
+            let mut out = runner(&setup);
+            if let (Some(o), Ok(outcome)) = (&opts.trace, &mut out) {
+                // Written as the trial ends, then dropped: a run holds at
+                // most one trace per trial running.
+                if let Some(trace) = outcome.trace.take() {
+                    let g = &setup.world.grid;
+                    let written = crate::trace::write_trial(
+                        &o.out,
+                        &variants[v].name,
+                        t,
+                        g,
+                        &trace,
+                        &outcome.series,
+                    );
+                    if let Err(e) = written {
+                        out = Err(e.into());
+                    }
+                }
+            }
             bar.inc(1);
             out
         })
@@ -256,6 +288,12 @@ pub fn run_scenario_with(
         cyclic_bound,
         variants: summaries,
     };
+    if let Some(t) = &opts.trace {
+        crate::trace::write_manifest(
+            &t.out,
+            &trace_manifest(sc, name, seed, trials, opts.mode, t),
+        )?;
+    }
     let timing = (0..variants.len())
         .map(|v| {
             let runs = &outcomes[v * trials as usize..(v + 1) * trials as usize];
@@ -271,6 +309,38 @@ pub fn run_scenario_with(
         timing,
         events,
     })
+}
+
+/// The manifest of the trace `opts` wrote for this run.
+fn trace_manifest(
+    sc: &Scenario,
+    name: &str,
+    seed: u64,
+    trials: u32,
+    mode: RunMode,
+    opts: &crate::trace::TraceOptions,
+) -> crate::trace::Manifest {
+    let inline = mode == RunMode::Inline;
+    crate::trace::Manifest {
+        format: "surveil-trace".into(),
+        version: crate::trace::TRACE_VERSION,
+        scenario: name.to_owned(),
+        seed,
+        ticks: sc.ticks,
+        warmup: sc.warmup,
+        uavs: sc.uav.count,
+        lower_bound: sc.lower_bound(),
+        grid: crate::trace::layout::GridInfo::of(&sc.grid()),
+        mode,
+        beliefs: inline,
+        belief_maps: match inline {
+            true => opts.request(sc.uav.count).belief_maps,
+            false => vec![],
+        },
+        variants: sc.variants().iter().map(|v| v.name.clone()).collect(),
+        trials,
+        tables: crate::trace::Manifest::table_list(),
+    }
 }
 
 fn summarise(

@@ -10,10 +10,13 @@ pub mod output;
 pub mod plot;
 pub mod progress;
 pub mod recovery;
+pub mod replay;
+pub mod report;
 pub mod reproduce;
 pub mod run;
 pub mod scenario;
 pub mod sweep;
+pub mod trace;
 pub mod transport;
 pub mod tune;
 pub mod weights;
@@ -29,6 +32,9 @@ pub fn is_input_error(e: &anyhow::Error) -> bool {
             || c.is::<tune::TuneError>()
             || c.is::<sweep::SweepError>()
             || c.is::<sweep::set::SetError>()
+            || c.is::<trace::TraceLimitError>()
+            || c.is::<trace::TraceRefused>()
+            || c.is::<trace::TraceError>()
             || refused(c)
     })
 }

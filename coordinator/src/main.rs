@@ -43,6 +43,10 @@ enum Command {
     List,
     /// Time the standard works, pruned search against the plain scan.
     Bench(BenchArgs),
+    /// Write DIR/replay.html: one trial of a traced run (`run --trace`) played back in the browser.
+    Replay(ReplayArgs),
+    /// Write DIR/report.html: a run's or a sweep's results on one page.
+    Report(ReportArgs),
     /// One world or agent process of a processes-mode run (internal).
     #[command(hide = true)]
     Child(processes::ChildArgs),
@@ -77,8 +81,40 @@ struct RunArgs {
     /// How world and agents run; the results do not depend on it.
     #[arg(long, value_enum, default_value = "inline")]
     mode: RunMode,
+    /// Also write a trace of every trial under OUT/trace (Parquet tables;
+    /// see the README's "Traces"). It changes no result.
+    #[arg(long, requires = "out")]
+    trace: bool,
+    /// Whose belief maps the trace follows: all (default), none, or UAV
+    /// ids such as 0,2 (inline mode only).
+    #[arg(long, value_name = "all|none|IDS", requires = "trace")]
+    trace_beliefs: Option<String>,
     #[command(flatten)]
     common: Common,
+}
+
+#[derive(clap::Args)]
+struct ReplayArgs {
+    /// The --out folder of `surveil run --trace`.
+    dir: PathBuf,
+    /// The trial to play back.
+    #[arg(long, default_value_t = 0)]
+    trial: u64,
+    /// The variant to play back (default: the first).
+    #[arg(long)]
+    variant: Option<String>,
+    /// Where to write the page (default: DIR/replay.html).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct ReportArgs {
+    /// The --out folder of `surveil run` or `surveil sweep`.
+    dir: PathBuf,
+    /// Where to write the page (default: DIR/report.html).
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -273,6 +309,30 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
             Ok(())
         }
         Command::Bench(args) => bench(args),
+        Command::Replay(args) => {
+            let out = args.out.unwrap_or_else(|| args.dir.join("replay.html"));
+            let opts = surveil_coordinator::replay::ReplayOptions {
+                trial: args.trial,
+                variant: args.variant,
+            };
+            surveil_coordinator::replay::write(&args.dir, &opts, &out)?;
+            eprintln!(
+                "replay of {} written to {}",
+                args.dir.display(),
+                out.display()
+            );
+            Ok(())
+        }
+        Command::Report(args) => {
+            let out = args.out.unwrap_or_else(|| args.dir.join("report.html"));
+            surveil_coordinator::report::write(&args.dir, &out)?;
+            eprintln!(
+                "report of {} written to {}",
+                args.dir.display(),
+                out.display()
+            );
+            Ok(())
+        }
         #[cfg(feature = "zenoh")]
         Command::World(args) => zenoh_cli::world(args),
         #[cfg(feature = "zenoh")]
@@ -289,6 +349,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         Some(path) => Scenario::load_named(path)?,
         None => catalog::default_scenario()?,
     };
+    let trace = trace_options(&args, &sc)?;
     let opts = RunOptions {
         seed: args.seed,
         trials: args.trials,
@@ -297,10 +358,17 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         mode: args.mode,
         force: args.common.force,
         origin: args.scenario.as_ref().map(|p| p.display().to_string()),
+        trace,
     };
     let results = run_scenario(&sc, &name, &opts)?;
     if let Some(dir) = &args.out {
         output::write_all(&results, dir)?;
+        // The scenario as run, for `surveil report`.
+        let text = match &args.scenario {
+            Some(path) => std::fs::read_to_string(path)?,
+            None => catalog::DEFAULT.1.to_owned(),
+        };
+        output::write_atomic(&dir.join(output::SCENARIO_COPY), text.as_bytes())?;
     }
     if args.json {
         print!("{}", output::summary_json(&results));
@@ -308,6 +376,42 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         print!("{}", output::table(&results));
     }
     Ok(())
+}
+
+/// What `--trace`, `--trace-beliefs` and the scenario's `[trace]` ask
+/// for; `None` without a trace or without `--out`.
+fn trace_options(
+    args: &RunArgs,
+    sc: &Scenario,
+) -> anyhow::Result<Option<surveil_coordinator::trace::TraceOptions>> {
+    use surveil_coordinator::trace::{BeliefMaps, BeliefWord, TraceOptions, TraceRefused};
+    let Some(out) = &args.out else {
+        return Ok(None);
+    };
+    if !args.trace && sc.trace.is_none() {
+        return Ok(None);
+    }
+    let beliefs = match &args.trace_beliefs {
+        Some(text) => {
+            let b = BeliefMaps::parse(text)
+                .map_err(|e| TraceRefused(format!("--trace-beliefs {e}")))?;
+            b.check(sc.uav.count)
+                .map_err(|e| TraceRefused(format!("--trace-beliefs {}: {}", text, e.allowed)))?;
+            if args.mode != RunMode::Inline && b != BeliefMaps::Named(BeliefWord::None) {
+                return Err(TraceRefused(format!(
+                    "--trace-beliefs {text}: belief maps need --mode inline (in {:?} mode the agents run apart from the loop that writes the trace)",
+                    args.mode
+                ))
+                .into());
+            }
+            b
+        }
+        None => sc.trace.clone().unwrap_or_default().beliefs,
+    };
+    Ok(Some(TraceOptions {
+        out: out.clone(),
+        beliefs,
+    }))
 }
 
 fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {

@@ -10,6 +10,10 @@ use anyhow::Context;
 use std::io::Write;
 use std::path::Path;
 
+/// The copy of the scenario file `surveil run --out` writes beside the
+/// summary, for `surveil report`.
+pub const SCENARIO_COPY: &str = "scenario.toml";
+
 /// The summary as the exact bytes written to `summary.json`.
 pub fn summary_json(results: &RunResults) -> String {
     let mut s = serde_json::to_string_pretty(&results.summary).expect("summary serialises");

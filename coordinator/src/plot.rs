@@ -145,6 +145,13 @@ fn series_colour(i: usize, n: usize) -> RGBAColor {
     }
 }
 
+/// The colour of UAV `i` of `n` in the path pictures, as `#rrggbb`, so
+/// that other views (the replay page) colour each UAV as the plots do.
+pub fn uav_colour_hex(i: usize, n: usize) -> String {
+    let c = series_colour(i, n);
+    format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
+}
+
 /// The light grey of mesh and cell lines: visible, but behind the data.
 const LIGHT_GREY: RGBColor = RGBColor(220, 220, 220);
 

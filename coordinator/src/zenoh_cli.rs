@@ -91,6 +91,7 @@ pub fn world(args: WorldArgs) -> anyhow::Result<()> {
             mode: RunMode::Zenoh,
             force: args.force,
             origin: args.scenario.as_ref().map(|p| p.display().to_string()),
+            trace: None,
         },
     };
     let results = net::serve_scenario(&sc, &name, &opts)?;

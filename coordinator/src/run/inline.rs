@@ -12,6 +12,7 @@ use surveil_agents::Agent;
 use surveil_world::World;
 use surveil_world::failure::{FailurePlan, FailurePlanError, Referee};
 use surveil_world::messages::{Answer, PeerUpdate};
+use surveil_world::trace::Beliefs;
 
 /// Runs one trial.
 ///
@@ -35,12 +36,11 @@ pub fn try_run_trial(setup: &TrialSetup) -> Result<TrialOutcome, FailurePlanErro
         run_ms: start.elapsed().as_secs_f64() * 1e3,
         ..Timing::default()
     };
-    Ok(TrialOutcome::of(
-        &run.world,
-        run.referee,
-        setup.warmup,
-        timing,
-    ))
+    let mut outcome = TrialOutcome::of(&run.world, run.referee, setup.warmup, timing);
+    if let (Some(trace), Some(beliefs)) = (&mut outcome.trace, run.beliefs) {
+        trace.beliefs = beliefs;
+    }
+    Ok(outcome)
 }
 
 /// A trial in progress, one lockstep tick per [`Lockstep::step`] (the
@@ -53,6 +53,9 @@ pub struct Lockstep {
     inbox: Vec<Arc<PeerUpdate>>,
     outbox: Vec<Arc<PeerUpdate>>,
     answers: Vec<Answer>,
+    /// What the agents believe, when the trial is traced.
+    beliefs: Option<Beliefs>,
+    learned: Vec<(surveil_world::CellId, surveil_world::Tick)>,
 }
 
 impl Lockstep {
@@ -60,14 +63,31 @@ impl Lockstep {
     pub fn new(setup: &TrialSetup) -> Result<Self, FailurePlanError> {
         let n = setup.uavs();
         let (plan, referee) = setup.referee()?;
+        let mut agents: Vec<Agent> = (0..n as u32).map(|u| Agent::new(setup.agent(u))).collect();
+        let beliefs = setup.trace.as_ref().map(|t| {
+            let mut mapped = t.belief_maps.clone();
+            mapped.retain(|&u| (u as usize) < n);
+            mapped.sort_unstable();
+            mapped.dedup();
+            for &u in &mapped {
+                agents[u as usize].keep_learned();
+            }
+            Beliefs {
+                recorded: true,
+                mapped,
+                ..Beliefs::default()
+            }
+        });
         Ok(Self {
             world: setup.new_world(),
             referee,
             plan,
-            agents: (0..n as u32).map(|u| Agent::new(setup.agent(u))).collect(),
+            agents,
             inbox: vec![],
             outbox: Vec::with_capacity(n),
             answers: Vec::with_capacity(n),
+            beliefs,
+            learned: vec![],
         })
     }
 
@@ -91,6 +111,11 @@ impl Lockstep {
                 agent.receive(Arc::clone(u));
             }
             let (update, answer) = agent.on_tick(&tick);
+            if let Some(b) = &mut self.beliefs {
+                agent.take_learned(&mut self.learned);
+                b.agent(tick.t, tick.uav, agent.map(), &self.learned);
+                self.learned.clear();
+            }
             self.outbox.push(Arc::new(update));
             self.answers.push(answer);
         }

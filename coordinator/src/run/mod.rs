@@ -78,6 +78,10 @@ pub struct TrialSetup {
     pub warmup: i64,
     /// Keep the UAV paths for pictures.
     pub record_paths: bool,
+    /// Record a trace of the trial (`surveil run --trace`); it changes
+    /// nothing else of the outcome.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trace: Option<TraceRequest>,
     /// Planned failures (scenario `[[failures]]`).
     pub failures: Vec<FailureSpec>,
     /// Links between agents (scenario `[comms]`).
@@ -129,8 +133,11 @@ impl TrialSetup {
         let n = self.uavs();
         let plan = FailurePlan::new(&self.failures, n)?;
         let ends = self.comms.partitions.iter().map(|p| p.to);
-        let referee =
+        let mut referee =
             surveil_world::failure::Referee::new(plan.clone(), n).with_partition_ends(ends);
+        if self.trace.is_some() {
+            referee = referee.record_trace(&self.comms.partitions);
+        }
         Ok((plan, referee))
     }
 
@@ -143,6 +150,16 @@ impl TrialSetup {
         }
         world
     }
+}
+
+/// What a traced trial records beyond the world's side
+/// ([`surveil_world::trace`]).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TraceRequest {
+    /// The agents whose whole belief map is followed (every raise of a
+    /// cell), where the run mode holds the agents (inline); every agent's
+    /// believed max age is recorded there anyway.
+    pub belief_maps: Vec<UavId>,
 }
 
 /// 1000 ms: a healthy agent answers in well under a millisecond, so a
@@ -195,6 +212,10 @@ pub struct TrialOutcome {
     pub paths: Option<Vec<Vec<surveil_world::Point>>>,
     /// Failures, deadline misses and plan agreement.
     pub events: RunEvents,
+    /// The trace, when the setup asked for one; never part of
+    /// `summary.json`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trace: Option<surveil_world::trace::Trace>,
     /// Wall-clock figures: never part of `summary.json`, which must be
     /// byte-identical across modes and runs.
     pub timing: Timing,
@@ -209,11 +230,13 @@ impl TrialOutcome {
         warmup: i64,
         timing: Timing,
     ) -> Self {
+        let (events, trace) = referee.into_parts();
         Self {
             metrics: world.series().summarise(warmup),
             series: world.series().clone(),
             paths: world.paths().map(|p| p.to_vec()),
-            events: referee.into_events(),
+            events,
+            trace,
             timing,
         }
     }

@@ -226,6 +226,7 @@ impl Scenario {
             policy: variant.policy.clone(),
             warmup: self.warmup,
             record_paths: false,
+            trace: None,
             failures: self.failures.clone(),
             comms: self.comms.clone(),
             deadline_ms: self.runtime.deadline_ms,

@@ -45,6 +45,9 @@ impl Scenario {
             p.check(&self.grid()).map_err(|e| e.within("priorities"))?;
         }
         self.runtime.check().map_err(|e| e.within("runtime"))?;
+        if let Some(t) = &self.trace {
+            t.check(self.uav.count).map_err(|e| e.within("trace"))?;
+        }
         self.comms
             .check(self.uav.count as usize, self.ticks)
             .map_err(|e| e.within("comms"))?;

@@ -173,6 +173,10 @@ pub struct Scenario {
     /// weighted age, reported beside the plain one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub priorities: Option<PrioritySpec>,
+    /// `[trace]`: `surveil run --out` writes a trace of every trial, as
+    /// with `--trace` ([`crate::trace`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trace: Option<crate::trace::TraceSpec>,
 }
 
 fn one() -> f64 {
