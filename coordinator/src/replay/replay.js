@@ -268,7 +268,7 @@
       }
     }
     b.fillStyle = "#333"; b.font = 11 * dpr + "px sans-serif";
-    b.fillText("max age: 0 to " + ymax, 4 * dpr, 11 * dpr);
+    b.fillText("max age: 0 to " + Math.round(ymax), 4 * dpr, 11 * dpr);
     b.fillText("tick 0", 2 * dpr, bottom + 10 * dpr);
     const end = "tick " + T;
     b.fillText(end, W - b.measureText(end).width - 2 * dpr, bottom + 10 * dpr);
