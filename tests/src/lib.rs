@@ -5,7 +5,7 @@
 //! that owns the binary, so [`surveil_bin`] builds it instead (a no-op
 //! when up to date) with the cargo that runs the tests, with the profile
 //! the tests were built with (`test`, or `release` under `--release`) and
-//! the `zenoh` feature when this crate has it, and returns
+//! the `zenoh` and `trace` features when this crate has them, and returns
 //! `target/<profile dir>/surveil`.
 
 use std::path::{Path, PathBuf};
@@ -38,8 +38,15 @@ pub fn surveil_bin() -> &'static Path {
         cmd.args(["--profile", if release { "release" } else { "test" }]);
         // The features the tests were built with (`--all-features` turns on
         // this crate's `zenoh`), so the binary has the commands they run.
-        if cfg!(feature = "zenoh") {
-            cmd.args(["--features", "zenoh"]);
+        let features: Vec<&str> = [
+            ("zenoh", cfg!(feature = "zenoh")),
+            ("trace", cfg!(feature = "trace")),
+        ]
+        .into_iter()
+        .filter_map(|(f, on)| on.then_some(f))
+        .collect();
+        if !features.is_empty() {
+            cmd.args(["--features", &features.join(",")]);
         }
         let status = cmd.status().expect("running cargo build");
         assert!(status.success(), "cargo build of surveil failed");

@@ -356,3 +356,7 @@ impl Recorder {
         self.trace
     }
 }
+
+#[cfg(test)]
+#[path = "trace_tests.rs"]
+mod tests;

@@ -245,3 +245,6 @@ pub fn read_trial(
 ) -> Result<TrialTrace, TraceError> {
     Err(TraceError::NotBuilt)
 }
+
+#[cfg(all(test, feature = "trace"))]
+mod tests;
