@@ -242,7 +242,7 @@ pub fn run_scenario_with(
                         &variants[v].name,
                         t,
                         g,
-                        &trace,
+                        trace,
                         &outcome.series,
                     );
                     if let Err(e) = written {

@@ -85,8 +85,9 @@ struct RunArgs {
     /// see the README's "Traces"). It changes no result.
     #[arg(long, requires = "out")]
     trace: bool,
-    /// Whose belief maps the trace follows: all (default), none, or UAV
-    /// ids such as 0,2 (inline mode only).
+    /// Whose belief maps the trace follows (the replay shows them beside
+    /// the truth): none (default), all, or UAV ids such as 0,2 (inline
+    /// mode only).
     #[arg(long, value_name = "all|none|IDS", requires = "trace")]
     trace_beliefs: Option<String>,
     #[command(flatten)]

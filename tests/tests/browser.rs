@@ -130,7 +130,16 @@ fn replay_shows_the_uavs_of_the_trace_and_the_report_every_plot() {
     let os = o.to_str().unwrap();
     let crash = "experiments/failures/table1-5-crash.toml";
     ok(run(&[
-        "run", crash, "--trials", "1", "--trace", "--out", os, "-q",
+        "run",
+        crash,
+        "--trials",
+        "1",
+        "--trace",
+        "--trace-beliefs",
+        "all",
+        "--out",
+        os,
+        "-q",
     ]));
     ok(run(&["replay", os]));
     ok(run(&["report", os]));

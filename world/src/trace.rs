@@ -250,6 +250,7 @@ impl Recorder {
         let now = world.now();
         if now == 0 {
             self.initial(world);
+            self.reserve(world);
         }
         let heals = self.partitions.iter().filter(|p| p.to == now).count();
         for _ in 0..heals {
@@ -310,6 +311,32 @@ impl Recorder {
             u.answered.push(answer.is_some());
             u.plan_hash.push(answer.map_or(0, |a| a.command.plan_hash));
         }
+    }
+
+    /// Room for every UAV row of the run, and as many sightings, so that
+    /// the columns grow without copying.
+    fn reserve(&mut self, world: &World) {
+        let rows = (world.config().ticks.max(0) as usize).saturating_mul(world.uav_count());
+        let rows = rows.min(1 << 26);
+        let u = &mut self.trace.uavs;
+        u.tick.reserve(rows);
+        u.uav.reserve(rows);
+        for c in [
+            &mut u.x,
+            &mut u.y,
+            &mut u.heading,
+            &mut u.target_x,
+            &mut u.target_y,
+        ] {
+            c.reserve(rows);
+        }
+        u.alive.reserve(rows);
+        u.answered.reserve(rows);
+        u.plan_hash.reserve(rows);
+        let s = &mut self.trace.sightings;
+        s.tick.reserve(rows);
+        s.uav.reserve(rows);
+        s.cell.reserve(rows);
     }
 
     fn blank(&self, tick: Tick, kind: EventKind) -> TraceEvent {

@@ -347,14 +347,26 @@ fn add<T>(list: &mut Vec<plot::Series<T>>, label: String, item: T) {
 /// deviation over trials against the first parameter, one curve per
 /// (variant, values of the other parameters), and the lower bound (one
 /// dashed curve per value of the others where it differs between them).
-/// A first parameter whose values are not all numbers is drawn as
-/// categories in `--set` order.
+/// A first parameter of tables that differ in one number is drawn against
+/// that number (`comms.loss.p_enter`); any other whose values are not all
+/// numbers as categories in `--set` order.
 pub fn write_plot(r: &SweepResults, dir: &Path) -> Result<(), plot::PlotError> {
     let first = &r.parameters[0];
     let numeric = first.values.iter().all(Value::is_number);
-    let x_of = |v: &Value| match numeric {
-        true => v.as_f64().unwrap_or(f64::NAN),
-        false => first.values.iter().position(|f| f == v).unwrap_or(0) as f64,
+    // Tables differing in one number: that number on a numeric axis.
+    let field = (!numeric)
+        .then(|| super::labels::numeric_field(&first.values))
+        .flatten();
+    let x_of = |v: &Value| match (numeric, &field) {
+        (true, _) => v.as_f64().unwrap_or(f64::NAN),
+        (false, Some((_, xs))) => {
+            (first.values.iter().position(|f| f == v)).map_or(f64::NAN, |i| xs[i])
+        }
+        (false, None) => first.values.iter().position(|f| f == v).unwrap_or(0) as f64,
+    };
+    let x_label = match &field {
+        Some((k, _)) => format!("{}.{k}", first.path),
+        None => first.path.clone(),
     };
     let mut series: Vec<plot::Series<plot::Bar>> = vec![];
     let mut bounds: Vec<plot::Series<(f64, f64)>> = vec![];
@@ -387,7 +399,7 @@ pub fn write_plot(r: &SweepResults, dir: &Path) -> Result<(), plot::PlotError> {
         }
     }
     let categories: Option<Vec<String>> =
-        (!numeric).then(|| super::labels::short_labels(&first.values));
+        (!numeric && field.is_none()).then(|| super::labels::short_labels(&first.values));
     let trials = r
         .points
         .iter()
@@ -396,13 +408,13 @@ pub fn write_plot(r: &SweepResults, dir: &Path) -> Result<(), plot::PlotError> {
         .max()
         .unwrap_or(0);
     let title = format!(
-        "{}: worst age against {}, mean ± std of {trials} trial(s)",
-        r.scenario, first.path
+        "{}: worst age against {x_label}, mean ± std of {trials} trial(s)",
+        r.scenario
     );
     plot::errorbars(
         dir.join("worst_age"),
         &title,
-        &first.path,
+        &x_label,
         categories.as_deref(),
         "worst age (ticks)",
         &series,

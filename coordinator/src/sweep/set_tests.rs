@@ -135,7 +135,30 @@ fn axis_labels_name_what_differs() {
     let lists = values(
         "failures=[],[{uav=1,tick=5,kind=\"crash\"}],[{uav=1,tick=5,kind=\"crash\"},{uav=2,tick=9,kind=\"crash\"}]",
     );
-    assert_eq!(short_labels(&lists), ["0 entries", "1 entry", "2 entries"]);
+    assert_eq!(short_labels(&lists), ["none", "UAV 1", "UAVs 1, 2"]);
+    let plain = values("uav.positions=[[0.5,0.5]],[[0.1,0.1],[0.9,0.9]]");
+    assert_eq!(short_labels(&plain), ["1 entry", "2 entries"]);
     let numbers = values("ticks=10,20");
     assert_eq!(short_labels(&numbers), ["10", "20"]);
+}
+
+/// A table swept in one number is plotted against that number; two
+/// differing fields, or a differing text, stay categories.
+#[test]
+fn tables_differing_in_one_number_give_a_numeric_axis() {
+    use crate::sweep::labels::numeric_field;
+    let burst = values(
+        "comms.loss={model=\"burst\",p_enter=0.0,p_exit=0.2},{model=\"burst\",p_enter=0.05,p_exit=0.2},{model=\"burst\",p_enter=0.2,p_exit=0.2}",
+    );
+    assert_eq!(
+        numeric_field(&burst),
+        Some(("p_enter".into(), vec![0.0, 0.05, 0.2]))
+    );
+    let two = values(
+        "comms.loss={model=\"burst\",p_enter=0.0,p_exit=0.2},{model=\"burst\",p_enter=0.05,p_exit=0.3}",
+    );
+    assert_eq!(numeric_field(&two), None);
+    let text = values("comms.loss={model=\"iid\",rate=0.1},{model=\"range\",rate=0.1}");
+    assert_eq!(numeric_field(&text), None);
+    assert_eq!(numeric_field(&values("ticks=10,20")), None);
 }

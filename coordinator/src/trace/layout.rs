@@ -1,15 +1,18 @@
 //! Where a trace's files go, and the manifest that describes them.
 //!
 //! ```text
-//! DIR/trace/manifest.json               the run: version, grid, ticks, variants, trials, tables
-//! DIR/trace/TABLE/VARIANT-TTTT.parquet  one file per table, variant and trial
+//! DIR/trace/manifest.json                                  the run: version, grid, ticks, variants, trials, tables
+//! DIR/trace/TABLE/variant=VARIANT/trial=K/data.parquet     one file per table, variant and trial
 //! ```
 //!
-//! Every file of one table has the same columns (each row names its
-//! `variant` and `trial` too), so a table's folder reads as one data set:
+//! A table's folder is a hive-partitioned data set: every file of it has
+//! the same columns, and the folder names give each row its `variant`
+//! and `trial`, so one line reads every trial of every variant:
 //! `pandas.read_parquet("DIR/trace/uavs")`,
-//! `polars.read_parquet("DIR/trace/uavs/*.parquet")`, DuckDB's
-//! `SELECT * FROM 'DIR/trace/uavs/*.parquet'`.
+//! `polars.read_parquet("DIR/trace/uavs/**/*.parquet", hive_partitioning=True)`,
+//! DuckDB's `SELECT * FROM read_parquet('DIR/trace/uavs/*/*/*.parquet', hive_partitioning = true)`.
+//! (Columns holding the same variant name and trial in every row cost a
+//! traced Table 1 run a few per cent more time to write.)
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -212,10 +215,12 @@ pub struct TraceFile {
 }
 
 impl TraceFile {
-    /// `dir/trace/TABLE/VARIANT-TTTT.parquet`.
+    /// `dir/trace/TABLE/variant=VARIANT/trial=K/data.parquet`.
     pub fn path(&self, dir: &Path) -> PathBuf {
         dir.join(TRACE_DIR)
             .join(self.table)
-            .join(format!("{}-{:04}.parquet", self.variant, self.trial))
+            .join(format!("variant={}", self.variant))
+            .join(format!("trial={}", self.trial))
+            .join("data.parquet")
     }
 }

@@ -46,11 +46,13 @@ pub enum BeliefWord {
     None,
 }
 
-/// Every agent's map: a few rows per sighting per agent, small for the
-/// swarms of the paper (a 5-UAV Table 1 trial: about 100 000 rows).
+/// No agent's map: they are the largest table (about two rows per
+/// sighting per agent followed: half the rows of a 5-UAV Table 1 trial
+/// with every agent) and writing them costs a 50-trial Table 1 run about
+/// a tenth of its time more; `all` or a list asks for them.
 impl Default for BeliefMaps {
     fn default() -> Self {
-        BeliefMaps::Named(BeliefWord::All)
+        BeliefMaps::Named(BeliefWord::None)
     }
 }
 
@@ -108,7 +110,7 @@ impl BeliefMaps {
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TraceSpec {
-    /// Whose belief maps are followed: `"all"` (default), `"none"`, or a
+    /// Whose belief maps are followed: `"none"` (default), `"all"`, or a
     /// list of UAV ids.
     #[serde(default)]
     pub beliefs: BeliefMaps,
@@ -189,7 +191,7 @@ pub fn write_trial(
     variant: &str,
     trial: u64,
     grid: &surveil_world::Grid,
-    trace: &surveil_world::trace::Trace,
+    trace: surveil_world::trace::Trace,
     series: &surveil_world::metrics::Series,
 ) -> Result<(), TraceError> {
     parquet::write_trial(out, variant, trial, grid, trace, series)
@@ -202,7 +204,7 @@ pub fn write_trial(
     _variant: &str,
     _trial: u64,
     _grid: &surveil_world::Grid,
-    _trace: &surveil_world::trace::Trace,
+    _trace: surveil_world::trace::Trace,
     _series: &surveil_world::metrics::Series,
 ) -> Result<(), TraceError> {
     Err(TraceError::NotBuilt)

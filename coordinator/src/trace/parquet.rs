@@ -5,7 +5,8 @@
 //!
 //! Schemas come from [`TABLES`], so every file of a table has the same
 //! columns and nullability whatever its rows, and a folder of them reads
-//! as one data set.
+//! as one data set (the variant and trial are in the folder names, see
+//! [`super::layout`]).
 
 use super::layout::{TABLES, TRACE_VERSION, TraceFile, VERSION_KEY};
 use super::{TraceError, TrialTrace};
@@ -16,9 +17,10 @@ use arrow_array::{
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::ArrowWriter;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use parquet::basic::Compression;
+use parquet::basic::{Compression, Encoding};
 use parquet::file::metadata::KeyValue;
-use parquet::file::properties::WriterProperties;
+use parquet::file::properties::{EnabledStatistics, WriterProperties};
+use parquet::schema::types::ColumnPath;
 use std::path::Path;
 use std::sync::Arc;
 use surveil_world::Tick;
@@ -33,10 +35,7 @@ fn schema(table: &str) -> Arc<Schema> {
         .find(|(t, _)| *t == table)
         .map(|(_, c)| *c)
         .unwrap_or_else(|| panic!("no trace table {table}"));
-    let mut fields = vec![
-        Field::new("variant", DataType::Utf8, false),
-        Field::new("trial", DataType::UInt32, false),
-    ];
+    let mut fields = vec![];
     for (name, ty, _) in cols {
         let nullable = ty.ends_with('?');
         let dt = match ty.trim_end_matches('?') {
@@ -61,33 +60,25 @@ fn file_error(path: &Path) -> impl Fn(String) -> TraceError + '_ {
 }
 
 /// Writes one table of one (variant, trial): `columns` in [`TABLES`]
-/// order, after the variant and trial columns this adds. Atomic: a
-/// temporary file renamed into place.
+/// order. Atomic: a temporary file renamed into place.
+///
+/// A table without rows is written for trial 0 only (so that every
+/// table's folder holds its schema); a missing file reads as no rows.
 fn write_table(dir: &Path, file: &TraceFile, columns: Vec<ArrayRef>) -> Result<(), TraceError> {
     let path = file.path(dir);
     let fail = file_error(&path);
     let rows = columns.first().map_or(0, |c| c.len());
-    let mut all: Vec<ArrayRef> = vec![
-        Arc::new(StringArray::from_iter_values(std::iter::repeat_n(
-            file.variant.as_str(),
-            rows,
-        ))),
-        Arc::new(UInt32Array::from(vec![file.trial as u32; rows])),
-    ];
-    all.extend(columns);
-    let batch = RecordBatch::try_new(schema(file.table), all).map_err(|e| fail(e.to_string()))?;
+    if rows == 0 && file.trial > 0 {
+        return Ok(());
+    }
+    let batch =
+        RecordBatch::try_new(schema(file.table), columns).map_err(|e| fail(e.to_string()))?;
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent).map_err(|e| fail(e.to_string()))?;
     }
     let tmp = path.with_extension("parquet.partial");
     let out = std::fs::File::create(&tmp).map_err(|e| fail(e.to_string()))?;
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .set_key_value_metadata(Some(vec![KeyValue::new(
-            VERSION_KEY.to_owned(),
-            TRACE_VERSION.to_string(),
-        )]))
-        .build();
+    let props = properties(&batch.schema());
     let mut w =
         ArrowWriter::try_new(out, batch.schema(), Some(props)).map_err(|e| fail(e.to_string()))?;
     w.write(&batch).map_err(|e| fail(e.to_string()))?;
@@ -95,26 +86,55 @@ fn write_table(dir: &Path, file: &TraceFile, columns: Vec<ArrayRef>) -> Result<(
     std::fs::rename(&tmp, &path).map_err(|e| fail(e.to_string()))
 }
 
-fn i64s(v: &[Tick]) -> ArrayRef {
-    Arc::new(Int64Array::from(v.to_vec()))
-}
-fn u32s(v: &[u32]) -> ArrayRef {
-    Arc::new(UInt32Array::from(v.to_vec()))
-}
-fn f64s(v: &[f64]) -> ArrayRef {
-    Arc::new(Float64Array::from(v.to_vec()))
-}
-fn bools(v: &[bool]) -> ArrayRef {
-    Arc::new(BooleanArray::from(v.to_vec()))
+/// Snappy, the version in the metadata, and encodings chosen for speed
+/// (a traced run must stay within a fifth of the untraced one's time): no
+/// dictionary (interning every row's variant name or id cost more than
+/// the rest of the writing; snappy packs the repeats), statistics per
+/// column chunk only, delta-packed integers (ticks run in order and pack
+/// to a few bits; plain ones made larger files that took longer to
+/// compress).
+fn properties(schema: &Schema) -> WriterProperties {
+    let mut b = WriterProperties::builder()
+        .set_compression(Compression::SNAPPY)
+        .set_dictionary_enabled(false)
+        .set_statistics_enabled(EnabledStatistics::Chunk)
+        .set_key_value_metadata(Some(vec![KeyValue::new(
+            VERSION_KEY.to_owned(),
+            TRACE_VERSION.to_string(),
+        )]));
+    for f in schema.fields() {
+        if matches!(
+            f.data_type(),
+            DataType::Int64 | DataType::UInt32 | DataType::UInt64
+        ) {
+            let col = ColumnPath::from(f.name().as_str());
+            b = b.set_column_encoding(col, Encoding::DELTA_BINARY_PACKED);
+        }
+    }
+    b.build()
 }
 
-/// Writes every table of one trial's trace (`series` gives `ticks`).
+fn i64s(v: Vec<Tick>) -> ArrayRef {
+    Arc::new(Int64Array::from(v))
+}
+fn u32s(v: Vec<u32>) -> ArrayRef {
+    Arc::new(UInt32Array::from(v))
+}
+fn f64s(v: Vec<f64>) -> ArrayRef {
+    Arc::new(Float64Array::from(v))
+}
+fn bools(v: Vec<bool>) -> ArrayRef {
+    Arc::new(BooleanArray::from(v))
+}
+
+/// Writes every table of one trial's trace (`series` gives `ticks`),
+/// moving its columns into the files' arrays.
 pub fn write_trial(
     dir: &Path,
     variant: &str,
     trial: u64,
     grid: &surveil_world::Grid,
-    trace: &Trace,
+    trace: Trace,
     series: &Series,
 ) -> Result<(), TraceError> {
     let file = |table| TraceFile {
@@ -130,79 +150,81 @@ pub fn write_trial(
         dir,
         &file("ticks"),
         vec![
-            i64s(&(1..=n as Tick).collect::<Vec<_>>()),
-            i64s(&series.max_age),
-            f64s(&series.mean_age),
+            i64s((1..=n as Tick).collect()),
+            i64s(series.max_age.clone()),
+            f64s(series.mean_age.clone()),
             Arc::new(weighted),
         ],
     )?;
-    let u = &trace.uavs;
+    let Trace {
+        uavs: u,
+        sightings: s,
+        events: e,
+        initial,
+        beliefs,
+    } = trace;
     write_table(
         dir,
         &file("uavs"),
         vec![
-            i64s(&u.tick),
-            u32s(&u.uav),
-            f64s(&u.x),
-            f64s(&u.y),
-            f64s(&u.heading),
-            f64s(&u.target_x),
-            f64s(&u.target_y),
-            bools(&u.alive),
-            bools(&u.answered),
-            Arc::new(UInt64Array::from(u.plan_hash.clone())),
+            i64s(u.tick),
+            u32s(u.uav),
+            f64s(u.x),
+            f64s(u.y),
+            f64s(u.heading),
+            f64s(u.target_x),
+            f64s(u.target_y),
+            bools(u.alive),
+            bools(u.answered),
+            Arc::new(UInt64Array::from(u.plan_hash)),
         ],
     )?;
-    let s = &trace.sightings;
     let (ix, iy): (Vec<u32>, Vec<u32>) = s.cell.iter().map(|&c| grid.coords(c)).unzip();
     write_table(
         dir,
         &file("sightings"),
-        vec![
-            i64s(&s.tick),
-            u32s(&s.uav),
-            u32s(&s.cell),
-            u32s(&ix),
-            u32s(&iy),
-        ],
+        vec![i64s(s.tick), u32s(s.uav), u32s(s.cell), u32s(ix), u32s(iy)],
     )?;
-    let e = &trace.events;
     write_table(
         dir,
         &file("events"),
         vec![
-            i64s(&e.iter().map(|x| x.tick).collect::<Vec<_>>()),
+            i64s(e.iter().map(|x| x.tick).collect()),
             Arc::new(StringArray::from_iter_values(
                 e.iter().map(|x| x.kind.name()),
             )),
             Arc::new(e.iter().map(|x| x.uav).collect::<UInt32Array>()),
             Arc::new(e.iter().map(|x| x.by).collect::<UInt32Array>()),
-            u32s(&e.iter().map(|x| x.count).collect::<Vec<_>>()),
+            u32s(e.iter().map(|x| x.count).collect()),
             Arc::new(StringArray::from_iter_values(
                 e.iter().map(|x| x.detail.as_str()),
             )),
         ],
     )?;
-    let (cells, seen): (Vec<u32>, Vec<Tick>) = trace.initial.iter().copied().unzip();
-    write_table(dir, &file("initial"), vec![u32s(&cells), i64s(&seen)])?;
-    let b = &trace.beliefs.max_age;
+    let (cells, seen): (Vec<u32>, Vec<Tick>) = initial.into_iter().unzip();
+    write_table(dir, &file("initial"), vec![u32s(cells), i64s(seen)])?;
+    let b = beliefs.max_age;
     write_table(
         dir,
         &file("beliefs"),
-        vec![i64s(&b.tick), u32s(&b.uav), i64s(&b.max_age)],
+        vec![i64s(b.tick), u32s(b.uav), i64s(b.max_age)],
     )?;
-    let l = &trace.beliefs.learned;
+    let l = beliefs.learned;
     write_table(
         dir,
         &file("learned"),
-        vec![i64s(&l.tick), u32s(&l.uav), u32s(&l.cell), i64s(&l.seen)],
+        vec![i64s(l.tick), u32s(l.uav), u32s(l.cell), i64s(l.seen)],
     )
 }
 
-/// Reads one table of one (variant, trial) as its record batches.
+/// Reads one table of one (variant, trial) as its record batches (none
+/// for a trial whose table had no rows, see [`write_table`]).
 fn read_table(dir: &Path, file: &TraceFile) -> Result<Vec<RecordBatch>, TraceError> {
     let path = file.path(dir);
     let fail = file_error(&path);
+    if file.trial > 0 && !path.exists() && file.table != "ticks" && file.table != "uavs" {
+        return Ok(vec![]);
+    }
     let f = std::fs::File::open(&path).map_err(|e| fail(e.to_string()))?;
     let reader = ParquetRecordBatchReaderBuilder::try_new(f)
         .and_then(|b| b.with_batch_size(1 << 16).build())

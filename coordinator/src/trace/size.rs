@@ -161,7 +161,7 @@ mod tests {
     /// the inline mode no belief is counted.
     #[test]
     fn the_estimate_grows_with_what_is_recorded() {
-        let all = BeliefMaps::default();
+        let all = BeliefMaps::parse("all").unwrap();
         let none = BeliefMaps::parse("none").unwrap();
         let e = |u, t, n, m, b: &BeliefMaps| estimate_bytes(&sc(u, t), n, m, b).total;
         let base = e(5, 1000, 2, RunMode::Inline, &all);

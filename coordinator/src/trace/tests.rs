@@ -53,7 +53,7 @@ fn options(trace: Option<&Path>, mode: RunMode) -> RunOptions {
         mode,
         trace: trace.map(|out| TraceOptions {
             out: out.to_path_buf(),
-            beliefs: BeliefMaps::default(),
+            beliefs: BeliefMaps::parse("all").unwrap(),
         }),
         ..RunOptions::default()
     }
@@ -92,7 +92,15 @@ fn a_trace_reads_back_as_written() {
     let out = run_trial(RunMode::Inline, &setup).unwrap();
     let trace = out.trace.expect("traced");
     let dir = Scratch::new("trace-roundtrip");
-    write_trial(&dir.0, "sd", 1, &setup.world.grid, &trace, &out.series).unwrap();
+    write_trial(
+        &dir.0,
+        "sd",
+        1,
+        &setup.world.grid,
+        trace.clone(),
+        &out.series,
+    )
+    .unwrap();
     let kinds: Vec<_> = trace.events.iter().map(|e| e.kind).collect();
     for k in surveil_world::trace::EventKind::ALL {
         assert!(

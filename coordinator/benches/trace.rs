@@ -1,0 +1,50 @@
+//! What a trace costs: one trial of Table 1's 5-UAV setting (MRP and SD,
+//! 25×25 cells, 3000 ticks), inline, without a trace, traced (every
+//! belief map), and traced and written as Parquet. Needs the `trace`
+//! feature (`cargo bench -p surveil-coordinator --features trace --bench
+//! trace`); the whole-run figure is `surveil run experiments/table1-5.toml
+//! --out o` against the same with `--trace` (experiments/README.md).
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use surveil_coordinator::catalog;
+use surveil_coordinator::run::{RunMode, TraceRequest, run_trial};
+
+fn bench_trace(c: &mut Criterion) {
+    let sc = catalog::scenario("table1-5").expect("a shipped experiment");
+    let out = std::env::temp_dir().join(format!("surveil-bench-trace-{}", std::process::id()));
+    let mut group = c.benchmark_group("trace");
+    group.sample_size(10);
+    for v in sc.variants() {
+        let mut setup = sc.trial(&v, sc.seed, 0);
+        group.bench_function(BenchmarkId::new(&v.name, "untraced"), |b| {
+            b.iter(|| black_box(run_trial(RunMode::Inline, &setup).unwrap()))
+        });
+        setup.trace = Some(TraceRequest {
+            belief_maps: (0..sc.uav.count).collect(),
+        });
+        group.bench_function(BenchmarkId::new(&v.name, "traced"), |b| {
+            b.iter(|| black_box(run_trial(RunMode::Inline, &setup).unwrap()))
+        });
+        group.bench_function(BenchmarkId::new(&v.name, "traced-written"), |b| {
+            b.iter(|| {
+                let mut o = run_trial(RunMode::Inline, &setup).unwrap();
+                let t = o.trace.take().unwrap();
+                surveil_coordinator::trace::write_trial(
+                    &out,
+                    &v.name,
+                    0,
+                    &setup.world.grid,
+                    t,
+                    &o.series,
+                )
+                .unwrap();
+            })
+        });
+    }
+    group.finish();
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+criterion_group!(benches, bench_trace);
+criterion_main!(benches);
