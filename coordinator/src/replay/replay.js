@@ -279,7 +279,7 @@
     const c = $("timeline"), ctx = c.getContext("2d");
     if (!timelineStatic) timelineBase();
     ctx.drawImage(timelineStatic, 0, 0);
-    ctx.strokeStyle = "#e00"; ctx.lineWidth = 2 * (window.devicePixelRatio || 1);
+    ctx.strokeStyle = "#17becf"; ctx.lineWidth = 2 * (window.devicePixelRatio || 1);
     const X = tx(c, t);
     ctx.beginPath(); ctx.moveTo(X, 0); ctx.lineTo(X, c.height); ctx.stroke();
   }

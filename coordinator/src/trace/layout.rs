@@ -28,9 +28,14 @@ pub const TRACE_VERSION: u32 = 1;
 /// The key of the version in each Parquet file's metadata.
 pub const VERSION_KEY: &str = "surveil.trace.version";
 
+/// A column: name, Arrow type (`?`: nullable), meaning.
+pub type Column = (&'static str, &'static str, &'static str);
+/// A table: name and columns.
+pub type Table = (&'static str, &'static [Column]);
+
 /// The tables, with their columns (name, Arrow type, meaning): the
 /// schema the README documents, and what the manifest lists.
-pub const TABLES: [(&str, &[(&str, &str, &str)]); 7] = [
+pub const TABLES: [Table; 7] = [
     (
         "ticks",
         &[

@@ -90,17 +90,18 @@ fn gb(b: u64) -> String {
 /// Bytes free for an unprivileged user on the file system holding `dir`
 /// (or its nearest existing parent); `None` when unknown.
 pub fn free_bytes(dir: &std::path::Path) -> Option<u64> {
+    let free = |d: &std::path::Path| {
+        let s = nix::sys::statvfs::statvfs(d).ok()?;
+        Some(s.blocks_available().saturating_mul(s.fragment_size()))
+    };
     let mut at = Some(dir);
     while let Some(d) = at {
         if d.exists() {
-            let s = nix::sys::statvfs::statvfs(d).ok()?;
-            return Some((s.blocks_available() as u64).saturating_mul(s.fragment_size() as u64));
+            return free(d);
         }
         at = d.parent().filter(|p| !p.as_os_str().is_empty());
     }
-    nix::sys::statvfs::statvfs(".")
-        .ok()
-        .map(|s| (s.blocks_available() as u64).saturating_mul(s.fragment_size() as u64))
+    free(std::path::Path::new("."))
 }
 
 /// Refuses a trace whose estimate exceeds the limit: [`TRACE_LIMIT_ENV`]
