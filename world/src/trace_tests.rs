@@ -11,7 +11,8 @@ use crate::messages::{Command, Report};
 use crate::motion::MotionSpec;
 use crate::world::WorldConfig;
 
-/// Two UAVs on 6 × 5 cells at half a cell a tick, chasing scripted
+/// Two UAVs on 6 × 5 cells at 0.3 cells a tick (so that credits fall
+/// inside ticks as well as on their ends), chasing scripted
 /// targets, UAV 1 planned to fail at `fail` (crash or silent), random
 /// initial ages; every live UAV but a silent one answers.
 fn run(kind: FailureKind, fail: Tick) -> (World, Trace) {
@@ -19,7 +20,7 @@ fn run(kind: FailureKind, fail: Tick) -> (World, Trace) {
     let cfg = WorldConfig {
         grid,
         r_sensor: 0.5,
-        speed: 0.5,
+        speed: 0.3,
         motion: MotionSpec::Kinematic,
         ticks: 120,
         fleet: vec![],
@@ -84,10 +85,10 @@ fn run(kind: FailureKind, fail: Tick) -> (World, Trace) {
     (world, trace.expect("a trace was asked for"))
 }
 
-/// The max age of every tick, rebuilt from the trace alone: the initial
-/// last-seen ticks, then each tick `T`'s oldest cell over the sightings
-/// stamped before `T`.
-fn max_ages_from(trace: &Trace, cells: usize, ticks: Tick) -> Vec<Tick> {
+/// The max and mean age of every tick and the final map, rebuilt from
+/// the trace alone: the initial last-seen ticks, then at each tick `T`
+/// the sightings stamped before `T`.
+fn rebuilt(trace: &Trace, cells: usize, ticks: Tick) -> (Vec<Tick>, Vec<f64>, Vec<Tick>) {
     let mut seen = vec![0 as Tick; cells];
     for &(c, s) in &trace.initial {
         seen[c as usize] = s;
@@ -95,26 +96,36 @@ fn max_ages_from(trace: &Trace, cells: usize, ticks: Tick) -> Vec<Tick> {
     let mut order: Vec<usize> = (0..trace.sightings.len()).collect();
     order.sort_by_key(|&i| trace.sightings.tick[i]);
     let mut next = 0;
-    let mut out = vec![];
-    for t in 1..=ticks {
-        while next < order.len() && trace.sightings.tick[order[next]] < t {
+    let (mut max, mut mean) = (vec![], vec![]);
+    let mut apply = |upto: Tick, seen: &mut Vec<Tick>| {
+        while next < order.len() && trace.sightings.tick[order[next]] < upto {
             let i = order[next];
             let c = trace.sightings.cell[i] as usize;
             seen[c] = seen[c].max(trace.sightings.tick[i]);
             next += 1;
         }
-        out.push(t - seen.iter().min().unwrap());
+    };
+    for t in 1..=ticks {
+        apply(t, &mut seen);
+        max.push(t - seen.iter().min().unwrap());
+        mean.push(seen.iter().map(|&s| (t - s) as f64).sum::<f64>() / cells as f64);
     }
-    out
+    apply(Tick::MAX, &mut seen);
+    (max, mean, seen)
 }
 
 #[test]
-fn sightings_rebuild_the_max_age_of_every_tick() {
+fn sightings_rebuild_the_ages_of_every_tick() {
     for kind in [FailureKind::Crash, FailureKind::Silent] {
         let (world, trace) = run(kind, 50);
         assert!(!trace.initial.is_empty(), "random initial ages are listed");
-        let rebuilt = max_ages_from(&trace, world.grid().len(), world.config().ticks);
-        assert_eq!(rebuilt, world.series().max_age, "{kind:?}");
+        let cells = world.grid().len();
+        let (max, mean, last) = rebuilt(&trace, cells, world.config().ticks);
+        assert_eq!(max, world.series().max_age, "{kind:?}");
+        for (t, (a, b)) in mean.iter().zip(&world.series().mean_age).enumerate() {
+            assert!((a - b).abs() < 1e-9, "{kind:?} mean age of tick {}: {a} against {b}", t + 1);
+        }
+        assert_eq!(last, world.truth().as_slice(), "{kind:?}: the final map");
     }
 }
 
@@ -126,8 +137,8 @@ fn one_row_per_uav_and_tick_with_the_pose_the_tick_finds() {
     assert_eq!(u.tick[0..4], [0, 0, 1, 1]);
     assert_eq!(u.uav[0..4], [0, 1, 0, 1]);
     assert_eq!((u.x[0], u.y[0]), (0.5, 0.5));
-    // Half a cell a tick toward cell 5's centre (5.5, 0.5).
-    assert_eq!((u.x[2], u.y[2]), (1.0, 0.5));
+    // 0.3 a tick toward cell 5's centre (5.5, 0.5).
+    assert!((u.x[2] - 0.8).abs() < 1e-12 && u.y[2] == 0.5, "{}", u.x[2]);
     assert_eq!((u.target_x[0], u.target_y[0]), (5.5, 0.5));
     // UAV 1 is gone from tick 50 on: not alive, no answer, held still.
     let row = |t: usize| 2 * t + 1;
@@ -135,11 +146,11 @@ fn one_row_per_uav_and_tick_with_the_pose_the_tick_finds() {
     assert!(!u.alive[row(50)] && !u.answered[row(50)]);
     assert_eq!((u.x[row(50)], u.y[row(50)]), (u.x[row(119)], u.y[row(119)]));
     assert_eq!(u.plan_hash[0], 7);
-    // The last row of UAV 0 is the pose the last tick found, half a cell
+    // The last row of UAV 0 is the pose the last tick found, one step
     // short of where the world ends.
     let end = world.pose(0).pos;
     let last = Point::new(u.x[row(119) - 1], u.y[row(119) - 1]);
-    assert!((last.x - end.x).abs() + (last.y - end.y).abs() <= 0.5 + 1e-9);
+    assert!((last.x - end.x).hypot(last.y - end.y) <= 0.3 + 1e-9);
 }
 
 #[test]
