@@ -123,7 +123,11 @@ fn sightings_rebuild_the_ages_of_every_tick() {
         let (max, mean, last) = rebuilt(&trace, cells, world.config().ticks);
         assert_eq!(max, world.series().max_age, "{kind:?}");
         for (t, (a, b)) in mean.iter().zip(&world.series().mean_age).enumerate() {
-            assert!((a - b).abs() < 1e-9, "{kind:?} mean age of tick {}: {a} against {b}", t + 1);
+            assert!(
+                (a - b).abs() < 1e-9,
+                "{kind:?} mean age of tick {}: {a} against {b}",
+                t + 1
+            );
         }
         assert_eq!(last, world.truth().as_slice(), "{kind:?}: the final map");
     }
