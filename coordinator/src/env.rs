@@ -8,6 +8,7 @@
 //! - `SURVEIL_MEMORY_LIMIT`: bytes a run may plan to use (`limits`);
 //! - `SURVEIL_IOX_PREFIX`: the iceoryx2 file prefix of processes mode;
 //! - `SURVEIL_ZENOH_LEASE_MS`: zenoh's lease, for tests of outages;
+//! - `SURVEIL_TRACE_LIMIT`: bytes a trace may take (`trace::size`);
 //! - `SURVEIL_TEST_CHILD_EXIT`, `SURVEIL_TEST_SWEEP_HOLD`: fault-injection
 //!   hooks of the integration tests (a child that fails at start-up; a
 //!   sweep that holds after a number of saved points).
@@ -24,6 +25,7 @@ pub struct EnvError {
 pub const MEMORY_LIMIT: &str = "SURVEIL_MEMORY_LIMIT";
 pub const IOX_PREFIX: &str = "SURVEIL_IOX_PREFIX";
 pub const ZENOH_LEASE_MS: &str = "SURVEIL_ZENOH_LEASE_MS";
+pub const TRACE_LIMIT: &str = "SURVEIL_TRACE_LIMIT";
 pub const TEST_CHILD_EXIT: &str = "SURVEIL_TEST_CHILD_EXIT";
 pub const TEST_SWEEP_HOLD: &str = "SURVEIL_TEST_SWEEP_HOLD";
 
@@ -36,6 +38,7 @@ pub fn check() -> Result<(), EnvError> {
     memory_limit()?;
     iox_prefix()?;
     zenoh_lease_ms()?;
+    trace_limit()?;
     test_sweep_hold()?;
     test_child_exit()?;
     Ok(())
@@ -71,6 +74,11 @@ fn whole(name: &'static str, lo: u64, hi: u64, what: &str) -> Result<Option<u64>
 /// `SURVEIL_MEMORY_LIMIT`, in bytes.
 pub fn memory_limit() -> Result<Option<u64>, EnvError> {
     whole(MEMORY_LIMIT, 1, u64::MAX, "bytes")
+}
+
+/// `SURVEIL_TRACE_LIMIT`, in bytes.
+pub fn trace_limit() -> Result<Option<u64>, EnvError> {
+    whole(TRACE_LIMIT, 1, u64::MAX, "bytes")
 }
 
 /// `SURVEIL_ZENOH_LEASE_MS`: 100 ms to one hour.

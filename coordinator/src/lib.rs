@@ -11,12 +11,15 @@ pub mod output;
 pub mod plot;
 pub mod progress;
 pub mod recovery;
+pub mod replay;
+pub mod report;
 pub mod reproduce;
 pub mod run;
 pub mod scenario;
 #[cfg(feature = "zenoh")]
 pub mod serve;
 pub mod sweep;
+pub mod trace;
 pub mod transport;
 pub mod tune;
 pub mod weights;
@@ -52,6 +55,9 @@ error_kinds! {
         sweep::set::SetError,
         output::OutDirError,
         env::EnvError,
+        trace::TraceLimitError,
+        trace::TraceRefused,
+        trace::TraceError,
     ],
     // The machine, a transport, a child process or a plot backend failed.
     other: [run::RunError, transport::TransportError, plot::PlotError],

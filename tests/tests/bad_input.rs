@@ -338,6 +338,12 @@ fn every_bad_file_argument_and_variable_exits_2_with_one_line() {
             want: vec![s("SURVEIL_IOX_PREFIX"), s("\"a/b\"")],
         },
         Case {
+            name: "trace limit malformed",
+            args: run("{dir}/good.toml"),
+            env: vec![("SURVEIL_TRACE_LIMIT", "1e9".into())],
+            want: vec![s("SURVEIL_TRACE_LIMIT"), s("\"1e9\"")],
+        },
+        Case {
             name: "zenoh lease malformed",
             args: run("{dir}/good.toml"),
             env: vec![("SURVEIL_ZENOH_LEASE_MS", "soon".into())],
