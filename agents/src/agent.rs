@@ -1,17 +1,23 @@
 //! The mind of one UAV as a sans-IO state machine: `Tick(t)` and the
 //! peers' updates in, `PeerUpdate(t)` and `Answer(t)` out. The agent holds
 //! its own copy of the age map, built only from its own sightings and
-//! what its peers tell it; its [`Radio`] decides which of their updates
-//! it hears and when, and its [`Membership`] whom it believes alive.
+//! what its peers tell it (their own, and those they relay); its
+//! [`Radio`] decides which of their updates it hears and when, its
+//! [`Gossip`] what it knows of everyone beyond its own links and what it
+//! passes on, and its [`Membership`] whom it believes alive.
 
-use crate::decide::{BuildArgs, Context, Policy};
+use crate::decide::{BuildArgs, Context, Heard, Policy};
+use crate::gossip::Gossip;
 use crate::membership::Membership;
+use crate::policy::agree::SETTLE;
+use crate::pose_log::PoseLog;
 use crate::radio::Radio;
 use crate::spec::PolicySpec;
 use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;
 use surveil_world::comms::CommsSpec;
-use surveil_world::messages::{Answer, Command, PeerUpdate, Report, TickMsg, UavId};
+use surveil_world::messages::codec::encoded_len;
+use surveil_world::messages::{Answer, Command, PeerUpdate, Record, Report, TickMsg, UavId};
 use surveil_world::rng::{Purpose, stream};
 use surveil_world::{AgeMap, Grid, Pose, Tick};
 
@@ -51,11 +57,17 @@ pub struct Agent {
     /// Last pose heard from each peer, with the tick it was sent.
     peers: BTreeMap<UavId, (Tick, Pose)>,
     radio: Radio,
+    gossip: Gossip,
     membership: Membership,
+    /// Every member's poses by tick, for a replicated planner.
+    poses: Option<PoseLog>,
+    /// `[comms] suspect_after`.
+    suspect_after: Tick,
     /// Own poses of the last `1 + delay` ticks, oldest first.
     sent: VecDeque<(Tick, Pose)>,
     policy: Box<dyn Policy>,
     peer_buf: Vec<(UavId, Pose)>,
+    alive_buf: Vec<UavId>,
     due: Vec<Arc<PeerUpdate>>,
 }
 
@@ -75,6 +87,9 @@ impl Agent {
                 .filter(|p| !p.is_empty())
                 .map(|p| p.weights(&cfg.grid).into()),
         });
+        // The basis of a view is at most `SETTLE + 1 + delay` ticks back.
+        let span = SETTLE + 2 * (1 + cfg.comms.delay as Tick);
+        let poses = policy.replicated().then(|| PoseLog::new(cfg.roster, span));
         Self {
             uav: cfg.uav,
             roster: cfg.roster,
@@ -84,10 +99,14 @@ impl Agent {
             map: cfg.initial,
             peers: BTreeMap::new(),
             radio: Radio::new(cfg.uav, &cfg.comms, cfg.seed, cfg.trial),
-            membership: Membership::new(cfg.uav, cfg.roster, cfg.comms.suspect_after),
+            gossip: Gossip::new(cfg.uav, cfg.roster, &cfg.comms),
+            membership: Membership::new(cfg.uav, cfg.roster, &cfg.comms),
+            poses,
+            suspect_after: cfg.comms.suspect_after as Tick,
             sent: VecDeque::new(),
             policy,
             peer_buf: vec![],
+            alive_buf: vec![],
             due: vec![],
         }
     }
@@ -112,8 +131,8 @@ impl Agent {
         self.radio.receive(u.into());
     }
 
-    /// Merges a peer's news; stale updates (older than what was heard)
-    /// still add their sightings but do not move the peer back.
+    /// Merges a peer's own news; stale updates (older than what was
+    /// heard) still add their sightings but do not move the peer back.
     fn hear(&mut self, u: &PeerUpdate, now: Tick) {
         for &c in &u.passed {
             self.map.see(c, u.t - 1);
@@ -124,6 +143,9 @@ impl Agent {
         let e = self.peers.entry(u.from).or_insert((u.t, u.pose));
         if u.t >= e.0 {
             *e = (u.t, u.pose);
+        }
+        if let Some(log) = &mut self.poses {
+            log.insert(u.from, u.t, u.pose);
         }
         self.membership.heard(u.from, now);
         self.policy.hear(u);
@@ -140,14 +162,37 @@ impl Agent {
         for &c in &tick.seen {
             self.map.see(c, now);
         }
+        if let Some(log) = &mut self.poses {
+            log.insert(self.uav, now, tick.pose);
+        }
         self.membership.begin();
         let mut due = std::mem::take(&mut self.due);
         let judged = self.radio.due(now, tick.pose.pos, &mut due);
-        for u in due.drain(..) {
-            self.hear(&u, now);
+        for u in &due {
+            self.hear(u, now);
         }
+        let (map, peers, poses) = (&mut self.map, &mut self.peers, &mut self.poses);
+        self.gossip.hear(&due, |origin, t, r: &Record| {
+            for &c in &r.passed {
+                map.see(c, t - 1);
+            }
+            for &c in &r.seen {
+                map.see(c, t);
+            }
+            let e = peers.entry(origin).or_insert((t, r.pose));
+            if t >= e.0 {
+                *e = (t, r.pose);
+            }
+            if let Some(log) = poses {
+                log.insert(origin, t, r.pose);
+            }
+        });
+        due.clear();
         self.due = due;
-        let changed = self.membership.settle(now).any();
+        let changes = self.membership.settle(now, self.gossip.fresh());
+        let changed = changes.any();
+        let joined = !(changes.rejoined.is_empty() && changes.first_heard.is_empty());
+        self.peers.remove(&self.uav);
         self.peer_buf.clear();
         let m = &self.membership;
         self.peer_buf.extend(
@@ -156,12 +201,26 @@ impl Agent {
                 .filter(|&(&id, _)| m.is_alive(id))
                 .map(|(&id, &(_, pose))| (id, pose)),
         );
+        self.alive_buf.clear();
+        self.alive_buf
+            .extend((0..self.roster as UavId).filter(|&u| m.is_alive(u)));
         let heard_tick = now - 1 - self.radio.delay() as Tick;
         let pose_as_heard = self
             .sent
             .iter()
             .find(|(t, _)| *t == heard_tick)
             .map(|&(_, p)| p);
+        let latest = now - 1 - self.radio.delay() as Tick;
+        let first = 1 + self.radio.delay() as Tick;
+        let heard = self.poses.as_ref().map(|poses| Heard {
+            poses,
+            alive: &self.alive_buf,
+            joined,
+            latest,
+            settled: latest - SETTLE,
+            first,
+            patience: first + self.suspect_after,
+        });
         let ctx = Context {
             grid: &self.grid,
             map: &self.map,
@@ -173,6 +232,7 @@ impl Agent {
             r_sensor: self.r_sensor,
             membership_changed: changed,
             pose_as_heard,
+            heard: heard.as_ref(),
         };
         let target = self.policy.decide(&ctx);
         let plan_hash = self.policy.plan_hash();
@@ -190,7 +250,10 @@ impl Agent {
             plan_hash,
             view,
             full_view,
+            gossip: self.gossip.outgoing(now),
         };
+        self.gossip
+            .keep_own(now, tick.pose, &tick.seen, &tick.passed);
         let changes = self.membership.changes();
         let answer = Answer {
             command: Command {
@@ -205,6 +268,7 @@ impl Agent {
                 lost: judged.lost,
                 declared: changes.declared.clone(),
                 rejoined: changes.rejoined.clone(),
+                bytes: encoded_len(&update) as u32,
             },
         };
         (update, answer)

@@ -28,6 +28,36 @@ pub struct Context<'a> {
     /// have arrived yet). A replicated planner plans itself from this,
     /// so that its inputs are the ones its peers hold.
     pub pose_as_heard: Option<Pose>,
+    /// What an agent heard, for replicated planners to agree their inputs
+    /// from (`None` outside an agent: they then plan from `peers` and
+    /// `pose_as_heard`).
+    pub heard: Option<&'a Heard<'a>>,
+}
+
+/// What an agent offers a replicated planner besides the peers' latest
+/// poses: every member's poses by tick, whom it believes alive, and the
+/// ticks a new view should be made from.
+pub struct Heard<'a> {
+    /// Poses heard by tick, the agent's own included.
+    pub poses: &'a crate::pose_log::PoseLog,
+    /// Members believed alive, sorted, this UAV included.
+    pub alive: &'a [UavId],
+    /// Whether a member joined the belief at this tick (heard again, or
+    /// for the first time): a view for it is made from the latest poses.
+    pub joined: bool,
+    /// `now − 1 − delay`: the latest tick whose updates the agent can
+    /// have heard.
+    pub latest: Tick,
+    /// [`crate::policy::agree::SETTLE`] ticks before `latest`: the tick
+    /// whose updates every connected agent has heard, relays included, by
+    /// now (the poses of a view made after a member left).
+    pub settled: Tick,
+    /// `1 + delay`: the first tick whose handling can have heard the
+    /// start poses (the first cyclic view's slots start then).
+    pub first: Tick,
+    /// The tick until which a planner waits for every member's start
+    /// pose before it plans without some: `first + suspect_after`.
+    pub patience: Tick,
 }
 
 /// A decision rule, called once per tick.
@@ -45,6 +75,10 @@ pub trait Policy: Send {
     /// from, and the whole view when a peer needs it.
     fn gossip(&mut self) -> (ViewId, Option<View>) {
         (ViewId::NONE, None)
+    }
+    /// Whether it is a replicated planner, which needs [`Heard`].
+    fn replicated(&self) -> bool {
+        false
     }
 }
 

@@ -87,6 +87,7 @@ mod tests {
             plan_hash: 0,
             view: ViewId::NONE,
             full_view: None,
+            gossip: Default::default(),
         }
     }
 

@@ -52,6 +52,7 @@ fn choice(spec: &PolicySpec, weighted: bool) -> u32 {
         r_sensor: 0.5,
         membership_changed: false,
         pose_as_heard: Some(pose),
+        heard: None,
     };
     grid.cell_at(policy.decide(&ctx))
 }
@@ -128,6 +129,7 @@ fn mrp_measures_the_nearest_peer_in_time() {
             r_sensor: 0.5,
             membership_changed: false,
             pose_as_heard: Some(pose),
+            heard: None,
         };
         grid.cell_at(policy.decide(&ctx))
     };

@@ -84,6 +84,7 @@ fn policy_choice(x: f64, v: f64, t1: i64, t2: i64, heading: f64) -> Side {
         r_sensor: 0.5,
         membership_changed: false,
         pose_as_heard: None,
+        heard: None,
     };
     let to = policy.decide(&ctx);
     if to == grid.centre(0) {

@@ -1,12 +1,18 @@
 //! The links between agents as a scenario's `[comms]` table describes
-//! them: when an agent gives up on a silent peer, which agent-to-agent
-//! messages are lost or late, and which groups cannot hear each other
-//! for a while. Only the spec lives here; how a link decides is
-//! [`crate::link`].
+//! them: how an agent tells a dead peer from a lossy link, which
+//! agent-to-agent messages are lost or late, and which groups cannot
+//! hear each other for a while. Only the spec lives here; how a link
+//! decides is [`crate::link`], how an agent detects and relays is the
+//! agents crate's business (`membership`, `gossip`).
 //!
 //! ```toml
 //! [comms]
-//! suspect_after = 10                      # ticks of silence before a peer is declared failed
+//! detector = "gossip"                     # or "timeout": one agent's own silence
+//! suspect_after = 10                      # ticks nobody heard a peer before it is declared failed
+//! suspect_max = 300                       # ... when the agent itself hears nobody (and the cap below)
+//! adapt = 4.0                             # per-peer window: this times the longest silence refuted lately
+//! relay = true                            # relay and re-send sightings a peer lacks
+//! window = 16                             # ticks of records kept for it
 //! loss = { model = "iid", rate = 0.3 }    # or "burst", "range"; default none
 //! delay = 0                               # ticks a delivered message is late
 //! [[comms.partitions]]
@@ -37,13 +43,100 @@ fn default_suspect_after() -> u32 {
     DEFAULT_SUSPECT_AFTER
 }
 
+/// How an agent decides that a peer has failed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Detector {
+    /// Gossip-style (heartbeat counters as in Cassandra or Serf, with
+    /// SWIM/Lifeguard's refutable suspicion): every peer update carries
+    /// what its sender lacks, so each agent knows the freshest tick *any*
+    /// path has heard each peer; a peer is declared only when that tick is
+    /// `suspect_after` old and the agent is in touch with the rest of the
+    /// swarm (else after `suspect_max`). The default: under the burst
+    /// channel of `experiments/studies/detectors` it makes no false
+    /// suspicion where `timeout` makes hundreds a trial, and it detects a
+    /// crash as fast (see `experiments/README.md`).
+    #[default]
+    Gossip,
+    /// One agent's own silence: a peer unheard on the agent's own link for
+    /// `suspect_after` ticks is declared, whatever the others heard. Kept
+    /// for comparison.
+    Timeout,
+}
+
+/// [`CommsSpec::suspect_max`] when not given: 30 × `suspect_after` (300
+/// ticks by default). It bounds the adaptive window and an agent's wait
+/// when it hears nobody. Memberlist's `SuspicionMaxTimeoutMult` is 6, but
+/// a UAV swarm on a range channel goes out of touch for far longer than
+/// a LAN: on `table1-5` with `range = 0.3` (10 trials, 5000 ticks) SD
+/// reaches 185.1 with a cap of 300 ticks and 873.7 with 60, against
+/// 153.7 on perfect links. A crash is still declared after
+/// `suspect_after` by agents in touch with the rest.
+pub const SUSPECT_MAX_FACTOR: u32 = 30;
+
+/// The default of [`CommsSpec::adapt`]: 4, so that a peer whose silence
+/// of `s` ticks was refuted lately is declared only after `4s`. Under
+/// independent or bursty loss the gossip refutes every silence within a
+/// tick or two (below the in-touch bound, so none counts) and the window
+/// stays at `suspect_after`; on the range channel above SD reaches 154.9
+/// with 4 and 185.1 with 2.
+pub const DEFAULT_ADAPT: f64 = 4.0;
+
+/// The default of [`CommsSpec::window`]: 16 ticks of records kept to
+/// re-send or relay. A sighting lost on every link for longer than that
+/// is lost for good; Gilbert–Elliott bad spells of `p_exit = 0.2` last 5
+/// ticks on average, and a spell of 16 has probability 0.8¹⁶ ≈ 3 %.
+pub const DEFAULT_WINDOW: u32 = 16;
+
+/// The longest [`CommsSpec::window`]: one bit a tick of a 64-bit mask
+/// says which records an agent lacks.
+pub const MAX_WINDOW: u32 = 64;
+
+fn default_adapt() -> f64 {
+    DEFAULT_ADAPT
+}
+
+fn default_window() -> u32 {
+    DEFAULT_WINDOW
+}
+
+fn yes() -> bool {
+    true
+}
+
 /// `[comms]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CommsSpec {
+    /// How a peer is declared failed ([`Detector`]).
+    #[serde(default)]
+    pub detector: Detector,
     /// See [`DEFAULT_SUSPECT_AFTER`].
     #[serde(default = "default_suspect_after")]
     pub suspect_after: u32,
+    /// With the gossip detector: the window when the agent is in touch
+    /// with no peer (Lifeguard's local health: an agent that hears nobody
+    /// suspects itself first). `None`: [`SUSPECT_MAX_FACTOR`] ×
+    /// `suspect_after`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub suspect_max: Option<u32>,
+    /// With the gossip detector: each peer's window is `adapt` times the
+    /// longest silence of it that was refuted among its last few, between
+    /// `suspect_after` and `suspect_max` (phi-accrual's threshold from
+    /// observed inter-arrival times, in its simplest form); 0: always
+    /// `suspect_after`. See [`DEFAULT_ADAPT`].
+    #[serde(default = "default_adapt")]
+    pub adapt: f64,
+    /// Re-send and relay the records (sightings and poses) a peer says it
+    /// lacks, so that a sighting reaches every agent a path of working
+    /// links connects ([`DEFAULT_WINDOW`] bounds how long). Off: a lost
+    /// update's sightings are lost.
+    #[serde(default = "yes")]
+    pub relay: bool,
+    /// Ticks of records each agent keeps to re-send or relay: see
+    /// [`DEFAULT_WINDOW`].
+    #[serde(default = "default_window")]
+    pub window: u32,
     /// Which agent-to-agent messages are lost.
     #[serde(default)]
     pub loss: LossModel,
@@ -59,7 +152,12 @@ pub struct CommsSpec {
 impl Default for CommsSpec {
     fn default() -> Self {
         Self {
+            detector: Detector::default(),
             suspect_after: DEFAULT_SUSPECT_AFTER,
+            suspect_max: None,
+            adapt: DEFAULT_ADAPT,
+            relay: true,
+            window: DEFAULT_WINDOW,
             loss: LossModel::default(),
             delay: 0,
             partitions: vec![],
@@ -122,6 +220,11 @@ impl CommsSpec {
     /// field paths are relative to `[comms]`.
     pub fn check(&self, uavs: usize, ticks: Tick) -> Checked {
         int_in("suspect_after", self.suspect_after, 1, 1_000_000)?;
+        if let Some(max) = self.suspect_max {
+            int_in("suspect_max", max, self.suspect_after, 1_000_000)?;
+        }
+        in_range("adapt", self.adapt, 0.0, 100.0, "")?;
+        int_in("window", self.window, 1, MAX_WINDOW)?;
         int_in("delay", self.delay, 0, 1_000_000)?;
         if self.delay >= self.suspect_after {
             return Err(FieldError::new(
@@ -173,6 +276,12 @@ impl CommsSpec {
         Ok(())
     }
 
+    /// The gossip detector's window for an agent in touch with nobody.
+    pub fn suspect_max(&self) -> u32 {
+        self.suspect_max
+            .unwrap_or(self.suspect_after.saturating_mul(SUSPECT_MAX_FACTOR))
+    }
+
     /// Whether the links are perfect: nothing lost, late or cut.
     pub fn is_lossless(&self) -> bool {
         matches!(self.loss, LossModel::None {}) && self.delay == 0 && self.partitions.is_empty()
@@ -196,6 +305,17 @@ mod tests {
         assert_eq!(iid.check(3, 100).unwrap_err().field, "loss.rate");
         let late = parse(r#"{"delay": 10}"#);
         assert_eq!(late.check(3, 100).unwrap_err().field, "delay");
+        assert_eq!(d.detector, Detector::Gossip);
+        assert_eq!(d.suspect_max(), 300);
+        let t = parse(r#"{"detector": "timeout", "suspect_max": 25, "relay": false}"#);
+        assert!(t.check(3, 100).is_ok() && t.suspect_max() == 25 && !t.relay);
+        let short = parse(r#"{"suspect_max": 5}"#);
+        assert_eq!(short.check(3, 100).unwrap_err().field, "suspect_max");
+        let wide = parse(r#"{"window": 65}"#);
+        assert_eq!(wide.check(3, 100).unwrap_err().field, "window");
+        let neg = parse(r#"{"adapt": -1}"#);
+        assert_eq!(neg.check(3, 100).unwrap_err().field, "adapt");
+        assert!(serde_json::from_str::<CommsSpec>(r#"{"detector": "phi"}"#).is_err());
         let p = parse(r#"{"partitions": [{"from": 5, "to": 50, "groups": [[0, 1], [1, 2]]}]}"#);
         assert_eq!(
             p.check(3, 100).unwrap_err().field,

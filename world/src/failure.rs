@@ -159,13 +159,15 @@ pub struct RunEvents {
     /// Declared failures, in order of detection (then id).
     pub failures: Vec<FailureRecord>,
     /// `(tick, uav)` pairs whose awaited `Command` was missing at the
-    /// deadline: one per declared failure, since a declared UAV is not
-    /// awaited again.
+    /// deadline with no planned failure to explain it: one per unplanned
+    /// failure, since a declared UAV is not awaited again. A planned crash
+    /// or silence is no miss (inline mode has no deadline at all).
     pub deadline_misses: u64,
     pub plan_agreement: PlanAgreement,
     /// Wrong beliefs of the agents about live peers.
     pub suspicions: Suspicions,
-    /// Peer-update copies sent, delivered and lost.
+    /// Peer-update copies sent, delivered, lost, addressed to the
+    /// failed and in flight at the end, and the updates' bytes.
     pub messages: MessageCounts,
 }
 
@@ -193,6 +195,12 @@ pub struct Referee {
     declared: Vec<Option<Tick>>,
     /// Ticks at which a partition ends, sorted.
     partition_ends: Vec<Tick>,
+    /// Ticks a delivered peer update is late (`[comms] delay`).
+    delay: Tick,
+    /// Senders of the updates not yet due, with the tick they are due
+    /// (oldest first): their copies to a UAV that does not answer then are
+    /// counted as addressed to the failed.
+    pending: std::collections::VecDeque<(Tick, Vec<UavId>)>,
     tally: Tally,
     events: RunEvents,
 }
@@ -203,6 +211,8 @@ impl Referee {
             plan,
             declared: vec![None; uav_count],
             partition_ends: vec![],
+            delay: 0,
+            pending: Default::default(),
             tally: Tally::new(uav_count),
             events: RunEvents::default(),
         }
@@ -214,6 +224,13 @@ impl Referee {
         self.partition_ends.extend(ends);
         self.partition_ends.sort_unstable();
         self.partition_ends.dedup();
+        self
+    }
+
+    /// Peer updates are heard `delay` ticks late (`[comms] delay`), which
+    /// says when each copy is due.
+    pub fn with_delay(mut self, delay: u32) -> Self {
+        self.delay = delay as Tick;
         self
     }
 
@@ -265,6 +282,7 @@ impl Referee {
             }
         }
         accepted.sort_by_key(|a| a.command.uav);
+        self.count_copies(&accepted, now, world.config().ticks);
         let missing: Vec<UavId> = self
             .awaited()
             .into_iter()
@@ -281,7 +299,9 @@ impl Referee {
                 detected: now,
                 declared_by: self.tally.holding(u),
             });
-            ev.deadline_misses += 1;
+            if planned.is_none() {
+                ev.deadline_misses += 1;
+            }
             let out = &mut ev.plan_agreement.recoveries;
             self.tally.open(out, RecoveryKind::Failure, Some(u), now);
         }
@@ -317,6 +337,28 @@ impl Referee {
         let commands: Vec<Command> = accepted.iter().map(|a| a.command.clone()).collect();
         world.step(&commands);
         missing
+    }
+
+    /// The copies the receivers' reports cannot count: those due at `now`
+    /// for a UAV whose answer was not accepted (it crashed, is silent or
+    /// was declared), and those of updates sent at `now` that are due
+    /// after the last tick of a run of `ticks` ticks.
+    fn count_copies(&mut self, accepted: &[&Answer], now: Tick, ticks: Tick) {
+        let n = self.declared.len() as UavId;
+        let counts = &mut self.events.messages;
+        while self.pending.front().is_some_and(|(due, _)| *due <= now) {
+            let (_, senders) = self.pending.pop_front().expect("checked above");
+            for r in (0..n).filter(|&r| !accepted.iter().any(|a| a.command.uav == r)) {
+                counts.to_failed += senders.iter().filter(|&&s| s != r).count() as u64;
+            }
+        }
+        let due = now + 1 + self.delay;
+        if due >= ticks {
+            counts.in_flight += accepted.iter().map(|a| a.report.sent as u64).sum::<u64>();
+        } else {
+            let senders = accepted.iter().map(|a| a.command.uav).collect();
+            self.pending.push_back((due, senders));
+        }
     }
 
     pub fn events(&self) -> &RunEvents {

@@ -50,6 +50,7 @@ fn said(t: Tick, uav: UavId, hash: u64, declared: &[UavId], rejoined: &[UavId]) 
         lost: 1,
         declared: declared.to_vec(),
         rejoined: rejoined.to_vec(),
+        bytes: 10,
     };
     a
 }
@@ -102,7 +103,7 @@ fn crash_is_injected_at_its_tick_and_detected_by_the_missing_command() {
     assert_eq!(r.end_tick(&mut w, &[cmd(3, 0, 0)]), vec![1]);
     assert_eq!(r.awaited(), vec![0]);
     let e = r.events();
-    assert_eq!(e.deadline_misses, 1);
+    assert_eq!(e.deadline_misses, 0, "a planned crash is no deadline miss");
     assert_eq!(
         e.failures,
         vec![FailureRecord {
@@ -137,7 +138,11 @@ fn silent_uav_keeps_flying_and_unplanned_miss_is_recorded() {
     r.begin_tick(&mut w);
     assert!(r.awaited().is_empty());
     assert!(r.end_tick(&mut w, &[cmd(2, 1, 0)]).is_empty());
-    assert_eq!(r.events().deadline_misses, 2);
+    assert_eq!(
+        r.events().deadline_misses,
+        1,
+        "the late one, not the planned silence"
+    );
 }
 
 #[test]
@@ -207,7 +212,13 @@ fn declarations_suspicions_rejoins_messages_and_recoveries_are_recorded() {
         MessageCounts {
             sent: 14,
             delivered: 7,
-            lost: 7
+            lost: 7,
+            // UAV 2 answers nothing from 3 on: two copies due each tick.
+            to_failed: 8,
+            in_flight: 0,
+            updates: 17,
+            bytes: 70,
+            max_bytes: 10,
         }
     );
     assert_eq!(
@@ -267,4 +278,52 @@ fn agreement_back_on_the_old_plan_counts_only_after_disagreement() {
             (RecoveryKind::Failure, 3, None)
         ]
     );
+}
+
+/// Reports as agents make them (each copy due at a tick judged by its
+/// receiver's report then): every copy ends delivered or lost, addressed
+/// to the crashed UAV, or in flight after the last tick, and the planned
+/// crash is no deadline miss.
+#[test]
+fn every_copy_is_delivered_lost_addressed_to_the_failed_or_in_flight() {
+    for delay in [0, 2] {
+        let plan = FailurePlan::new(&[spec(2, 3, FailureKind::Crash)], 3).unwrap();
+        let mut w = world(3);
+        let mut r = Referee::new(plan, 3).with_delay(delay);
+        let mut live_at: Vec<Vec<UavId>> = vec![];
+        while !w.finished() {
+            let t = w.now();
+            r.begin_tick(&mut w);
+            let live: Vec<UavId> = (0..3).filter(|&u| u != 2 || t < 3).collect();
+            let sent_then = (t - 1 - delay as Tick)
+                .try_into()
+                .ok()
+                .and_then(|i: usize| live_at.get(i));
+            let answers: Vec<Answer> = live
+                .iter()
+                .map(|&u| {
+                    let mut a = cmd(t, u, 1);
+                    let heard = sent_then.map_or(0, |s| s.iter().filter(|&&x| x != u).count());
+                    a.report = Report {
+                        sent: 2,
+                        delivered: heard as u32 / 2,
+                        lost: heard as u32 - heard as u32 / 2,
+                        bytes: 40 + u,
+                        ..Report::default()
+                    };
+                    a
+                })
+                .collect();
+            r.end_tick(&mut w, &answers);
+            live_at.push(live);
+        }
+        let e = r.events();
+        let m = e.messages;
+        assert!(m.add_up(), "delay {delay}: {m:?}");
+        assert_eq!(m.in_flight, 4 * (1 + delay as u64), "delay {delay}");
+        // Due at ticks 3 to 49, two copies each (from UAVs 0 and 1).
+        assert_eq!(m.to_failed, 2 * 47, "delay {delay}");
+        assert_eq!((m.updates, m.max_bytes), (2 * 50 + 3, 42));
+        assert_eq!(e.deadline_misses, 0, "a planned crash is no miss");
+    }
 }

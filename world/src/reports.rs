@@ -18,14 +18,25 @@ pub struct Declaration {
     pub tick: Tick,
 }
 
-/// Peer-update copies of a run, as the agents' reports count them.
-/// `sent − delivered − lost` copies were never judged: addressed to a
-/// dead or silent agent, or still late when the run ended.
+/// Peer-update copies of a run. Every copy an agent sends (one per other
+/// UAV of the roster) ends in exactly one of four counts, so that
+/// `sent = delivered + lost + to_failed + in_flight`: its receiver's
+/// report says it was delivered or lost, or the referee counts it as
+/// addressed to a UAV that was no longer answering at the tick it was due
+/// (crashed, silent or declared failed), or as due after the run's last
+/// tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct MessageCounts {
     pub sent: u64,
     pub delivered: u64,
     pub lost: u64,
+    pub to_failed: u64,
+    pub in_flight: u64,
+    /// Peer updates sent (one per accepted answer) and their encoded
+    /// bytes, in total and the largest.
+    pub updates: u64,
+    pub bytes: u64,
+    pub max_bytes: u64,
 }
 
 impl MessageCounts {
@@ -33,12 +44,25 @@ impl MessageCounts {
         self.sent += o.sent;
         self.delivered += o.delivered;
         self.lost += o.lost;
+        self.to_failed += o.to_failed;
+        self.in_flight += o.in_flight;
+        self.updates += o.updates;
+        self.bytes += o.bytes;
+        self.max_bytes = self.max_bytes.max(o.max_bytes);
     }
 
     fn count(&mut self, r: &Report) {
         self.sent += r.sent as u64;
         self.delivered += r.delivered as u64;
         self.lost += r.lost as u64;
+        self.updates += 1;
+        self.bytes += r.bytes as u64;
+        self.max_bytes = self.max_bytes.max(r.bytes as u64);
+    }
+
+    /// Whether every copy sent is accounted for.
+    pub fn add_up(&self) -> bool {
+        self.sent == self.delivered + self.lost + self.to_failed + self.in_flight
     }
 }
 

@@ -14,17 +14,24 @@
 //! the slot's next position; a UAV that is early waits there (the
 //! kinematic model hovers on a target it reaches) until the slot passes.
 //!
-//! **Re-spacing.** When the set of members changes, the survivors make a
-//! new plan from the previous tick's poses, moved on by one step for a
-//! UAV that was on its slot ([`predict`]: every agent knows the old
-//! plan). The members are this UAV and the peers the agent believes alive
-//! (`crate::membership`, in the context's `peers`): a crash at tick `T` is
-//! declared by every survivor at `T + delay + suspect_after` with perfect
-//! links, so all re-space at that tick alike. With lossy links agents may
-//! hold different poses or members for a while and plan differently
-//! (`plan_disagreeing_ticks` in the summary counts it); the cyclic plan
-//! has no agreement rule of its own yet (SD's is the view exchange of
-//! `crate::policy::sd::view`).
+//! **Agreement.** The plan's inputs are a view of
+//! [`crate::policy::agree`], as SD's: the members, their poses and the
+//! tick the slots start at, handed around in the peer updates so that
+//! every connected agent flies one spacing, under loss too. The first
+//! view is every member believed alive at its start pose, the slots
+//! starting at `1 + delay` (each UAV holds its position until it has the
+//! view, relayed start poses included).
+//!
+//! **Re-spacing.** When the set of members believed alive changes (with
+//! the gossip detector, on the connected swarm's evidence, at one tick in
+//! every connected agent), the agent proposes a view whose slots start
+//! now, from every member's pose at the view's basis tick moved on to now
+//! for a UAV that was on its slot then ([`predict`]: every agent knows
+//! the old plan); a member set spaced before gets its old view back (a
+//! false suspicion taken back returns every UAV to the slot it had). A
+//! crash at tick `T` is declared by every survivor at
+//! `T + delay + suspect_after` with perfect links, so all re-space at
+//! that tick alike.
 //!
 //! **Motion.** The tour turns through right angles and reverses at cell
 //! centres: only a vehicle that turns on the spot (the kinematic model)
@@ -33,18 +40,35 @@
 
 pub mod plan;
 
-use crate::decide::{Context, Policy};
+use crate::decide::{Context, Heard, Policy};
+use crate::policy::agree::{self, Agreement};
 use plan::Plan;
-use surveil_world::messages::UavId;
+use surveil_world::messages::{PeerUpdate, UavId, View, ViewId};
 use surveil_world::tour::Tour;
 use surveil_world::{Point, Pose, Tick};
 
-/// The settings of the cyclic policy, as its scenario entry gives them:
-/// none yet (whom it spaces for is the agent's failure detection, set by
-/// `[comms] suspect_after`).
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+/// The settings of the cyclic policy, as its scenario entry gives them
+/// (whom it spaces for is the agent's failure detection, set by
+/// `[comms]`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct CyclicSettings {}
+pub struct CyclicSettings {
+    /// Adopt a peer's view that beats the own (the agreement rule of
+    /// [`crate::policy::agree`]). Off, each agent spaces from what it
+    /// heard itself; only to show what the rule does.
+    #[serde(skip_serializing_if = "is_true")]
+    pub agree: bool,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
+}
+
+impl Default for CyclicSettings {
+    fn default() -> Self {
+        Self { agree: true }
+    }
+}
 
 impl CyclicSettings {
     /// Checks every setting; field paths are relative to the policy table.
@@ -61,17 +85,22 @@ pub struct CyclicPolicy {
     /// Own pose at the previous tick (`None` before tick 0 was handled).
     prev: Option<Pose>,
     plan: Option<Plan>,
+    /// The view the plan was made from (inside an agent).
+    planned: ViewId,
+    agreement: Agreement,
     /// Every UAV's speed, in a heterogeneous fleet.
     fleet: Option<crate::decide::Fleet>,
 }
 
 impl CyclicPolicy {
-    pub fn new(me: UavId, _settings: CyclicSettings) -> Self {
+    pub fn new(me: UavId, settings: CyclicSettings) -> Self {
         Self {
             me,
             tour: None,
             prev: None,
             plan: None,
+            planned: ViewId::NONE,
+            agreement: Agreement::new(settings.agree, true),
             fleet: None,
         }
     }
@@ -97,35 +126,92 @@ impl CyclicPolicy {
     }
 }
 
+impl CyclicPolicy {
+    fn speeds(&self, members: &[UavId], speed: f64) -> Vec<f64> {
+        members
+            .iter()
+            .map(|&u| crate::decide::speed_of(self.fleet.as_ref(), u, speed))
+            .collect()
+    }
+
+    /// Outside an agent: plans from the peers' poses as given whenever the
+    /// members change.
+    fn plan_from_peers(&mut self, ctx: &Context, prev: Pose) {
+        let members = self.members(ctx);
+        if self.plan.as_ref().is_some_and(|p| p.members() == members) {
+            return;
+        }
+        let tour = self.tour.as_ref().expect("built");
+        let poses: Vec<Pose> = members
+            .iter()
+            .map(|&u| {
+                // Its own pose as its peers heard it, so that every agent
+                // plans from the same poses (equal to `prev` without delay).
+                let own = ctx.pose_as_heard.unwrap_or(prev);
+                let heard = ctx.peers.iter().find(|(id, _)| *id == u);
+                let then = heard.map_or(own, |&(_, p)| p);
+                predict(tour, self.plan.as_ref(), u, then, ctx.now - 1, ctx.now)
+            })
+            .collect();
+        let speeds = self.speeds(&members, ctx.speed);
+        self.plan = Some(plan::plan_fleet(tour, &members, &poses, ctx.now, &speeds));
+    }
+
+    /// Inside an agent: the first view, a re-spacing view on a change of
+    /// belief, or one adopted, and the plan of the current view.
+    fn plan_from_views(&mut self, ctx: &Context, h: &Heard) {
+        self.agreement.adopt_offered();
+        let tour = self.tour.as_ref().expect("built");
+        match self.agreement.current() {
+            None => {
+                if let Some((members, poses)) = agree::first_view(h, ctx.now) {
+                    self.agreement.genesis(members, poses, h.first);
+                }
+            }
+            Some(v) if ctx.membership_changed => {
+                let members = agree::members(h);
+                if v.members != members {
+                    let at = agree::basis(h);
+                    let poses = members
+                        .iter()
+                        .map(|&u| {
+                            let then = h.poses.at(u, at).expect("members have a pose");
+                            predict(tour, self.plan.as_ref(), u, then, at, ctx.now)
+                        })
+                        .collect();
+                    self.agreement.propose(members, poses, ctx.now);
+                }
+            }
+            Some(_) => {}
+        }
+        let id = self.agreement.current_id();
+        if id == self.planned {
+            return;
+        }
+        let Some(v) = self.agreement.current() else {
+            return;
+        };
+        let speeds = self.speeds(&v.members, ctx.speed);
+        self.plan = Some(plan::plan_fleet(tour, &v.members, &v.poses, v.at, &speeds));
+        self.planned = id;
+    }
+}
+
 impl Policy for CyclicPolicy {
     fn decide(&mut self, ctx: &Context) -> Point {
         let Some(prev) = self.prev.replace(ctx.pose) else {
             return ctx.pose.pos; // tick 0: hold, nobody knows the others yet
         };
-        let members = self.members(ctx);
-        let tour = self
-            .tour
+        self.tour
             .get_or_insert_with(|| Tour::boustrophedon(ctx.grid));
-        if self.plan.as_ref().is_none_or(|p| p.members() != members) {
-            let poses: Vec<Pose> = members
-                .iter()
-                .map(|&u| {
-                    // Its own pose as its peers heard it, so that every
-                    // agent plans from the same poses (equal to `prev`
-                    // without delay).
-                    let own = ctx.pose_as_heard.unwrap_or(prev);
-                    let heard = ctx.peers.iter().find(|(id, _)| *id == u);
-                    let then = heard.map_or(own, |&(_, p)| p);
-                    predict(tour, self.plan.as_ref(), u, then, ctx.now)
-                })
-                .collect();
-            let speeds: Vec<f64> = members
-                .iter()
-                .map(|&u| crate::decide::speed_of(self.fleet.as_ref(), u, ctx.speed))
-                .collect();
-            self.plan = Some(plan::plan_fleet(tour, &members, &poses, ctx.now, &speeds));
+        match ctx.heard {
+            Some(h) => self.plan_from_views(ctx, h),
+            None => self.plan_from_peers(ctx, prev),
         }
-        let p = self.plan.as_ref().expect("planned above");
+        let tour = self.tour.as_ref().expect("built");
+        let Some(p) = self.plan.as_ref() else {
+            return ctx.pose.pos; // still waiting for a start pose
+        };
         let Some(s) = p.arc(self.me, ctx.now) else {
             return ctx.pose.pos;
         };
@@ -135,15 +221,27 @@ impl Policy for CyclicPolicy {
     fn plan_hash(&self) -> u64 {
         self.plan.as_ref().map_or(0, Plan::hash)
     }
+
+    fn hear(&mut self, update: &PeerUpdate) {
+        self.agreement.hear(update);
+    }
+
+    fn gossip(&mut self) -> (ViewId, Option<View>) {
+        self.agreement.gossip()
+    }
+
+    fn replicated(&self) -> bool {
+        true
+    }
 }
 
-/// Where `uav`, at `then` at tick `now − 1`, is at tick `now`, as every
-/// agent can tell alike: on its slot of the old plan at `now − 1`, it is
-/// on that slot at `now` (it followed the tour); otherwise it is taken to
-/// be where it was (a start pose, held during tick 0).
-fn predict(tour: &Tour, old: Option<&Plan>, uav: UavId, then: Pose, now: Tick) -> Pose {
+/// Where `uav`, at `then` at tick `at`, is at tick `now`, as every agent
+/// can tell alike: on its slot of the old plan at `at`, it is on that
+/// slot at `now` (it followed the tour); otherwise it is taken to be
+/// where it was (a start pose, held during tick 0).
+fn predict(tour: &Tour, old: Option<&Plan>, uav: UavId, then: Pose, at: Tick, now: Tick) -> Pose {
     let slot = |t| old.and_then(|p| p.arc(uav, t)).map(|s| tour.point(s));
-    match (slot(now - 1), slot(now)) {
+    match (slot(at), slot(now)) {
         (Some(a), Some(b)) if a.dist(then.pos) <= 1e-9 * tour.grid.cell => Pose {
             pos: b,
             heading: then.heading,

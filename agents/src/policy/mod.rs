@@ -15,11 +15,13 @@
 //!   spaced by a replicated slot assignment (beyond the paper).
 //!
 //! What they share (the [`crate::decide::Policy`] trait, the decision
-//! context, the tie-break) is in [`crate::decide`]; the scenario's choice
+//! context, the tie-break) is in [`crate::decide`]; the two replicated
+//! planners (`sd`, `cyclic`) agree their inputs by the rule of [`agree`]; the scenario's choice
 //! of policy and its dispatch to these files is [`crate::spec::PolicySpec`].
 //! Adding a policy is one new file here, one line in this list and one
 //! variant of `PolicySpec`.
 
+pub mod agree;
 pub mod cyclic;
 pub mod mrp;
 pub mod planning;

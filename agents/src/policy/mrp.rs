@@ -227,6 +227,7 @@ mod tests {
             r_sensor: 0.5,
             membership_changed: false,
             pose_as_heard: None,
+            heard: None,
         };
         MrpPolicy::new(w, Box::new(Euclidean)).best(&ctx).cell == 0
     }
@@ -390,6 +391,7 @@ mod tests {
                         plan_hash: 0,
                         view: Default::default(),
                         full_view: None,
+                        gossip: Default::default(),
                     });
                 }
                 let tick = surveil_world::messages::TickMsg {

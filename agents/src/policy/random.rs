@@ -79,6 +79,7 @@ mod tests {
                 r_sensor: 0.125,
                 membership_changed: false,
                 pose_as_heard: None,
+                heard: None,
             };
             let to = p.decide(&ctx);
             pose.pos = to;

@@ -11,18 +11,24 @@
 //! identical inputs: a [`View`] (the sorted members and the pose each is
 //! planned from) and one random stream shared by all
 //! (`rng::stream(seed, trial, 0, Purpose::Plan)`). No agent knows the
-//! others' start poses at tick 0, so each UAV holds its position until
-//! its own first update can have been heard (`Context::pose_as_heard`)
-//! and then plans from the poses every agent has just heard: with perfect
-//! links, the start positions. When the agent's belief of who is alive
-//! changes (a peer declared failed after `suspect_after` ticks of
-//! silence, or heard again) it proposes a new view over the members it
-//! believes alive; views travel in the peer updates, and the rule of
-//! [`view`] brings every connected agent to one view, hence one plan,
-//! after loss or a partition. [`SdPolicy::plan_hash`] hashes the
-//! rectangles and the assignment, so the runtime can check that all
-//! agents agree. After a re-plan, [`restart`] says when a UAV forgets the
-//! ages the old plan left in its new rectangle.
+//! others' start poses at tick 0, so each UAV holds its position until it
+//! has heard every member's start pose (relayed if its own link lost it)
+//! and plans from those. When the agent's belief of who is alive changes
+//! it proposes a new view over the members it believes alive, from poses
+//! every connected agent holds; views travel in the peer updates, and the
+//! rule of [`crate::policy::agree`] brings every connected agent to one
+//! view, hence one plan, after loss or a partition.
+//! [`SdPolicy::plan_hash`] hashes the rectangles and the assignment, so
+//! the runtime can check that all agents agree. After a re-plan,
+//! [`restart`] says when a UAV forgets the ages the old plan left in its
+//! new rectangle.
+//!
+//! **Cheap re-plans.** A plan is kept per view content (members and
+//! poses, [`PLAN_CACHE`] of them), and a member set planned before is
+//! proposed again with its old view's poses, so a false suspicion taken
+//! back, or a partition healed, costs no GA: only a member set never seen
+//! runs one. Both are pure functions of what was heard, so every agent
+//! makes the same plans.
 //!
 //! **Objective.** The GA minimises the worst estimated age over the
 //! partitions, `max_p est(p)`, plus `1e-3 ×` their mean to break the wide
@@ -45,17 +51,20 @@
 pub mod estimate;
 pub mod inside;
 pub mod restart;
-pub mod view;
 
 use crate::assign::bottleneck;
 use crate::decide::{Context, Policy};
 use crate::optimize::pcga::{self, GaConfig};
 use crate::partition::{self, Rect};
+use crate::policy::agree::{self, Agreement};
 use estimate::{Estimator, choose_in_map, choose_in_rect};
 use surveil_world::messages::{PeerUpdate, UavId, View, ViewId};
 use surveil_world::rng::{self, Purpose};
 use surveil_world::{Point, Pose, Tick};
-use view::Agreement;
+
+/// Plans kept, by view content: 8 (a crash, a false suspicion and its
+/// rejoin, and a partition's two sides need four).
+pub const PLAN_CACHE: usize = 8;
 
 /// A partition and who watches what.
 #[derive(Clone, Debug, PartialEq)]
@@ -204,9 +213,12 @@ pub struct SdSettings {
     /// Re-plan when the believed membership changes (off: the first plan
     /// is flown to the end, whoever fails).
     pub replan: bool,
-    /// Adopt a peer's view that beats the own ([`view`]): the agreement
+    /// Adopt a peer's view that beats the own ([`agree`]): the agreement
     /// rule. Off only to show what the rule does.
     pub agree: bool,
+    /// Propose a member set planned before with its old view, so that
+    /// its plan is reused ([`agree`]). Off only to show what it saves.
+    pub reuse: bool,
     /// Once this UAV has flown a new rectangle for a sixteenth of its tour,
     /// rate its cells by the ticks since it took it over at most: the
     /// reactive in-rectangle policy settles into much better cycles from
@@ -231,6 +243,7 @@ impl Default for SdSettings {
             ga: GaConfig::default(),
             replan: true,
             agree: true,
+            reuse: true,
             restart_ages: true,
             inside: Default::default(),
             search: Default::default(),
@@ -271,6 +284,11 @@ pub struct SdPolicy {
     agreement: Agreement,
     /// The view the current plan was made from, and the plan.
     plan: Option<(ViewId, Plan)>,
+    /// Plans made, by the hash of their view's members and poses, oldest
+    /// first.
+    cache: Vec<(u64, Plan)>,
+    /// GA runs made (cache misses), for the tests.
+    ga_runs: u32,
     restart: restart::Restart,
     scratch: crate::search::Scratch,
     fleet: Option<crate::decide::Fleet>,
@@ -286,9 +304,11 @@ impl SdPolicy {
             me,
             seed,
             trial,
-            agreement: Agreement::new(settings.agree),
+            agreement: Agreement::new(settings.agree, settings.reuse),
             settings,
             plan: None,
+            cache: vec![],
+            ga_runs: 0,
             restart: Default::default(),
             scratch: Default::default(),
             fleet: None,
@@ -329,9 +349,17 @@ impl SdPolicy {
         self.agreement.current()
     }
 
+    /// GA runs made so far (plans not found in the cache).
+    pub fn ga_runs(&self) -> u32 {
+        self.ga_runs
+    }
+
     /// Proposes a view if the belief changed (or there is none yet) and
     /// its members differ from the view's.
     fn maybe_propose(&mut self, ctx: &Context, me_pose: Pose) {
+        if let Some(h) = ctx.heard {
+            return self.propose_from(ctx, h);
+        }
         let current = self.agreement.current();
         let due = current.is_none() || (self.settings.replan && ctx.membership_changed);
         if !due {
@@ -343,8 +371,33 @@ impl SdPolicy {
         let members: Vec<UavId> = uavs.iter().map(|&(u, _)| u).collect();
         if current.is_none_or(|v| v.members != members) {
             let poses = uavs.iter().map(|&(_, p)| p).collect();
-            self.agreement.propose(members, poses);
+            self.agreement.propose(members, poses, ctx.now);
         }
+    }
+
+    /// [`SdPolicy::maybe_propose`] inside an agent: the first view from
+    /// the start poses, a change from the poses at the basis tick
+    /// ([`agree`]).
+    fn propose_from(&mut self, ctx: &Context, h: &crate::decide::Heard) {
+        let Some(current) = self.agreement.current() else {
+            if let Some((members, poses)) = agree::first_view(h, ctx.now) {
+                self.agreement.genesis(members, poses, 0);
+            }
+            return;
+        };
+        if !(self.settings.replan && ctx.membership_changed) {
+            return;
+        }
+        let members = agree::members(h);
+        if current.members == members {
+            return;
+        }
+        let at = agree::basis(h);
+        let poses = members
+            .iter()
+            .map(|&u| h.poses.at(u, at).expect("members have a pose"))
+            .collect();
+        self.agreement.propose(members, poses, at);
     }
 
     /// Makes the plan of the current view, unless already made.
@@ -356,6 +409,11 @@ impl SdPolicy {
         let Some(v) = self.agreement.current() else {
             return;
         };
+        let key = content_hash(v);
+        if let Some((_, p)) = self.cache.iter().find(|(k, _)| *k == key) {
+            self.plan = Some((id, p.clone()));
+            return;
+        }
         let uavs: Vec<(UavId, Pose)> = v
             .members
             .iter()
@@ -368,8 +426,28 @@ impl SdPolicy {
             .collect();
         let mut rng = rng::stream(self.seed, self.trial, 0, Purpose::Plan);
         let p = plan_fleet(&ests, &self.settings.ga, &uavs, &mut rng);
+        self.ga_runs += 1;
+        if self.cache.len() >= PLAN_CACHE {
+            self.cache.remove(0);
+        }
+        self.cache.push((key, p.clone()));
         self.plan = Some((id, p));
     }
+}
+
+/// A hash of what an SD plan is made from: the view's members and poses
+/// (its epoch and tick do not change the plan).
+fn content_hash(v: &View) -> u64 {
+    let mut key = Vec::with_capacity(4 * v.members.len());
+    for (&u, p) in v.members.iter().zip(&v.poses) {
+        key.extend([
+            u as u64,
+            p.pos.x.to_bits(),
+            p.pos.y.to_bits(),
+            p.heading.to_bits(),
+        ]);
+    }
+    rng::hash_key(0x5D_C4C4E, &key)
 }
 
 impl Policy for SdPolicy {
@@ -381,6 +459,9 @@ impl Policy for SdPolicy {
         };
         self.agreement.adopt_offered();
         self.maybe_propose(ctx, me_pose);
+        if self.agreement.current().is_none() {
+            return ctx.pose.pos; // still waiting for a start pose
+        }
         self.plan_view(ctx);
         let own = self
             .plan()
@@ -428,6 +509,10 @@ impl Policy for SdPolicy {
 
     fn gossip(&mut self) -> (ViewId, Option<View>) {
         self.agreement.gossip()
+    }
+
+    fn replicated(&self) -> bool {
+        true
     }
 }
 

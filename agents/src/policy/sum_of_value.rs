@@ -103,6 +103,7 @@ mod tests {
             r_sensor: grid.cell / 2.0,
             membership_changed: false,
             pose_as_heard: None,
+            heard: None,
         }
     }
 

@@ -129,8 +129,9 @@ impl TrialSetup {
         let n = self.uavs();
         let plan = FailurePlan::new(&self.failures, n)?;
         let ends = self.comms.partitions.iter().map(|p| p.to);
-        let referee =
-            surveil_world::failure::Referee::new(plan.clone(), n).with_partition_ends(ends);
+        let referee = surveil_world::failure::Referee::new(plan.clone(), n)
+            .with_partition_ends(ends)
+            .with_delay(self.comms.delay);
         Ok((plan, referee))
     }
 

@@ -8,9 +8,10 @@ use crate::rng::hash_key;
 use serde::{Deserialize, Serialize};
 
 /// What UAV `from` tells every peer after deciding tick `t`: where it is,
-/// which cells it saw (its own sightings only, stamped `t`), and which
-/// replicated plan it flies. Peers hear it at `Tick(t + 1 + delay)`
-/// unless the link loses it (`surveil_world::link`).
+/// which cells it saw (its own sightings, stamped `t`), which replicated
+/// plan it flies, and its [`Gossip`]: what it has not heard lately and
+/// the records of others it passes on. Peers hear it at
+/// `Tick(t + 1 + delay)` unless the link loses it (`surveil_world::link`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PeerUpdate {
     pub t: Tick,
@@ -27,6 +28,51 @@ pub struct PeerUpdate {
     /// The whole view, sent only when the sender heard a peer on a view
     /// its own beats, so that the peer can adopt it.
     pub full_view: Option<View>,
+    /// What the sender lacks and what it relays.
+    pub gossip: Gossip,
+}
+
+/// The gossip part of a peer update: the exceptions to "I have heard
+/// everyone's update of `t - 1 - delay`", and the records of other
+/// updates the sender passes on. Both are empty when nothing was lost, so
+/// a swarm on perfect links pays two bytes an update for them.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Gossip {
+    /// One entry per roster member (the sender excepted) whose freshest
+    /// known tick is older than `t - 1 - delay`, or whose records the
+    /// sender lacks within its window, by id. Every member left out is
+    /// known alive at `t - 1 - delay` with no record missing.
+    pub stale: Vec<Stale>,
+    /// Records of updates (the sender's own or others') that a peer said
+    /// it lacks, by origin and tick.
+    pub records: Vec<Record>,
+}
+
+/// One member of the sender's digest.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Stale {
+    pub uav: UavId,
+    /// Ticks the freshest news of `uav` is older than `t - 1 - delay`:
+    /// the sender knows `uav` was alive at `t - 1 - delay - age`.
+    pub age: u32,
+    /// Bit `i` set: the sender lacks `uav`'s record of tick
+    /// `t - 1 - delay - i`, although `uav` was alive then.
+    pub gaps: u64,
+}
+
+/// The own part of one update, as a peer passes it on: its origin, how
+/// many ticks before the carrying update it was sent, the origin's pose
+/// then and its sightings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    pub origin: UavId,
+    /// The record is of tick `t - back` of the update carrying it.
+    pub back: u32,
+    pub pose: Pose,
+    /// Seen at its tick.
+    pub seen: Vec<CellId>,
+    /// Seen the tick before.
+    pub passed: Vec<CellId>,
 }
 
 /// Names a [`View`]: its epoch and the hash of its content.
@@ -42,12 +88,16 @@ impl ViewId {
 }
 
 /// The inputs of a replicated plan, agreed by handing them around: the
-/// members it is made for (sorted) and the pose used for each. A plan is
-/// a pure function of its view, so agents on one view fly one plan.
+/// members it is made for (sorted), the pose used for each and the tick
+/// the plan counts from. A plan is a pure function of its view, so agents
+/// on one view fly one plan.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct View {
     /// Ordering among views: a later proposal has a higher epoch.
     pub epoch: u64,
+    /// The tick the poses are of (or, for a plan that runs on a clock, the
+    /// tick it starts at).
+    pub at: Tick,
     /// Sorted, distinct.
     pub members: Vec<UavId>,
     /// `poses[i]` is the pose `members[i]` is planned from.
@@ -55,11 +105,12 @@ pub struct View {
 }
 
 impl View {
-    /// The view's name: its epoch and a hash of epoch, members and poses
-    /// (bit patterns), the same on every machine.
+    /// The view's name: its epoch and a hash of epoch, tick, members and
+    /// poses (bit patterns), the same on every machine.
     pub fn id(&self) -> ViewId {
-        let mut key = Vec::with_capacity(1 + 4 * self.members.len());
+        let mut key = Vec::with_capacity(2 + 4 * self.members.len());
         key.push(self.epoch);
+        key.push(self.at as u64);
         for (&u, p) in self.members.iter().zip(&self.poses) {
             key.extend([
                 u as u64,

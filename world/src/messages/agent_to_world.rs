@@ -30,7 +30,9 @@ pub struct Command {
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Report {
     /// Copies of its `PeerUpdate(t)` addressed to the other UAVs of the
-    /// roster.
+    /// roster (each ends delivered or lost by its receiver's report, or, as
+    /// the referee counts, addressed to a failed UAV or still in flight
+    /// when the run ends).
     pub sent: u32,
     /// Peer updates heard at this tick (the link delivered them).
     pub delivered: u32,
@@ -40,4 +42,6 @@ pub struct Report {
     pub declared: Vec<UavId>,
     /// Peers declared failed before and heard again at this tick.
     pub rejoined: Vec<UavId>,
+    /// Size of its `PeerUpdate(t)` as encoded for a transport, bytes.
+    pub bytes: u32,
 }

@@ -24,6 +24,13 @@ pub fn encode<T: Serialize>(msg: &T) -> Vec<u8> {
     bincode::serde::encode_to_vec(msg, config()).expect("messages always encode")
 }
 
+/// The length of [`encode`]'s bytes, without making them.
+pub fn encoded_len<T: Serialize>(msg: &T) -> usize {
+    let mut w = bincode::enc::write::SizeWriter::default();
+    bincode::serde::encode_into_writer(msg, &mut w, config()).expect("messages always encode");
+    w.bytes_written
+}
+
 /// Decodes a message, rejecting trailing bytes.
 pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, DecodeError> {
     let (msg, used) = bincode::serde::decode_from_slice(bytes, config())
@@ -41,7 +48,7 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, DecodeError> {
 mod tests {
     use super::*;
     use crate::geometry::{Point, Pose};
-    use crate::messages::{Command, PeerUpdate, View, ViewId};
+    use crate::messages::{Command, Gossip, PeerUpdate, Record, Stale, View, ViewId};
 
     #[test]
     fn round_trip_and_trailing_bytes() {
@@ -58,11 +65,27 @@ mod tests {
             view: ViewId { epoch: 3, hash: 9 },
             full_view: Some(View {
                 epoch: 3,
+                at: 10,
                 members: vec![1, 3],
                 poses: vec![Pose::default(); 2],
             }),
+            gossip: Gossip {
+                stale: vec![Stale {
+                    uav: 1,
+                    age: 4,
+                    gaps: 0b101,
+                }],
+                records: vec![Record {
+                    origin: 1,
+                    back: 2,
+                    pose: Pose::default(),
+                    seen: vec![5],
+                    passed: vec![],
+                }],
+            },
         };
         let mut bytes = encode(&p);
+        assert_eq!(encoded_len(&p), bytes.len());
         assert_eq!(decode::<PeerUpdate>(&bytes).unwrap(), p);
         bytes.push(0);
         assert!(matches!(

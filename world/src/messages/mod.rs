@@ -12,7 +12,7 @@ pub mod agent_to_world;
 pub mod codec;
 pub mod world_to_agent;
 
-pub use agent_to_agent::{PeerUpdate, View, ViewId};
+pub use agent_to_agent::{Gossip, PeerUpdate, Record, Stale, View, ViewId};
 pub use agent_to_world::{Answer, Command, Report};
 pub use world_to_agent::Tick as TickMsg;
 

@@ -118,6 +118,7 @@ fn ctx<'a>(
         r_sensor: V / 2.0,
         membership_changed: false,
         pose_as_heard: None,
+        heard: None,
     }
 }
 
@@ -176,4 +177,48 @@ fn on_the_slot_the_uav_follows_the_tour_step_by_step() {
         );
     }
     assert!(on.unwrap() <= 1 + c.plan().unwrap().join, "{on:?}");
+}
+
+/// Each tick's plan hashes, by agent, of five cyclic agents under bursts
+/// (a link bad a fifth of the time, five ticks on average).
+fn hashes_under_bursts(detector: surveil_world::comms::Detector) -> Vec<Vec<u64>> {
+    use surveil_world::comms::{CommsSpec, LossModel};
+    let comms = CommsSpec {
+        detector,
+        loss: LossModel::Burst {
+            p_enter: 0.05,
+            p_exit: 0.2,
+            rate_bad: 1.0,
+            rate_good: 0.0,
+        },
+        ..CommsSpec::default()
+    };
+    let spec = crate::spec::PolicySpec::Cyclic(CyclicSettings::default());
+    let mut swarm = crate::swarm::Swarm::new(grid(), &starts(), &spec, &comms, 400);
+    swarm
+        .run()
+        .iter()
+        .map(|a| a.iter().map(|a| a.command.plan_hash).collect())
+        .collect()
+}
+
+/// Under bursts every agent flies one spacing at every tick once all
+/// have planned, and keeps it: the slots never split. One agent's silence
+/// (`detector = "timeout"`) re-spaces agents apart and they split.
+#[test]
+fn cyclic_slots_never_split_under_loss() {
+    use surveil_world::comms::Detector;
+    for (detector, one) in [(Detector::Gossip, true), (Detector::Timeout, false)] {
+        let hashes = hashes_under_bursts(detector);
+        let start = hashes
+            .iter()
+            .position(|h| h.iter().all(|&x| x != 0))
+            .unwrap();
+        assert!(start <= 5, "{detector:?}: planned at {start}");
+        let first = hashes[start][0];
+        let kept = hashes[start..]
+            .iter()
+            .all(|h| h.iter().all(|&x| x == first));
+        assert_eq!(kept, one, "{detector:?}");
+    }
 }

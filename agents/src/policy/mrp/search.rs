@@ -343,6 +343,7 @@ mod tests {
                     r_sensor: c.grid.cell / 2.0,
                     membership_changed: false,
                     pose_as_heard: None,
+                    heard: None,
                 };
                 let model = match radius {
                     Some(r) => Model::Flyable(crate::distance::Flyable { radius: r }),

@@ -144,6 +144,7 @@ fn a_membership_change_triggers_a_new_plan_over_the_believed_members() {
             r_sensor: V / 2.0,
             membership_changed: changed,
             pose_as_heard: (now > 0).then_some(me),
+            heard: None,
         };
         sd.decide(&c);
         sd.plan().map(|p| p.rects.len())
@@ -161,6 +162,70 @@ fn a_membership_change_triggers_a_new_plan_over_the_believed_members() {
     assert_eq!(decide(4, &all[..2], true, &mut sd), Some(3));
     assert_ne!(sd.plan_hash(), h4);
     assert_eq!(sd.view().unwrap().members, vec![0, 1, 2]);
+}
+
+/// Inside an agent (with what it heard): the first view is made from the
+/// start poses; a member leaving runs a GA for the new member set; its
+/// rejoin proposes the old set's view again and reuses its plan, no GA.
+/// Switched off (`reuse = false`) the rejoin runs a third GA.
+#[test]
+fn a_member_set_planned_before_costs_no_ga() {
+    for (reuse, runs) in [(true, 2), (false, 3)] {
+        let g = grid();
+        let map = AgeMap::for_grid(&g);
+        let settings = SdSettings {
+            reuse,
+            ..SdSettings::default()
+        };
+        let mut sd = SdPolicy::new(0, 7, 0, settings);
+        let mut log = crate::pose_log::PoseLog::new(4, 8);
+        for u in 0..4 {
+            log.insert(u, 0, starts()[u as usize]);
+        }
+        // Every UAV drifts a little each tick.
+        let at = |u: UavId, t: Tick| {
+            let mut p = starts()[u as usize];
+            p.pos.x += 1e-3 * t as f64;
+            p
+        };
+        let mut decide = |now: Tick, alive: &[UavId], changed: bool, joined: bool| {
+            for u in 0..4 {
+                log.insert(u, now - 1, at(u, now - 1));
+            }
+            let heard = crate::decide::Heard {
+                poses: &log,
+                alive,
+                joined,
+                latest: now - 1,
+                settled: now - 5,
+                first: 1,
+                patience: 11,
+            };
+            let peers: Vec<(UavId, Pose)> = alive[1..]
+                .iter()
+                .map(|&u| (u, starts()[u as usize]))
+                .collect();
+            let c = Context {
+                grid: &g,
+                map: &map,
+                now,
+                me: 0,
+                pose: starts()[0],
+                peers: &peers,
+                speed: V,
+                r_sensor: V / 2.0,
+                membership_changed: changed,
+                pose_as_heard: (now > 0).then_some(starts()[0]),
+                heard: Some(&heard),
+            };
+            sd.decide(&c);
+            (sd.plan().map(|p| p.rects.len()), sd.ga_runs())
+        };
+        assert_eq!(decide(1, &[0, 1, 2, 3], false, false), (Some(4), 1));
+        assert_eq!(decide(20, &[0, 1, 2], true, false), (Some(3), 2));
+        let (n, got) = decide(30, &[0, 1, 2, 3], true, true);
+        assert_eq!((n, got), (Some(4), runs), "reuse {reuse}");
+    }
 }
 
 #[path = "agreement_tests.rs"]

@@ -17,6 +17,7 @@ fn ctx<'a>(c: &'a crate::search::testkit::Case, pose: Pose) -> Context<'a> {
         r_sensor: c.grid.cell / 2.0,
         membership_changed: false,
         pose_as_heard: None,
+        heard: None,
     }
 }
 

@@ -1,0 +1,302 @@
+//! What an agent knows of everyone's updates beyond its own links, and
+//! what it passes on: the digest and the records of a peer update's
+//! [`Gossip`](surveil_world::messages::Gossip).
+//!
+//! **Freshness.** `fresh[x]` is the latest tick `x` is known to have sent
+//! an update, by any path the agent heard: its own update heard directly,
+//! a record of it relayed, or a peer's digest, which says the peer knew
+//! `x` alive at `t − 1 − delay − age` (at `t − 1 − delay` when `x` is not
+//! listed). Merging is a max, so news heard twice or late changes nothing
+//! and the value never runs ahead of the truth: a crashed UAV's freshness
+//! stops at its last update in every agent that hears any path to it.
+//! This is the heartbeat table of gossip failure detectors (van Renesse
+//! et al. 1998, Cassandra, Serf), the detector of [`crate::membership`]
+//! reads it.
+//!
+//! **Digest.** An update lists only the exceptions: members whose
+//! freshness is older than `t − 1 − delay` or whose records of the last
+//! `window` ticks (up to their freshness) the sender lacks, with a bit
+//! mask of those. On perfect links it is empty but for failed members.
+//!
+//! **Relaying.** A peer that hears a digest sends, in its next update,
+//! every record it holds that the digest says is missing: the masked
+//! ticks, and the ticks after the sender's freshness up to the one after
+//! the sender's latest due tick. Its own records (a re-send) and others'
+//! (a relay) alike. A record carries the origin's pose and sightings; the
+//! receiver merges them by max (idempotent), keeps them for `window`
+//! ticks and answers others with them in turn. So a sighting crosses a
+//! working link one tick after the link hears a digest that lacks it:
+//! along a path of links that work both ways it reaches every agent, one
+//! hop a tick while the path holds (its records are asked for as long as
+//! they are missing within the window). Records are kept only when the
+//! links can lose something and relaying is on.
+
+use surveil_world::comms::{CommsSpec, Detector};
+use surveil_world::grid::CellId;
+use surveil_world::messages::{Gossip as GossipMsg, PeerUpdate, Record, Stale, UavId};
+use surveil_world::{Pose, Tick};
+
+/// One update's own part, kept to re-send or relay.
+#[derive(Clone, Debug, PartialEq)]
+struct Held {
+    t: Tick,
+    pose: Pose,
+    seen: Vec<CellId>,
+    passed: Vec<CellId>,
+    /// When this agent last sent it (`Tick::MIN`: never).
+    sent: Tick,
+}
+
+/// One origin's records kept, by tick modulo the ring's length.
+type Ring = Vec<Option<Held>>;
+
+/// One agent's gossip state.
+#[derive(Clone, Debug)]
+pub struct Gossip {
+    me: UavId,
+    delay: Tick,
+    window: Tick,
+    /// Digests are sent (and merged): with the gossip detector or relaying.
+    digests: bool,
+    /// Records are kept, asked for and answered.
+    relay: bool,
+    fresh: Vec<Tick>,
+    /// `held[x]`: the records of `x` kept, slot `t mod len` for tick `t`.
+    held: Vec<Ring>,
+    /// `(origin, tick)` of records asked for by the digests heard now.
+    wanted: Vec<(UavId, Tick)>,
+    /// Per member, for the digests of one tick of sending: how many heard
+    /// updates listed it, and the best freshness they gave.
+    listed: Vec<(u32, Tick)>,
+}
+
+impl Gossip {
+    /// UAV `me` in a roster of `roster` with links `comms`. Everyone
+    /// starts as if heard at tick 0 (an update of tick `−1 − delay`).
+    pub fn new(me: UavId, roster: usize, comms: &CommsSpec) -> Self {
+        let relay = comms.relay && !comms.is_lossless();
+        let delay = comms.delay as Tick;
+        let window = comms.window as Tick;
+        let ring = (Self::span(delay, window) + 1) as usize;
+        Self {
+            me,
+            delay,
+            window,
+            digests: relay || comms.detector == Detector::Gossip,
+            relay,
+            fresh: vec![-1 - delay; roster],
+            held: vec![vec![None; ring]; if relay { roster } else { 0 }],
+            wanted: vec![],
+            listed: vec![(0, Tick::MIN); roster],
+        }
+    }
+
+    /// Ticks of records kept behind the latest due one: a digest heard at
+    /// `now + 1` is of `now − delay` at the latest and asks for ticks down
+    /// to `now − 1 − 2·delay − (window − 1)`.
+    fn span(delay: Tick, window: Tick) -> Tick {
+        2 * (1 + delay) + window
+    }
+
+    /// The freshest tick each roster member is known to have sent.
+    pub fn fresh(&self) -> &[Tick] {
+        &self.fresh
+    }
+
+    /// Merges the updates heard at `now` (in `(t, sender)` order, as the
+    /// radio hands them out) and calls `record(origin, tick, record)` for
+    /// every relayed record they carry, for the agent to merge.
+    pub fn hear(
+        &mut self,
+        updates: &[std::sync::Arc<PeerUpdate>],
+        mut record: impl FnMut(UavId, Tick, &Record),
+    ) {
+        let mut rest = updates;
+        while let Some(first) = rest.first() {
+            let n = rest.iter().take_while(|u| u.t == first.t).count();
+            let (batch, tail) = rest.split_at(n);
+            self.hear_batch(batch);
+            rest = tail;
+        }
+        for u in updates {
+            for r in &u.gossip.records {
+                let t = u.t - r.back as Tick;
+                if let Some(f) = self.fresh.get_mut(r.origin as usize) {
+                    *f = (*f).max(t);
+                }
+                self.keep(r.origin, t, r.pose, &r.seen, &r.passed);
+                record(r.origin, t, r);
+            }
+        }
+    }
+
+    /// Updates all sent at one tick `s`: each sender is fresh at `s`, and
+    /// vouches for every member it does not list at `s − 1 − delay`.
+    fn hear_batch(&mut self, batch: &[std::sync::Arc<PeerUpdate>]) {
+        let s = batch[0].t;
+        let vouched = s - 1 - self.delay;
+        let m = self.fresh.len();
+        for u in batch {
+            if let Some(f) = self.fresh.get_mut(u.from as usize) {
+                *f = (*f).max(u.t);
+            }
+            self.keep(u.from, u.t, u.pose, &u.seen, &u.passed);
+            if !self.digests {
+                continue;
+            }
+            // A sender does not vouch for itself (it is fresh at `s`).
+            if let Some(l) = self.listed.get_mut(u.from as usize) {
+                l.0 += 1;
+            }
+            for e in &u.gossip.stale {
+                let Some(l) = self.listed.get_mut(e.uav as usize) else {
+                    continue;
+                };
+                let known = vouched - e.age as Tick;
+                *l = (l.0 + 1, l.1.max(known));
+                if self.relay && e.uav != u.from {
+                    self.ask(e, u.t);
+                }
+            }
+        }
+        if !self.digests {
+            return;
+        }
+        for x in 0..m {
+            let (count, best) = std::mem::replace(&mut self.listed[x], (0, Tick::MIN));
+            if x == self.me as usize {
+                continue;
+            }
+            let vouchers = batch.len() as u32 - count;
+            let known = if vouchers > 0 { vouched } else { best };
+            self.fresh[x] = self.fresh[x].max(known);
+        }
+    }
+
+    /// The records a digest entry of an update sent at `s` asks for.
+    fn ask(&mut self, e: &Stale, s: Tick) {
+        let due = s - 1 - self.delay;
+        let known = due - e.age as Tick;
+        for i in 0..self.window.min(64) {
+            if e.gaps >> i & 1 == 1 {
+                self.wanted.push((e.uav, due - i));
+            }
+        }
+        let oldest = (due - self.window + 1).max(0);
+        for t in (known + 1).max(oldest)..=due + 1 {
+            self.wanted.push((e.uav, t));
+        }
+    }
+
+    fn slot(ring: &Ring, t: Tick) -> usize {
+        t.rem_euclid(ring.len() as Tick) as usize
+    }
+
+    fn held(&self, origin: usize, t: Tick) -> Option<&Held> {
+        let ring = self.held.get(origin)?;
+        ring[Self::slot(ring, t)].as_ref().filter(|h| h.t == t)
+    }
+
+    fn keep(&mut self, origin: UavId, t: Tick, pose: Pose, seen: &[CellId], passed: &[CellId]) {
+        let Some(ring) = self.held.get_mut(origin as usize) else {
+            return;
+        };
+        let i = Self::slot(ring, t);
+        let slot = &mut ring[i];
+        if t >= 0 && slot.as_ref().is_none_or(|h| h.t < t) {
+            *slot = Some(Held {
+                t,
+                pose,
+                seen: seen.to_vec(),
+                passed: passed.to_vec(),
+                sent: Tick::MIN,
+            });
+        }
+    }
+
+    /// Keeps the agent's own update of `t`, to re-send.
+    pub fn keep_own(&mut self, t: Tick, pose: Pose, seen: &[CellId], passed: &[CellId]) {
+        self.keep(self.me, t, pose, seen, passed);
+        if let Some(f) = self.fresh.get_mut(self.me as usize) {
+            *f = t;
+        }
+    }
+
+    /// The gossip of the update sent at `now`: the digest, and the records
+    /// asked for by the digests heard at `now` (one sent lately to answer
+    /// the same want is not sent again before the want could show it).
+    pub fn outgoing(&mut self, now: Tick) -> GossipMsg {
+        let mut out = GossipMsg::default();
+        if !self.digests {
+            return out;
+        }
+        let due = now - 1 - self.delay;
+        for (x, &f) in self.fresh.iter().enumerate() {
+            if x == self.me as usize {
+                continue;
+            }
+            let age = (due - f).max(0);
+            let gaps = self.gaps(x, due, f);
+            if age > 0 || gaps != 0 {
+                out.stale.push(Stale {
+                    uav: x as UavId,
+                    age: age.min(u32::MAX as Tick) as u32,
+                    gaps,
+                });
+            }
+        }
+        self.wanted.sort_unstable();
+        self.wanted.dedup();
+        // A record sent at `k` shows in the digests heard from
+        // `k + 2 + 2·delay` on; asked for before, it is not sent again.
+        let round_trip = 1 + 2 * self.delay;
+        let oldest = now - Self::span(self.delay, self.window);
+        for (o, t) in std::mem::take(&mut self.wanted) {
+            if t < oldest {
+                continue;
+            }
+            let Some(ring) = self.held.get_mut(o as usize) else {
+                continue;
+            };
+            let i = Self::slot(ring, t);
+            let Some(h) = ring[i].as_mut().filter(|h| h.t == t) else {
+                continue;
+            };
+            if h.sent != Tick::MIN && now - h.sent <= round_trip {
+                continue;
+            }
+            h.sent = now;
+            out.records.push(Record {
+                origin: o,
+                back: (now - t) as u32,
+                pose: h.pose,
+                seen: h.seen.clone(),
+                passed: h.passed.clone(),
+            });
+        }
+        out
+    }
+
+    /// Bit `i`: the record of `x` at `due − i` is missing, `x` being known
+    /// alive then (no later than `fresh`).
+    fn gaps(&self, x: usize, due: Tick, fresh: Tick) -> u64 {
+        if self.held.get(x).is_none() {
+            return 0;
+        }
+        let mut gaps = 0;
+        for i in 0..self.window.min(64) {
+            let t = due - i;
+            if t < 0 {
+                break;
+            }
+            if t <= fresh && self.held(x, t).is_none() {
+                gaps |= 1 << i;
+            }
+        }
+        gaps
+    }
+}
+
+#[cfg(test)]
+#[path = "gossip_tests.rs"]
+mod tests;

@@ -1,0 +1,134 @@
+use super::*;
+use std::sync::Arc;
+use surveil_world::comms::LossModel;
+use surveil_world::messages::ViewId;
+
+fn lossy() -> CommsSpec {
+    CommsSpec {
+        loss: LossModel::Iid { rate: 0.1 },
+        ..CommsSpec::default()
+    }
+}
+
+fn update(t: Tick, from: UavId, stale: Vec<Stale>, records: Vec<Record>) -> Arc<PeerUpdate> {
+    Arc::new(PeerUpdate {
+        t,
+        from,
+        pose: Pose::default(),
+        seen: vec![from * 10 + t as u32],
+        passed: vec![],
+        plan_hash: 0,
+        view: ViewId::NONE,
+        full_view: None,
+        gossip: GossipMsg { stale, records },
+    })
+}
+
+fn stale(uav: UavId, age: u32, gaps: u64) -> Stale {
+    Stale { uav, age, gaps }
+}
+
+/// A sender vouches for every member it does not list at
+/// `t − 1 − delay`, and for a listed one `age` ticks earlier; the
+/// freshness is the max over everything heard, and never goes back.
+#[test]
+fn freshness_is_the_best_any_heard_sender_vouches_for() {
+    let mut g = Gossip::new(0, 4, &lossy());
+    // Update 9 from 1: it lists 2 (heard at 5) and vouches for 3 at 8.
+    g.hear(&[update(9, 1, vec![stale(2, 3, 0)], vec![])], |_, _, _| {});
+    assert_eq!(g.fresh(), &[-1, 9, 5, 8]);
+    // Update 9 from 3 lists 2 too, older: no change; 3 vouches for 1 at
+    // 8, behind what 1 said itself.
+    g.hear(&[update(9, 3, vec![stale(2, 6, 0)], vec![])], |_, _, _| {});
+    assert_eq!(g.fresh(), &[-1, 9, 5, 9]);
+    // Of two updates of one tick, one not listing 2 vouches for it.
+    let both = [
+        update(10, 1, vec![stale(2, 1, 0)], vec![]),
+        update(10, 3, vec![], vec![]),
+    ];
+    g.hear(&both, |_, _, _| {});
+    assert_eq!(g.fresh()[2], 9);
+}
+
+/// What a digest says is missing is answered with the record, once per
+/// round trip; a record newer than the asker's freshness is sent too.
+#[test]
+fn a_record_a_digest_lacks_is_sent_and_not_again_before_the_want_can_show_it() {
+    let mut b = Gossip::new(1, 3, &lossy());
+    // B heard 2's updates 3 and 4 (and its own 4).
+    b.hear(&[update(3, 2, vec![], vec![])], |_, _, _| {});
+    b.hear(&[update(4, 2, vec![], vec![])], |_, _, _| {});
+    b.keep_own(4, Pose::default(), &[14], &[]);
+    // A's update 5: it knows 2 alive at 4 but lacks its record of 3
+    // (bit 1 of the ticks from 4 down), and lacks B's record of 4.
+    let a = update(5, 0, vec![stale(2, 0, 0b10), stale(1, 0, 0b1)], vec![]);
+    b.hear(&[a], |_, _, _| {});
+    let out = b.outgoing(6);
+    let sent: Vec<(UavId, u32)> = out.records.iter().map(|r| (r.origin, r.back)).collect();
+    assert_eq!(sent, vec![(1, 2), (2, 3)], "B's own 4 and 2's 3");
+    assert_eq!(out.records[1].seen, vec![23]);
+    // Asked again by the next digest (sent before A could have heard the
+    // answer): not sent again; asked after the round trip: sent again.
+    b.hear(
+        &[update(6, 0, vec![stale(2, 0, 0b100)], vec![])],
+        |_, _, _| {},
+    );
+    assert!(b.outgoing(7).records.is_empty());
+    b.hear(
+        &[update(7, 0, vec![stale(2, 0, 0b1000)], vec![])],
+        |_, _, _| {},
+    );
+    assert_eq!(b.outgoing(8).records.len(), 1);
+    // A digest whose freshness of 2 is older asks for what came after.
+    let mut c = Gossip::new(1, 3, &lossy());
+    c.hear(&[update(4, 2, vec![], vec![])], |_, _, _| {});
+    c.hear(&[update(4, 0, vec![stale(2, 2, 0)], vec![])], |_, _, _| {});
+    let got: Vec<u32> = c.outgoing(5).records.iter().map(|r| r.back).collect();
+    assert_eq!(got, vec![1], "2's record of 4, newer than what 0 knew");
+}
+
+/// The digest lists exactly the members heard late or with records
+/// missing; relayed records are handed to the agent and kept.
+#[test]
+fn the_digest_lists_stale_members_and_gaps_and_relayed_records_are_kept() {
+    let mut a = Gossip::new(0, 3, &lossy());
+    for t in 0..6 {
+        if t != 3 {
+            a.hear(&[update(t, 1, vec![], vec![])], |_, _, _| {});
+        }
+    }
+    // At 7 (due 6): 1 is fresh at 5 (age 1) and its record of 3 is
+    // missing; 2, vouched for by 1 at 4 (age 2), has no record held up to
+    // then (ticks 4 to 0: bits 2 to 6).
+    let d = a.outgoing(7).stale;
+    assert_eq!(d, vec![stale(1, 1, 0b1000), stale(2, 2, 0b111_1100)]);
+    let record = Record {
+        origin: 1,
+        back: 4,
+        pose: Pose::default(),
+        seen: vec![13],
+        passed: vec![],
+    };
+    let mut merged = vec![];
+    a.hear(&[update(7, 2, vec![], vec![record])], |o, t, r| {
+        merged.push((o, t, r.seen.clone()))
+    });
+    assert_eq!(merged, vec![(1, 3, vec![13])]);
+    // At 8 (due 7): 2 vouches for 1 at 6, whose record of 6 was never
+    // heard (bit 1); its record of 3 is no longer missing.
+    assert_eq!(a.outgoing(8).stale[0], stale(1, 1, 0b10));
+}
+
+/// On perfect links nothing is ever missing: no record is kept, and the
+/// digest is empty while everyone is heard.
+#[test]
+fn perfect_links_keep_no_records_and_send_empty_digests() {
+    let mut g = Gossip::new(0, 3, &CommsSpec::default());
+    for t in 0..5 {
+        let both = [update(t, 1, vec![], vec![]), update(t, 2, vec![], vec![])];
+        g.hear(&both, |_, _, _| {});
+        g.keep_own(t, Pose::default(), &[], &[]);
+    }
+    assert!(g.held.is_empty());
+    assert_eq!(g.outgoing(5), GossipMsg::default());
+}
