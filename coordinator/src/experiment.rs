@@ -57,8 +57,14 @@ pub struct VariantSummary {
     pub worst_age_std: f64,
     pub worst_age_min: i64,
     pub worst_age_max: i64,
-    /// `worst_age_mean / lower_bound` (the paper's MRP*, SD*).
+    /// `worst_age_mean` over the bound of the UAVs alive over the measured
+    /// window (the summary's `alive_lower_bound`, else its `lower_bound`):
+    /// the paper's MRP*, SD*.
     pub ratio: f64,
+    /// With planned failures: `worst_age_mean / lower_bound`, against the
+    /// full fleet's bound.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub full_fleet_ratio: Option<f64>,
     /// `worst_age_mean / cyclic_bound`, when the scenario has one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cyclic_ratio: Option<f64>,
@@ -77,8 +83,13 @@ pub struct VariantSummary {
     /// means every agent flew the same plan at every tick, without a
     /// leader; planless policies always give 0.
     pub plan_disagreeing_ticks: u64,
-    /// Peer-update copies sent, delivered and lost, summed over trials.
+    /// Peer-update copies sent, delivered, lost, addressed to failed UAVs
+    /// and in flight at the end (these four add up to `sent`), summed over
+    /// trials.
     pub messages: surveil_world::reports::MessageCounts,
+    /// Encoded size of a peer update, bytes: mean and largest over every
+    /// update of every trial.
+    pub update_bytes: UpdateBytes,
     /// Failures (with the tick each agent declared them), deadline
     /// misses, plan agreement and its recovery after each event, false
     /// suspicions and rejoins, and messages of every trial, in trial
@@ -89,6 +100,22 @@ pub struct VariantSummary {
     /// ([`crate::recovery`]); left out when the scenario plans none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub recovery: Vec<crate::recovery::EventRecovery>,
+}
+
+/// The size of peer updates on the wire.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct UpdateBytes {
+    pub mean: f64,
+    pub max: u64,
+}
+
+impl UpdateBytes {
+    pub fn of(m: &surveil_world::reports::MessageCounts) -> Self {
+        Self {
+            mean: m.bytes as f64 / m.updates.max(1) as f64,
+            max: m.max_bytes,
+        }
+    }
 }
 
 /// The worst weighted age over the measurement window, over trials.
@@ -152,7 +179,16 @@ pub struct Summary {
     pub warmup: i64,
     pub cells: usize,
     pub uavs: u32,
+    /// The full fleet's lower bound on the worst age.
     pub lower_bound: f64,
+    /// With planned failures: the bound of the UAVs alive over the
+    /// measured window (`Scenario::alive_lower_bound`), which `ratio`
+    /// is taken against.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alive_lower_bound: Option<f64>,
+    /// How many UAVs that bound is of.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alive_uavs: Option<u32>,
     /// What evenly spaced UAVs on one closed tour through every cell
     /// reach (`Scenario::cyclic_bound`); left out when the vehicle has a
     /// turn radius.
@@ -225,6 +261,7 @@ pub fn run_scenario_with(
     bar.finish_and_clear();
     let outcomes = outcomes.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
     let lower_bound = sc.lower_bound();
+    let alive_lower_bound = sc.alive_lower_bound();
     let cyclic_bound = sc.cyclic_bound();
     let weighted_bound = sc.weighted_lower_bound();
     let events = crate::recovery::events(sc);
@@ -237,7 +274,12 @@ pub fn run_scenario_with(
         summaries.push(summarise(
             variant,
             runs,
-            (lower_bound, cyclic_bound, weighted_bound),
+            Bounds {
+                lower: lower_bound,
+                alive: alive_lower_bound,
+                cyclic: cyclic_bound,
+                weighted: weighted_bound,
+            },
             &events,
         ));
         curves.push(mean_curves(runs));
@@ -253,6 +295,8 @@ pub fn run_scenario_with(
         cells: sc.grid().len(),
         uavs: sc.uav.count,
         lower_bound,
+        alive_lower_bound,
+        alive_uavs: alive_lower_bound.map(|_| sc.alive_uavs().len() as u32),
         cyclic_bound,
         variants: summaries,
     };
@@ -273,10 +317,18 @@ pub fn run_scenario_with(
     })
 }
 
+/// The bounds a variant's worst ages are compared with.
+struct Bounds {
+    lower: f64,
+    alive: Option<f64>,
+    cyclic: Option<f64>,
+    weighted: Option<f64>,
+}
+
 fn summarise(
     variant: &ResolvedVariant,
     runs: &[TrialOutcome],
-    (lower_bound, cyclic_bound, weighted_bound): (f64, Option<f64>, Option<f64>),
+    bounds: Bounds,
     events: &[crate::recovery::Event],
 ) -> VariantSummary {
     let worst: Vec<i64> = runs.iter().map(|r| r.metrics.worst_age).collect();
@@ -287,6 +339,13 @@ fn summarise(
         .map(|&w| (w as f64 - mean).powi(2))
         .sum::<f64>()
         / (n - 1.0).max(1.0);
+    let messages = runs.iter().fold(
+        surveil_world::reports::MessageCounts::default(),
+        |mut m, r| {
+            m.add(&r.events.messages);
+            m
+        },
+    );
     VariantSummary {
         name: variant.name.clone(),
         policy: variant.policy.clone(),
@@ -295,8 +354,9 @@ fn summarise(
         worst_age_std: var.sqrt(),
         worst_age_min: worst.iter().copied().min().unwrap_or(0),
         worst_age_max: worst.iter().copied().max().unwrap_or(0),
-        ratio: mean / lower_bound,
-        cyclic_ratio: cyclic_bound.map(|b| mean / b),
+        ratio: mean / bounds.alive.unwrap_or(bounds.lower),
+        full_fleet_ratio: bounds.alive.map(|_| mean / bounds.lower),
+        cyclic_ratio: bounds.cyclic.map(|b| mean / b),
         mean_max_age: runs.iter().map(|r| r.metrics.mean_max_age).sum::<f64>() / n,
         mean_age: runs.iter().map(|r| r.metrics.mean_age).sum::<f64>() / n,
         worst_ages: worst,
@@ -304,16 +364,14 @@ fn summarise(
             runs.iter()
                 .filter_map(|r| r.metrics.worst_weighted_age)
                 .collect(),
-            weighted_bound,
+            bounds.weighted,
         ),
         plan_disagreeing_ticks: runs
             .iter()
             .map(|r| r.events.plan_agreement.disagreeing_ticks)
             .sum(),
-        messages: runs.iter().fold(Default::default(), |mut m, r| {
-            m.add(&r.events.messages);
-            m
-        }),
+        messages,
+        update_bytes: UpdateBytes::of(&messages),
         events: runs.iter().map(|r| r.events.clone()).collect(),
         recovery: crate::recovery::summarise(
             events,

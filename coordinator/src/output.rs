@@ -91,8 +91,12 @@ pub fn table(results: &RunResults) -> String {
     let cyclic = s
         .cyclic_bound
         .map_or(String::new(), |b| format!(", cyclic bound {b:.1}"));
+    let alive = s.alive_lower_bound.map_or(String::new(), |b| {
+        let n = s.alive_uavs.unwrap_or(0);
+        format!(" ({b:.1} for the {n} alive, which the ratio is of)")
+    });
     let mut out = format!(
-        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), lower bound {:.1}{cyclic}\n",
+        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), lower bound {:.1}{alive}{cyclic}\n",
         s.scenario, s.cells, s.uavs, s.trials, s.ticks, s.warmup, s.lower_bound
     );
     let head = s.cyclic_bound.map_or("", |_| " cyclic*");
@@ -148,6 +152,10 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     use crate::plot;
     let s = &results.summary;
     let mut bound = vec![("lower bound".to_owned(), s.lower_bound)];
+    if let (Some(b), Some(n)) = (s.alive_lower_bound, s.alive_uavs) {
+        bound[0].0 = "lower bound, full fleet".to_owned();
+        bound.push((format!("lower bound, the {n} alive"), b));
+    }
     bound.extend(s.cyclic_bound.map(|b| ("cyclic bound".to_owned(), b)));
     let step = results
         .curves

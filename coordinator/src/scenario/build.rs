@@ -74,6 +74,39 @@ impl Scenario {
         surveil_world::bound::lower_bound(self.grid().len(), self.cell_side(), &self.speeds())
     }
 
+    /// The UAVs alive over the measured window, by id: every UAV but those
+    /// planned to fail during the run (`[[failures]]` before its last
+    /// tick). A failure inside the window leaves that window to more UAVs
+    /// for a while; the survivors' bound is still the one the swarm is
+    /// left with.
+    pub fn alive_uavs(&self) -> Vec<usize> {
+        (0..self.uav.count as usize)
+            .filter(|&i| {
+                !self
+                    .failures
+                    .iter()
+                    .any(|f| f.uav as usize == i && f.tick < self.ticks)
+            })
+            .collect()
+    }
+
+    /// [`Scenario::lower_bound`] of the UAVs alive over the measured
+    /// window ([`Scenario::alive_uavs`]), when planned failures leave
+    /// fewer than the fleet; `None` when every UAV stays (or none does).
+    pub fn alive_lower_bound(&self) -> Option<f64> {
+        let alive = self.alive_uavs();
+        if alive.len() == self.uav.count as usize || alive.is_empty() {
+            return None;
+        }
+        let speeds = self.speeds();
+        let speeds: Vec<f64> = alive.iter().map(|&i| speeds[i]).collect();
+        Some(surveil_world::bound::lower_bound(
+            self.grid().len(),
+            self.cell_side(),
+            &speeds,
+        ))
+    }
+
     /// With `[priorities]`: the lower bound on the maximum weighted age,
     /// `c · Σ_j w_j / ΣV_i` (`surveil_world::bound::weighted_lower_bound`).
     pub fn weighted_lower_bound(&self) -> Option<f64> {
