@@ -89,8 +89,12 @@ pub struct PointVariant {
     pub worst_age_std: f64,
     pub worst_age_min: i64,
     pub worst_age_max: i64,
-    /// The point's lower bound on the worst age.
+    /// The point's lower bound on the worst age (the full fleet's).
     pub lower_bound: f64,
+    /// With planned failures: the bound of the UAVs alive over the
+    /// measured window, which `ratio` is of.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alive_lower_bound: Option<f64>,
     /// The point's cyclic bound, when it has one
     /// (`Scenario::cyclic_bound`); its ratio is the figure `cyclic_ratio`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -131,6 +135,7 @@ impl PointResult {
             .map(|(p, v)| (p.path.to_string(), v.clone()))
             .collect();
         let bound = results.summary.lower_bound;
+        let alive = results.summary.alive_lower_bound;
         let cyclic = results.summary.cyclic_bound;
         let variants = results
             .summary
@@ -152,6 +157,7 @@ impl PointResult {
                     worst_age_min: v.worst_age_min,
                     worst_age_max: v.worst_age_max,
                     lower_bound: bound,
+                    alive_lower_bound: alive,
                     cyclic_bound: cyclic,
                     ratio: v.ratio,
                     figures,
@@ -207,6 +213,9 @@ fn cells(v: &PointVariant) -> Vec<(String, String)> {
         ("lower_bound".into(), v.lower_bound.to_string()),
         ("ratio".into(), v.ratio.to_string()),
     ];
+    if let Some(b) = v.alive_lower_bound {
+        out.push(("alive_lower_bound".into(), b.to_string()));
+    }
     if let Some(b) = v.cyclic_bound {
         out.push(("cyclic_bound".into(), b.to_string()));
     }
@@ -278,6 +287,14 @@ pub fn table(r: &SweepResults) -> String {
     let mut rows: Vec<Vec<String>> = vec![];
     let mut head: Vec<String> = r.parameters.iter().map(|p| p.path.clone()).collect();
     head.extend(["variant", "worst age", "std", "bound", "ratio"].map(String::from));
+    let alive = r
+        .points
+        .iter()
+        .flat_map(|p| &p.variants)
+        .any(|v| v.alive_lower_bound.is_some());
+    if alive {
+        head.insert(head.len() - 1, "alive bound".into());
+    }
     let variants = || r.points.iter().flat_map(|p| &p.variants);
     let cyclic = variants().any(|v| v.cyclic_bound.is_some());
     if cyclic {
@@ -290,6 +307,10 @@ pub fn table(r: &SweepResults) -> String {
             row.push(format!("{:.1}", v.worst_age_mean));
             row.push(format!("{:.1}", v.worst_age_std));
             row.push(format!("{:.1}", v.lower_bound));
+            if alive {
+                let b = v.alive_lower_bound.unwrap_or(v.lower_bound);
+                row.push(format!("{b:.1}"));
+            }
             row.push(format!("{:.3}", v.ratio));
             if cyclic {
                 let b = v.cyclic_bound;
@@ -346,15 +367,21 @@ fn add<T>(list: &mut Vec<plot::Series<T>>, label: String, item: T) {
 /// `worst_age.png/.svg`: each variant's mean worst age ± its standard
 /// deviation over trials against the first parameter, one curve per
 /// (variant, values of the other parameters), and the lower bound (one
-/// dashed curve per value of the others where it differs between them).
-/// A first parameter whose values are not all numbers is drawn as
-/// categories in `--set` order.
+/// dashed curve per value of the others where it differs between them),
+/// beside it the bound of the UAVs alive where planned failures leave
+/// fewer. The x axis reads as the swept value ([`super::labels::axis`]):
+/// numbers where each value is or holds one, else categories in `--set`
+/// order.
 pub fn write_plot(r: &SweepResults, dir: &Path) -> Result<(), plot::PlotError> {
+    use super::labels::Axis;
     let first = &r.parameters[0];
-    let numeric = first.values.iter().all(Value::is_number);
-    let x_of = |v: &Value| match numeric {
-        true => v.as_f64().unwrap_or(f64::NAN),
-        false => first.values.iter().position(|f| f == v).unwrap_or(0) as f64,
+    let axis = super::labels::axis(&first.path, &first.values);
+    let x_of = |v: &Value| {
+        let i = first.values.iter().position(|f| f == v).unwrap_or(0);
+        match &axis {
+            Axis::Numbers { xs, .. } => xs.get(i).copied().unwrap_or(f64::NAN),
+            Axis::Categories(_) => i as f64,
+        }
     };
     let mut series: Vec<plot::Series<plot::Bar>> = vec![];
     let mut bounds: Vec<plot::Series<(f64, f64)>> = vec![];
@@ -386,8 +413,21 @@ pub fn write_plot(r: &SweepResults, dir: &Path) -> Result<(), plot::PlotError> {
             b.0 = "lower bound".into();
         }
     }
-    let categories: Option<Vec<String>> =
-        (!numeric).then(|| super::labels::short_labels(&first.values));
+    let alive: Vec<(f64, f64)> = r
+        .points
+        .iter()
+        .filter_map(|p| {
+            let b = p.variants.first()?.alive_lower_bound?;
+            Some((x_of(&p.values.0[0].1), b))
+        })
+        .collect();
+    if !alive.is_empty() {
+        bounds.push(("lower bound of the UAVs alive".into(), alive));
+    }
+    let (x_title, categories) = match &axis {
+        Axis::Numbers { title, .. } => (title.clone(), None),
+        Axis::Categories(labels) => (first.path.clone(), Some(labels.clone())),
+    };
     let trials = r
         .points
         .iter()
@@ -397,12 +437,16 @@ pub fn write_plot(r: &SweepResults, dir: &Path) -> Result<(), plot::PlotError> {
         .unwrap_or(0);
     let title = format!(
         "{}: worst age against {}, mean ± std of {trials} trial(s)",
-        r.scenario, first.path
+        r.scenario,
+        match &axis {
+            Axis::Numbers { title, .. } => title,
+            Axis::Categories(_) => &first.path,
+        }
     );
     plot::errorbars(
         dir.join("worst_age"),
         &title,
-        &first.path,
+        &x_title,
         categories.as_deref(),
         "worst age (ticks)",
         &series,

@@ -50,6 +50,10 @@ pub const STUDIES: &[(&str, &str)] = &[
         "cyclic-table1-uavs",
         include_str!("../../../experiments/studies/cyclic-table1-uavs.sweep.toml"),
     ),
+    (
+        "detectors",
+        include_str!("../../../experiments/studies/detectors.sweep.toml"),
+    ),
 ];
 
 /// `(path relative to experiments/, text)` of the scenario files under
@@ -67,6 +71,10 @@ pub const STUDY_SCENARIOS: &[(&str, &str)] = &[
     (
         "studies/partition.toml",
         include_str!("../../../experiments/studies/partition.toml"),
+    ),
+    (
+        "studies/detectors.toml",
+        include_str!("../../../experiments/studies/detectors.toml"),
     ),
 ];
 
