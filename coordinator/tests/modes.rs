@@ -53,7 +53,10 @@ fn agent_killed_at_200_of_1000_is_detected_and_nothing_remains() {
             ],
         }]
     );
-    assert_eq!(p.events.deadline_misses, 1);
+    assert_eq!(
+        p.events.deadline_misses, 0,
+        "a planned crash is no deadline miss"
+    );
     assert_eq!(p.timing.detection_ms.len(), 1);
     let leftovers = files_with_prefix(&prefix);
     assert!(leftovers.is_empty(), "left behind: {leftovers:?}");

@@ -138,16 +138,40 @@ fn iid_loss_of_30_percent_is_identical_in_every_mode_and_sd_stays_near_lossless(
     assert_modes_agree(&scenario(1, comms), "iid30");
 }
 
-/// Half of all peer updates lost: peers are suspected falsely and heard
-/// again all the time, yet processes mode ends (every wait is bounded)
-/// with the bytes inline mode gives.
+/// Half of all peer updates lost, and one agent's own silence as the
+/// detector: peers are suspected falsely and heard again all the time,
+/// yet processes mode ends (every wait is bounded) with the bytes inline
+/// mode gives.
 #[test]
 fn iid_loss_of_half_ends_in_processes_mode_as_inline() {
-    let sc = scenario(1, "[comms]\nloss = { model = \"iid\", rate = 0.5 }\n");
+    let comms = "[comms]\ndetector = \"timeout\"\nloss = { model = \"iid\", rate = 0.5 }\n";
+    let sc = scenario(1, comms);
     let v = sc.variants().into_iter().find(|v| v.name == "sd").unwrap();
     let s = sc.trial(&v, sc.seed, 0);
     let i = inline::run_trial(&s);
     assert!(i.events.suspicions.false_suspicions > 0);
     let p = processes::run_trial(&s, &options(&test_prefix("iid50"))).unwrap();
     assert_eq!(deterministic(&p), deterministic(&i));
+}
+
+/// Gilbert–Elliott bursts (a fifth of the time bad) and the crash: every
+/// mode gives the same bytes (gossip, relayed records and views
+/// included), every copy sent is delivered, lost, addressed to the
+/// crashed UAV or in flight at the end, and no live peer is declared.
+#[test]
+fn bursts_and_a_crash_give_the_same_bytes_in_every_mode_and_the_counts_add_up() {
+    let comms = "[comms]\nloss = { model = \"burst\", p_enter = 0.05, p_exit = 0.2 }\n";
+    let sc = scenario(1, comms);
+    for v in sc.variants() {
+        let o = inline::run_trial(&sc.trial(&v, sc.seed, 0));
+        let m = &o.events.messages;
+        assert!(
+            m.add_up() && m.to_failed > 0 && m.in_flight > 0,
+            "{}: {m:?}",
+            v.name
+        );
+        assert_eq!(o.events.suspicions.false_suspicions, 0, "{}", v.name);
+        assert_eq!(o.events.deadline_misses, 0, "{}", v.name);
+    }
+    assert_modes_agree(&sc, "burst");
 }

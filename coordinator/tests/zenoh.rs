@@ -185,3 +185,26 @@ fn a_sigkilled_agent_is_found_through_its_token_not_the_deadline() {
     assert_eq!(outcome.events.failures.len(), 1);
     assert_eq!(outcome.events.failures[0].detected, 5);
 }
+
+/// Bursty links and a crash under SD: the gossip, the relayed records and
+/// the views give zenoh mode the bytes of inline mode.
+#[test]
+fn bursts_and_a_crash_agree_with_inline_over_zenoh() {
+    let crash = FailureSpec {
+        uav: 2,
+        tick: 100,
+        kind: FailureKind::Crash,
+    };
+    let mut s = setup(3, 300, vec![crash]);
+    s.policy = surveil_agents::PolicySpec::Sd(Default::default());
+    s.comms.loss = surveil_world::comms::LossModel::Burst {
+        p_enter: 0.05,
+        p_exit: 0.2,
+        rate_bad: 1.0,
+        rate_good: 0.0,
+    };
+    let z = run_zenoh(&s, "burst");
+    let i = inline::run_trial(&s);
+    assert!(i.events.messages.lost > 0 && i.events.messages.add_up());
+    assert_eq!(deterministic(&z), deterministic(&i));
+}

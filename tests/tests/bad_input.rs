@@ -86,6 +86,10 @@ fn cases() -> Vec<(&'static str, String, Vec<&'static str>)> {
         ("not toml", "ticks = = 3\n".into(), vec!["bad.toml:1"]),
         ("loss rate above 1", format!("{GOOD}[comms]\nloss = {{ model = \"iid\", rate = 1.5 }}\n"), vec!["comms.loss.rate", "1.5"]),
         ("delay beyond suspicion", format!("{GOOD}[comms]\nsuspect_after = 3\ndelay = 3\n"), vec!["comms.delay", "3"]),
+        ("suspect_max below suspect_after", format!("{GOOD}[comms]\nsuspect_max = 4\n"), vec!["comms.suspect_max", "4"]),
+        ("relay window too wide", format!("{GOOD}[comms]\nwindow = 65\n"), vec!["comms.window", "65"]),
+        ("negative adapt", format!("{GOOD}[comms]\nadapt = -1.0\n"), vec!["comms.adapt", "-1"]),
+        ("unknown detector", format!("{GOOD}[comms]\ndetector = \"phi\"\n"), vec!["comms.detector", "phi"]),
         ("partition of no such uav", format!("{GOOD}[[comms.partitions]]\nfrom = 10\nto = 20\ngroups = [[0], [5]]\n"), vec!["comms.partitions[0].groups[1][0]", "5"]),
     ]
 }

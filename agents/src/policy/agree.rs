@@ -17,7 +17,8 @@
 //!
 //! **Changes.** An agent proposes a view only when its belief changed at
 //! this tick (a peer declared failed, heard for the first time, or heard
-//! again) and the members it believes in differ from the view's. With the
+//! again), or when the view it holds leaves it out (it knows it is
+//! alive), and the members it believes in differ from the view's. With the
 //! gossip detector a change needs the connected swarm's evidence (a peer
 //! is declared when nobody the agent hears has heard it), and every
 //! connected agent sees it at the same tick: the freshest news of a peer
@@ -49,9 +50,9 @@
 //! connected group can only spread: a neighbour on a worse view shows
 //! its id, the holder answers with the whole view, the neighbour adopts
 //! it, and nothing ever replaces the best view, because only a proposal
-//! can beat it. Adopting never triggers a proposal by itself, which is
-//! what keeps two agents with different beliefs from outbidding each
-//! other forever.
+//! can beat it. Adopting never triggers a proposal by itself (except for
+//! an agent left out, whose proposal puts it back), which is what keeps
+//! two agents with different beliefs from outbidding each other forever.
 
 use crate::decide::Heard;
 use std::collections::BTreeMap;

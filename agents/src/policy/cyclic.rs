@@ -168,7 +168,7 @@ impl CyclicPolicy {
                     self.agreement.genesis(members, poses, h.first);
                 }
             }
-            Some(v) if ctx.membership_changed => {
+            Some(v) if ctx.membership_changed || !v.members.contains(&self.me) => {
                 let members = agree::members(h);
                 if v.members != members {
                     let at = agree::basis(h);

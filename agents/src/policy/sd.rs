@@ -385,7 +385,8 @@ impl SdPolicy {
             }
             return;
         };
-        if !(self.settings.replan && ctx.membership_changed) {
+        let left_out = !current.members.contains(&self.me);
+        if !(self.settings.replan && (ctx.membership_changed || left_out)) {
             return;
         }
         let members = agree::members(h);
