@@ -250,7 +250,7 @@ impl Agent {
             plan_hash,
             view,
             full_view,
-            gossip: self.gossip.outgoing(now),
+            gossip: self.gossip.outgoing(now, self.alive_buf.len() - 1),
         };
         self.gossip
             .keep_own(now, tick.pose, &tick.seen, &tick.passed);

@@ -19,10 +19,15 @@
 //! mask of those. On perfect links it is empty but for failed members.
 //!
 //! **Relaying.** A peer that hears a digest sends, in its next update,
-//! every record it holds that the digest says is missing: the masked
+//! the records it holds that the digest says are missing: the masked
 //! ticks, and the ticks after the sender's freshness up to the one after
-//! the sender's latest due tick. Its own records (a re-send) and others'
-//! (a relay) alike. A record carries the origin's pose and sightings; the
+//! the sender's latest due tick. Its own records always (a re-send);
+//! another's (a relay) if it is one of about [`RELAYS`] peers the record
+//! is due from at this tick, chosen by a hash of the record and the tick
+//! among the peers it believes alive, so that in a large swarm a lost
+//! record is not sent again by every peer that heard it (updates are
+//! broadcast: one relay serves every peer that lacks it), and a record
+//! still missing at the next digest is due from others. A record carries the origin's pose and sightings; the
 //! receiver merges them by max (idempotent), keeps them for `window`
 //! ticks and answers others with them in turn. So a sighting crosses a
 //! working link one tick after the link hears a digest that lacks it:
@@ -34,7 +39,14 @@
 use surveil_world::comms::{CommsSpec, Detector};
 use surveil_world::grid::CellId;
 use surveil_world::messages::{Gossip as GossipMsg, PeerUpdate, Record, Stale, UavId};
+use surveil_world::rng::hash_key;
 use surveil_world::{Pose, Tick};
+
+/// About how many peers relay one missing record at a tick: 4, every
+/// peer in a swarm of up to five (where every copy counts), a fraction
+/// `4 / (m − 1)` of them in a larger one. With 30 % loss on every link
+/// one of them reaches a given peer with probability `1 − 0.3⁴ ≈ 0.99`.
+pub const RELAYS: usize = 4;
 
 /// One update's own part, kept to re-send or relay.
 #[derive(Clone, Debug, PartialEq)]
@@ -222,10 +234,12 @@ impl Gossip {
         }
     }
 
-    /// The gossip of the update sent at `now`: the digest, and the records
-    /// asked for by the digests heard at `now` (one sent lately to answer
-    /// the same want is not sent again before the want could show it).
-    pub fn outgoing(&mut self, now: Tick) -> GossipMsg {
+    /// The gossip of the update sent at `now` by an agent that believes
+    /// `peers` peers alive: the digest, and the records asked for by the
+    /// digests heard at `now` that are due from it ([`RELAYS`]; one sent
+    /// lately to answer the same want is not sent again before the want
+    /// could show it).
+    pub fn outgoing(&mut self, now: Tick, peers: usize) -> GossipMsg {
         let mut out = GossipMsg::default();
         if !self.digests {
             return out;
@@ -251,8 +265,15 @@ impl Gossip {
         // `k + 2 + 2·delay` on; asked for before, it is not sent again.
         let round_trip = 1 + 2 * self.delay;
         let oldest = now - Self::span(self.delay, self.window);
+        let share = RELAYS as f64 / peers.max(1) as f64;
+        let me = self.me;
+        let due_here = |o: UavId, t: Tick| {
+            let key = [o as u64, t as u64, now as u64, me as u64];
+            let draw = (hash_key(0x004E_1A75, &key) >> 11) as f64 / (1u64 << 53) as f64;
+            o == me || share >= 1.0 || draw < share
+        };
         for (o, t) in std::mem::take(&mut self.wanted) {
-            if t < oldest {
+            if t < oldest || !due_here(o, t) {
                 continue;
             }
             let Some(ring) = self.held.get_mut(o as usize) else {

@@ -1,4 +1,12 @@
 use super::*;
+
+impl Gossip {
+    /// [`Gossip::outgoing`] of an agent in a swarm of four or fewer peers,
+    /// where every record is due from every peer.
+    fn outgoing_all(&mut self, now: Tick) -> GossipMsg {
+        self.outgoing(now, RELAYS)
+    }
+}
 use std::sync::Arc;
 use surveil_world::comms::LossModel;
 use surveil_world::messages::ViewId;
@@ -63,7 +71,7 @@ fn a_record_a_digest_lacks_is_sent_and_not_again_before_the_want_can_show_it() {
     // (bit 1 of the ticks from 4 down), and lacks B's record of 4.
     let a = update(5, 0, vec![stale(2, 0, 0b10), stale(1, 0, 0b1)], vec![]);
     b.hear(&[a], |_, _, _| {});
-    let out = b.outgoing(6);
+    let out = b.outgoing_all(6);
     let sent: Vec<(UavId, u32)> = out.records.iter().map(|r| (r.origin, r.back)).collect();
     assert_eq!(sent, vec![(1, 2), (2, 3)], "B's own 4 and 2's 3");
     assert_eq!(out.records[1].seen, vec![23]);
@@ -73,17 +81,17 @@ fn a_record_a_digest_lacks_is_sent_and_not_again_before_the_want_can_show_it() {
         &[update(6, 0, vec![stale(2, 0, 0b100)], vec![])],
         |_, _, _| {},
     );
-    assert!(b.outgoing(7).records.is_empty());
+    assert!(b.outgoing_all(7).records.is_empty());
     b.hear(
         &[update(7, 0, vec![stale(2, 0, 0b1000)], vec![])],
         |_, _, _| {},
     );
-    assert_eq!(b.outgoing(8).records.len(), 1);
+    assert_eq!(b.outgoing_all(8).records.len(), 1);
     // A digest whose freshness of 2 is older asks for what came after.
     let mut c = Gossip::new(1, 3, &lossy());
     c.hear(&[update(4, 2, vec![], vec![])], |_, _, _| {});
     c.hear(&[update(4, 0, vec![stale(2, 2, 0)], vec![])], |_, _, _| {});
-    let got: Vec<u32> = c.outgoing(5).records.iter().map(|r| r.back).collect();
+    let got: Vec<u32> = c.outgoing_all(5).records.iter().map(|r| r.back).collect();
     assert_eq!(got, vec![1], "2's record of 4, newer than what 0 knew");
 }
 
@@ -100,7 +108,7 @@ fn the_digest_lists_stale_members_and_gaps_and_relayed_records_are_kept() {
     // At 7 (due 6): 1 is fresh at 5 (age 1) and its record of 3 is
     // missing; 2, vouched for by 1 at 4 (age 2), has no record held up to
     // then (ticks 4 to 0: bits 2 to 6).
-    let d = a.outgoing(7).stale;
+    let d = a.outgoing_all(7).stale;
     assert_eq!(d, vec![stale(1, 1, 0b1000), stale(2, 2, 0b111_1100)]);
     let record = Record {
         origin: 1,
@@ -116,7 +124,7 @@ fn the_digest_lists_stale_members_and_gaps_and_relayed_records_are_kept() {
     assert_eq!(merged, vec![(1, 3, vec![13])]);
     // At 8 (due 7): 2 vouches for 1 at 6, whose record of 6 was never
     // heard (bit 1); its record of 3 is no longer missing.
-    assert_eq!(a.outgoing(8).stale[0], stale(1, 1, 0b10));
+    assert_eq!(a.outgoing_all(8).stale[0], stale(1, 1, 0b10));
 }
 
 /// On perfect links nothing is ever missing: no record is kept, and the
@@ -130,5 +138,34 @@ fn perfect_links_keep_no_records_and_send_empty_digests() {
         g.keep_own(t, Pose::default(), &[], &[]);
     }
     assert!(g.held.is_empty());
-    assert_eq!(g.outgoing(5), GossipMsg::default());
+    assert_eq!(g.outgoing_all(5), GossipMsg::default());
+}
+
+/// In a swarm of 100 a record another peer lacks is relayed by about
+/// `RELAYS` of the 99 peers that hold it at a tick (a hash chooses them),
+/// while an agent always re-sends its own.
+#[test]
+fn in_a_large_swarm_about_relays_peers_relay_a_record_and_every_origin_resends() {
+    let mut relayed = 0;
+    let mut own = 0;
+    let trials = 2000;
+    for k in 0..trials {
+        let mut b = Gossip::new(1, 100, &lossy());
+        let t = 10 + k;
+        b.hear(&[update(t, 2, vec![], vec![])], |_, _, _| {});
+        b.keep_own(t, Pose::default(), &[], &[]);
+        // Peer 0 lacks both records of `t`.
+        let ask = vec![stale(1, 0, 0b1), stale(2, 0, 0b1)];
+        b.hear(&[update(t + 1, 0, ask, vec![])], |_, _, _| {});
+        for r in b.outgoing(t + 2, 99).records {
+            match r.origin {
+                1 => own += 1,
+                _ => relayed += 1,
+            }
+        }
+    }
+    assert_eq!(own, trials);
+    let share = relayed as f64 / trials as f64;
+    let expected = RELAYS as f64 / 99.0;
+    assert!((share - expected).abs() < 0.3 * expected, "{share} against {expected}");
 }

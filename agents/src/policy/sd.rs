@@ -448,7 +448,7 @@ fn content_hash(v: &View) -> u64 {
             p.heading.to_bits(),
         ]);
     }
-    rng::hash_key(0x5D_C4C4E, &key)
+    rng::hash_key(0x05DC_4C4E, &key)
 }
 
 impl Policy for SdPolicy {
