@@ -95,6 +95,12 @@ fn after_a_crash_sd_replans_at_detection_and_both_policies_recover() {
     let r = lossless();
     let sd = variant(r, "sd");
     assert!(sd.worst_age_mean <= 1.3 * BOUND, "sd {}", sd.worst_age_mean);
+    // The ratio is of the four survivors' bound, the fleet's beside it.
+    let s = &r.summary;
+    assert_eq!((s.alive_lower_bound, s.alive_uavs), (Some(BOUND), Some(4)));
+    assert_eq!(s.lower_bound, 125.0);
+    assert_eq!(sd.ratio, sd.worst_age_mean / BOUND);
+    assert_eq!(sd.full_fleet_ratio, Some(sd.worst_age_mean / 125.0));
     assert_eq!(sd.plan_disagreeing_ticks, 0);
     for e in &sd.events {
         let by: Vec<_> = e.failures[0]
