@@ -10,7 +10,7 @@
 //! detector = "gossip"                     # or "timeout": one agent's own silence
 //! suspect_after = 10                      # ticks nobody heard a peer before it is declared failed
 //! suspect_max = 300                       # ... when the agent itself hears nobody (and the cap below)
-//! adapt = 4.0                             # per-peer window: this times the longest silence refuted lately
+//! adapt = 2.0                             # per-peer window: this times the longest silence refuted lately
 //! relay = true                            # relay and re-send sightings a peer lacks
 //! window = 16                             # ticks of records kept for it
 //! loss = { model = "iid", rate = 0.3 }    # or "burst", "range"; default none
@@ -26,17 +26,19 @@ use crate::check::{Checked, FieldError, in_range, int_in, positive};
 use crate::messages::UavId;
 use serde::{Deserialize, Serialize};
 
-/// Ticks of silence after which an agent declares a peer failed: 10.
-/// Long against the one-tick latency of a peer update, so that lost
-/// messages rarely look like a crash (at 30 % independent loss a healthy
-/// peer stays unheard for 10 ticks with probability 0.3¹⁰ ≈ 6·10⁻⁶ per
-/// tick), and short against what a missed failure costs: the dead UAV's
-/// cells age unwatched for these ticks, against worst ages of a hundred
-/// ticks or more in the paper's settings. Heavier loss needs more: at
-/// 50 % a live peer is missed for 10 ticks with probability 0.5¹⁰ ≈ 10⁻³
-/// per link and tick, a false suspicion every ~135 ticks in `table1-5`
-/// (SD's mean worst age there with UAV 2 crashed at 1000: 406, against
-/// 189 with `suspect_after = 20`).
+/// Ticks of silence after which an agent declares a peer failed: 10
+/// (with the gossip detector: ticks that nobody the agent hears has heard
+/// the peer). Long against the one-tick latency of a peer update, so that
+/// lost messages rarely look like a crash, and short against what a
+/// missed failure costs: the dead UAV's cells age unwatched for these
+/// ticks, against worst ages of a hundred ticks or more in the paper's
+/// settings. With the `timeout` detector (one agent's own link) at 30 %
+/// independent loss a healthy peer stays unheard for 10 ticks with
+/// probability 0.3¹⁰ ≈ 6·10⁻⁶ per link and tick; at 50 %, 0.5¹⁰ ≈ 10⁻³, a
+/// false suspicion every ~135 ticks in `table1-5` (SD's mean worst age
+/// there with UAV 2 crashed at 1000 was 406, against 189 with
+/// `suspect_after = 20`). With the gossip detector every path to the peer
+/// must be silent that long.
 pub const DEFAULT_SUSPECT_AFTER: u32 = 10;
 
 fn default_suspect_after() -> u32 {
@@ -68,19 +70,21 @@ pub enum Detector {
 /// ticks by default). It bounds the adaptive window and an agent's wait
 /// when it hears nobody. Memberlist's `SuspicionMaxTimeoutMult` is 6, but
 /// a UAV swarm on a range channel goes out of touch for far longer than
-/// a LAN: on `table1-5` with `range = 0.3` (10 trials, 5000 ticks) SD
-/// reaches 185.1 with a cap of 300 ticks and 873.7 with 60, against
-/// 153.7 on perfect links. A crash is still declared after
-/// `suspect_after` by agents in touch with the rest.
+/// a LAN: on `experiments/links/range.toml` (range 0.3, 10 trials) SD
+/// reaches 160.7 and cyclic 126.0 with a cap of 300 ticks, 904.4 and
+/// 3633.6 with 60, against 153.7 and 126.0 on perfect links (1000: as
+/// 300). A crash is still declared after `suspect_after` by agents in
+/// touch with the rest.
 pub const SUSPECT_MAX_FACTOR: u32 = 30;
 
-/// The default of [`CommsSpec::adapt`]: 4, so that a peer whose silence
-/// of `s` ticks was refuted lately is declared only after `4s`. Under
+/// The default of [`CommsSpec::adapt`]: 2, so that a peer whose silence
+/// of `s` ticks was refuted lately is declared only after `2s`. Under
 /// independent or bursty loss the gossip refutes every silence within a
 /// tick or two (below the in-touch bound, so none counts) and the window
-/// stays at `suspect_after`; on the range channel above SD reaches 154.9
-/// with 4 and 185.1 with 2.
-pub const DEFAULT_ADAPT: f64 = 4.0;
+/// stays at `suspect_after`. On the range channel above SD reaches 160.7
+/// with 2 (worst trial 176) and with 4 (worst trial 189, a little slower
+/// to declare a real loss), and 1895.2 without adapting (0).
+pub const DEFAULT_ADAPT: f64 = 2.0;
 
 /// The default of [`CommsSpec::window`]: 16 ticks of records kept to
 /// re-send or relay. A sighting lost on every link for longer than that
