@@ -133,8 +133,9 @@ impl TrialSetup {
         let n = self.uavs();
         let plan = FailurePlan::new(&self.failures, n)?;
         let ends = self.comms.partitions.iter().map(|p| p.to);
-        let mut referee =
-            surveil_world::failure::Referee::new(plan.clone(), n).with_partition_ends(ends);
+        let mut referee = surveil_world::failure::Referee::new(plan.clone(), n)
+            .with_partition_ends(ends)
+            .with_delay(self.comms.delay);
         if self.trace.is_some() {
             referee = referee.record_trace(&self.comms.partitions);
         }
