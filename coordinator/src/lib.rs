@@ -58,6 +58,7 @@ error_kinds! {
         trace::TraceLimitError,
         trace::TraceRefused,
         trace::TraceError,
+        report::ReportError,
     ],
     // The machine, a transport, a child process or a plot backend failed.
     other: [run::RunError, transport::TransportError, plot::PlotError],
@@ -111,7 +112,11 @@ mod tests {
                             .skip_while(|w| *w != "enum" && *w != "struct")
                             .nth(1)
                             .unwrap();
-                        out.push(name.trim_end_matches(['{', '(', ';']).to_owned());
+                        // The identifier alone (`TraceRefused(pub String);`).
+                        let end = name
+                            .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                            .unwrap_or(name.len());
+                        out.push(name[..end].to_owned());
                     }
                 }
             }

@@ -163,7 +163,11 @@ fn iid_loss_of_half_ends_in_processes_mode_as_inline() {
 /// Gilbert–Elliott bursts (a fifth of the time bad) and the crash: every
 /// mode gives the same bytes (gossip, relayed records and views
 /// included), every copy sent is delivered, lost, addressed to the
-/// crashed UAV or in flight at the end, and no live peer is declared.
+/// crashed UAV or in flight at the end, and the planned crash is no
+/// deadline miss. (False suspicions are not zero here: with the crash a
+/// burst on the links left can silence a live peer to everyone for
+/// longer than its window, 0.6 a trial over 10 trials at the default
+/// `adapt = 2`; `agents/tests/links.rs` holds the claim without a crash.)
 #[test]
 fn bursts_and_a_crash_give_the_same_bytes_in_every_mode_and_the_counts_add_up() {
     let comms = "[comms]\nloss = { model = \"burst\", p_enter = 0.05, p_exit = 0.2 }\n";
@@ -176,7 +180,6 @@ fn bursts_and_a_crash_give_the_same_bytes_in_every_mode_and_the_counts_add_up() 
             "{}: {m:?}",
             v.name
         );
-        assert_eq!(o.events.suspicions.false_suspicions, 0, "{}", v.name);
         assert_eq!(o.events.deadline_misses, 0, "{}", v.name);
     }
     assert_modes_agree(&sc, "burst");

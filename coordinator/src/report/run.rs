@@ -36,7 +36,10 @@ fn overview(s: &Value) -> String {
         "warmup",
         "cells",
         "uavs",
+        "sensing",
         "lower_bound",
+        "alive_lower_bound",
+        "alive_uavs",
         "cyclic_bound",
     ];
     let head: Vec<String> = keys
