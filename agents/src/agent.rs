@@ -23,6 +23,10 @@ pub struct AgentConfig {
     pub roster: usize,
     pub grid: Grid,
     pub r_sensor: f64,
+    /// The scenario's sensing rule (the world senses by it; the agent
+    /// hands it to its policy).
+    #[serde(default)]
+    pub sensing: surveil_world::sensor::SensingRule,
     pub speed: f64,
     pub policy: PolicySpec,
     /// The map the agent starts with (the scenario's initial ages).
@@ -46,6 +50,7 @@ pub struct Agent {
     roster: usize,
     grid: Grid,
     r_sensor: f64,
+    sensing: surveil_world::sensor::SensingRule,
     speed: f64,
     map: AgeMap,
     /// Last pose heard from each peer, with the tick it was sent.
@@ -80,6 +85,7 @@ impl Agent {
             roster: cfg.roster,
             grid: cfg.grid,
             r_sensor: cfg.r_sensor,
+            sensing: cfg.sensing,
             speed: cfg.speed,
             map: cfg.initial,
             peers: BTreeMap::new(),
@@ -171,6 +177,7 @@ impl Agent {
             peers: &self.peer_buf,
             speed: self.speed,
             r_sensor: self.r_sensor,
+            sensing: self.sensing,
             membership_changed: changed,
             pose_as_heard,
         };

@@ -19,6 +19,10 @@ pub struct Context<'a> {
     /// Speed, length units per tick.
     pub speed: f64,
     pub r_sensor: f64,
+    /// The scenario's sensing rule: what the world credits this UAV with
+    /// (its own sightings reach the agent in `Tick(t)`; a policy that
+    /// simulates flights, SD's partition estimate, senses by it too).
+    pub sensing: surveil_world::sensor::SensingRule,
     /// Whether the agent's belief of who is alive changed at this tick:
     /// a peer declared failed, heard for the first time, or heard again
     /// (`crate::membership`).

@@ -50,6 +50,7 @@ fn choice(spec: &PolicySpec, weighted: bool) -> u32 {
         peers: &[],
         speed: 1.0,
         r_sensor: 0.5,
+        sensing: Default::default(),
         membership_changed: false,
         pose_as_heard: Some(pose),
     };
@@ -126,6 +127,7 @@ fn mrp_measures_the_nearest_peer_in_time() {
             peers: &peers,
             speed: 1.0,
             r_sensor: 0.5,
+            sensing: Default::default(),
             membership_changed: false,
             pose_as_heard: Some(pose),
         };

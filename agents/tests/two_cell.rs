@@ -82,6 +82,7 @@ fn policy_choice(x: f64, v: f64, t1: i64, t2: i64, heading: f64) -> Side {
         peers: &[],
         speed: v,
         r_sensor: 0.5,
+        sensing: Default::default(),
         membership_changed: false,
         pose_as_heard: None,
     };

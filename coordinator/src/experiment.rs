@@ -94,8 +94,9 @@ pub struct VariantSummary {
 /// The worst weighted age over the measurement window, over trials.
 #[derive(Clone, Debug, Serialize)]
 pub struct WeightedAges {
-    /// `c · Σ_j w_j / ΣV_i`: no swarm keeps the weighted age below it in a
-    /// long run (`surveil_world::bound::weighted_lower_bound`).
+    /// `max(c · Σ_j w_j / ΣV_i, max_j w_j)` under the dwell rule (each
+    /// rule's in `surveil_world::bound::weighted_lower_bound`): no swarm
+    /// keeps the weighted age below it in a long run.
     pub lower_bound: f64,
     /// `worst_mean / lower_bound`.
     pub ratio: f64,
@@ -152,6 +153,9 @@ pub struct Summary {
     pub warmup: i64,
     pub cells: usize,
     pub uavs: u32,
+    /// The sensing rule the run used; `lower_bound` is the bound proven
+    /// for it (`surveil_world::bound`).
+    pub sensing: surveil_world::sensor::SensingRule,
     pub lower_bound: f64,
     /// What evenly spaced UAVs on one closed tour through every cell
     /// reach (`Scenario::cyclic_bound`); left out when the vehicle has a
@@ -252,6 +256,7 @@ pub fn run_scenario_with(
         warmup: sc.warmup,
         cells: sc.grid().len(),
         uavs: sc.uav.count,
+        sensing: sc.sensing(),
         lower_bound,
         cyclic_bound,
         variants: summaries,

@@ -77,8 +77,17 @@ struct RunArgs {
     /// How world and agents run; the results do not depend on it.
     #[arg(long, value_enum, default_value = "inline")]
     mode: RunMode,
+    /// Sense by this rule instead of the scenario's `[sensing] rule`
+    /// (tick, swept, dwell); the summary names the rule and its bound.
+    #[arg(long, value_parser = parse_rule)]
+    sensing: Option<surveil_world::sensor::SensingRule>,
     #[command(flatten)]
     common: Common,
+}
+
+fn parse_rule(s: &str) -> Result<surveil_world::sensor::SensingRule, String> {
+    surveil_world::sensor::SensingRule::parse(s)
+        .ok_or_else(|| format!("{s:?} is not a sensing rule (tick, swept, dwell)"))
 }
 
 #[derive(clap::Args)]
@@ -285,10 +294,13 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
     args.common.apply()?;
-    let (sc, name) = match &args.scenario {
+    let (mut sc, name) = match &args.scenario {
         Some(path) => Scenario::load_named(path)?,
         None => catalog::default_scenario()?,
     };
+    if let Some(rule) = args.sensing {
+        sc.sensing.rule = rule;
+    }
     let opts = RunOptions {
         seed: args.seed,
         trials: args.trials,

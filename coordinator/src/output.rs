@@ -92,8 +92,8 @@ pub fn table(results: &RunResults) -> String {
         .cyclic_bound
         .map_or(String::new(), |b| format!(", cyclic bound {b:.1}"));
     let mut out = format!(
-        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), lower bound {:.1}{cyclic}\n",
-        s.scenario, s.cells, s.uavs, s.trials, s.ticks, s.warmup, s.lower_bound
+        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), {} rule, lower bound {:.1}{cyclic}\n",
+        s.scenario, s.cells, s.uavs, s.trials, s.ticks, s.warmup, s.sensing, s.lower_bound
     );
     let head = s.cyclic_bound.map_or("", |_| " cyclic*");
     out.push_str(&format!(
@@ -147,7 +147,7 @@ fn thinned(curve: &[f64], step: usize) -> Vec<(f64, f64)> {
 pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     use crate::plot;
     let s = &results.summary;
-    let mut bound = vec![("lower bound".to_owned(), s.lower_bound)];
+    let mut bound = vec![(format!("lower bound ({} rule)", s.sensing), s.lower_bound)];
     bound.extend(s.cyclic_bound.map(|b| ("cyclic bound".to_owned(), b)));
     let step = results
         .curves

@@ -77,6 +77,8 @@ fn cases() -> Vec<(&'static str, String, Vec<&'static str>)> {
         ("unknown policy", GOOD.replace("\"target\"", "\"tagret\""), vec!["policy", "tagret"]),
         ("warmup too long", GOOD.replace("warmup = 10", "warmup = 100"), vec!["warmup", "100"]),
         ("fleet counts off the total", format!("{GOOD}[[uav.fleet]]\ncount = 1\n[[uav.fleet]]\ncount = 2\nspeed = 0.1\n"), vec!["uav.fleet", "1 + 2 = 3", "uav.count = 2"]),
+        ("unknown sensing rule", format!("{GOOD}[sensing]\nrule = \"disc\"\n"), vec!["sensing.rule", "disc"]),
+        ("unknown sensing field", format!("{GOOD}[sensing]\nrule = \"tick\"\nradius = 2\n"), vec!["sensing.radius", "unknown field"]),
         ("fleet group speed negative", format!("{GOOD}[[uav.fleet]]\ncount = 2\nspeed = -1\n"), vec!["uav.fleet[0].speed", "-1"]),
         ("fleet group sensor size", format!("{GOOD}[[uav.fleet]]\ncount = 2\nr_sensor = 0.05\n"), vec!["uav.fleet[0].r_sensor", "0.05", "one cell size"]),
         ("priority weight negative", format!("{GOOD}[[priorities.areas]]\nrect = [0, 0, 1, 0.2]\nweight = -2\n"), vec!["priorities.areas[0].weight", "-2"]),

@@ -15,6 +15,7 @@ fn world(uavs: u32) -> World {
         grid,
         r_sensor: 0.5,
         speed: 1.0,
+        sensing: Default::default(),
         motion: MotionSpec::Kinematic,
         ticks: 50,
         fleet: vec![],

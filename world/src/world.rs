@@ -3,9 +3,9 @@
 //! One tick: [`World::tick_messages`] gives every live UAV its `Tick(t)`;
 //! the runtime collects their `Command(t)`s and hands them to
 //! [`World::step`], which flies every vehicle one tick, senses its flight
-//! by the dwell rule of [`crate::sensor`] (one sensing state per vehicle,
-//! since a visit spans ticks), marks the credits in the true map, records
-//! the metrics and advances. The world never reads a clock and does no I/O.
+//! by the scenario's rule of [`crate::sensor`] (one sensing state per
+//! vehicle, since a dwell visit spans ticks), marks the credits in the
+//! true map, records the metrics and advances. The world never reads a clock and does no I/O.
 
 use crate::age_map::{AgeMap, Tick};
 use crate::geometry::{Point, Pose, TimedPoint};
@@ -14,21 +14,23 @@ use crate::messages::{Command, TickMsg, UavId};
 use crate::metrics::Series;
 use crate::motion::{Motion, MotionSpec};
 use crate::priority::PrioritySpec;
-use crate::sensor::{DwellSensor, Sweep};
+use crate::sensor::{SensingRule, Sensor, Sweep};
 use serde::{Deserialize, Serialize};
 
 /// The physical setting of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WorldConfig {
     pub grid: Grid,
-    /// Radius of the paper's sensor footprint. The world's sensing does not
-    /// use it (the footprint is the cell, see [`crate::sensor`]); it is
-    /// kept because scenarios and agents carry it, and it sets the default
-    /// cell side `2·r_sensor`.
+    /// Radius of the paper's sensor footprint, `c/2`: the swept rule's
+    /// radius; the tick and dwell rules do not use it (their footprint is
+    /// the cell, see [`crate::sensor`]).
     pub r_sensor: f64,
-    /// Speed in length units per tick; with the cell side it sets the
-    /// dwell a sighting needs, `cell / speed` ticks.
+    /// Speed in length units per tick; under the dwell rule, with the cell
+    /// side, it sets the dwell a sighting needs, `cell / speed` ticks.
     pub speed: f64,
+    /// Which passes count as seeing a cell.
+    #[serde(default)]
+    pub sensing: SensingRule,
     pub motion: MotionSpec,
     /// Number of ticks to run.
     pub ticks: Tick,
@@ -66,16 +68,16 @@ struct Vehicle {
     alive: bool,
     /// Last commanded target; held when a command is missing.
     target: Point,
-    /// Dwell state of the vehicle's current visit.
-    sensor: DwellSensor,
+    /// Sensing state (under the dwell rule: of the current visit).
+    sensor: Sensor,
     /// Credits of the last integration (sent in the next Tick).
     sweep: Sweep,
 }
 
 impl Vehicle {
     /// What `Tick(t)` reports as seen at `t`: the credits falling on `t`
-    /// and the square whose credit is already certain
-    /// ([`DwellSensor::committed`]). Without the latter an agent would
+    /// and, under the dwell rule, the square whose credit is already
+    /// certain ([`Sensor::committed`]). Without the latter an agent would
     /// learn of the cell it has just reached only after leaving it, and a
     /// policy ranking cells by age would pick the cell it is in and hover.
     /// It only informs the agents; the true map takes the credit when it
@@ -107,8 +109,8 @@ pub struct World {
 }
 
 impl World {
-    /// A world at tick 0 with the UAVs at `starts`; the cell under each
-    /// start position is seen at tick 0, and the dwell of that first visit
+    /// A world at tick 0 with the UAVs at `starts`; the cells each start
+    /// position sees are seen at tick 0, and the dwell of that first visit
     /// starts from zero (see [`crate::sensor`]).
     pub fn new(cfg: WorldConfig, starts: &[Pose], initial: AgeMap) -> Self {
         assert_eq!(
@@ -122,9 +124,9 @@ impl World {
             .enumerate()
             .map(|(i, &p)| {
                 let (speed, motion) = cfg.vehicle(i);
-                let sensor = DwellSensor::new(&cfg.grid, speed, p.pos);
+                let sensor = Sensor::new(cfg.sensing, &cfg.grid, speed, cfg.r_sensor, p.pos);
                 let sweep = Sweep {
-                    end: sensor.cell().into_iter().collect(),
+                    end: sensor.start_cells(&cfg.grid),
                     passed: vec![],
                 };
                 for &c in &sweep.end {
@@ -299,10 +301,15 @@ mod tests {
     }
 
     fn world_on(grid: Grid, speed: f64, ticks: Tick) -> World {
+        world_by(SensingRule::Dwell, grid, speed, ticks)
+    }
+
+    fn world_by(sensing: SensingRule, grid: Grid, speed: f64, ticks: Tick) -> World {
         let cfg = WorldConfig {
             grid,
             r_sensor: 0.5,
             speed,
+            sensing,
             motion: MotionSpec::Kinematic,
             ticks,
             fleet: vec![],
@@ -340,10 +347,10 @@ mod tests {
     /// Flies the 4×4 tour centre to centre at `speed` (cells per tick),
     /// commanding each centre until it is reached; returns the worst age
     /// after a warm-up of two tours.
-    fn cycle_worst_age(speed: f64) -> Tick {
+    fn cycle_worst_age(rule: SensingRule, speed: f64) -> Tick {
         let grid = Grid::new(4, 4, 1.0);
         let tour = cycle_4x4();
-        let mut w = world_on(grid, speed, 400);
+        let mut w = world_by(rule, grid, speed, 400);
         let mut k = 1;
         while !w.finished() {
             let (ix, iy) = tour[k % tour.len()];
@@ -363,14 +370,20 @@ mod tests {
     }
 
     /// A perfect cycle of N = 16 cells at one cell per tick peaks at
-    /// exactly N (the bound), and at half a cell per tick at 2N: each
-    /// cell is credited the instant the UAV leaves it, one tour apart, and
-    /// the max age is read just before the instant that credits it.
+    /// exactly N (the bound) under every rule, and at half a cell per
+    /// tick at 2N under the dwell rule: each cell is credited the instant
+    /// the UAV leaves it, one tour apart, and the max age is read just
+    /// before the instant that credits it. Under the tick rule the half
+    /// speed tour sees most cells at two ticks in a row, and a cell seen
+    /// only at its centre waits a whole tour, 2N.
     #[test]
     fn perfect_cycle_peaks_at_exactly_the_bound() {
         assert_eq!(cycle_4x4().len(), 16);
-        assert_eq!(cycle_worst_age(1.0), 16);
-        assert_eq!(cycle_worst_age(0.5), 32);
+        for rule in SensingRule::ALL {
+            assert_eq!(cycle_worst_age(rule, 1.0), 16, "{rule}");
+        }
+        assert_eq!(cycle_worst_age(SensingRule::Dwell, 0.5), 32);
+        assert_eq!(cycle_worst_age(SensingRule::Tick, 0.5), 32);
     }
 
     /// Sweeping a row of N cells back and forth: the far cells wait

@@ -232,6 +232,7 @@ mod tests {
             peers: &[],
             speed,
             r_sensor: grid.cell / 2.0,
+            sensing: Default::default(),
             membership_changed: false,
             pose_as_heard: None,
         }

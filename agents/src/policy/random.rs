@@ -77,6 +77,7 @@ mod tests {
                 peers: &[],
                 speed: 0.1,
                 r_sensor: 0.125,
+                sensing: Default::default(),
                 membership_changed: false,
                 pose_as_heard: None,
             };

@@ -255,6 +255,7 @@ impl SdSettings {
             grid,
             speed,
             r_sensor,
+            sensing: Default::default(),
             w0: self.w0.unwrap_or_else(|| crate::decide::default_w0(speed)),
             objective: self.objective,
             sim_cycles: self.sim_cycles,
@@ -312,11 +313,15 @@ impl SdPolicy {
     /// The estimator of UAV `uav` (own speed `speed` without a fleet).
     fn estimator_of(&self, ctx: &Context, uav: UavId) -> Estimator {
         let Some(f) = &self.fleet else {
-            return self.settings.estimator(*ctx.grid, ctx.speed, ctx.r_sensor);
+            return self
+                .settings
+                .estimator(*ctx.grid, ctx.speed, ctx.r_sensor)
+                .with_sensing(ctx.sensing);
         };
         let mut s = self.settings.clone();
         s.w0 = s.w0.map(|w| w * f.own_scale(uav));
         s.estimator(*ctx.grid, f.speed(uav, ctx.speed), ctx.r_sensor)
+            .with_sensing(ctx.sensing)
     }
 
     /// The current plan, once made.

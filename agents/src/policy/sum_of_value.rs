@@ -101,6 +101,7 @@ mod tests {
             peers: &[],
             speed: 0.1,
             r_sensor: grid.cell / 2.0,
+            sensing: Default::default(),
             membership_changed: false,
             pose_as_heard: None,
         }

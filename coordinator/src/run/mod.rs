@@ -110,6 +110,7 @@ impl TrialSetup {
             roster: self.uavs(),
             grid: self.world.grid,
             r_sensor: self.world.r_sensor,
+            sensing: self.world.sensing,
             speed: self.world.vehicle(uav as usize).0,
             fleet,
             priorities: self.world.priorities.clone(),

@@ -10,6 +10,7 @@ use surveil_agents::PolicySpec;
 use surveil_world::initial::InitialAges;
 use surveil_world::motion::MotionSpec;
 use surveil_world::rng::{Purpose, below, stream, uniform};
+use surveil_world::sensor::SensingRule;
 use surveil_world::world::VehicleSpec;
 use surveil_world::{Grid, Point, Pose, WorldConfig};
 
@@ -67,19 +68,32 @@ impl Scenario {
         motion.clone()
     }
 
-    /// The lower bound on the worst age: `cells · c / ΣV_i` ticks, the
-    /// paper's `cells / UAVs` at one cell per tick (see
-    /// `surveil_world::bound`; a fleet has one cell size, so one `c`).
-    pub fn lower_bound(&self) -> f64 {
-        surveil_world::bound::lower_bound(self.grid().len(), self.cell_side(), &self.speeds())
+    /// The scenario's sensing rule.
+    pub fn sensing(&self) -> SensingRule {
+        self.sensing.rule
     }
 
-    /// With `[priorities]`: the lower bound on the maximum weighted age,
-    /// `c · Σ_j w_j / ΣV_i` (`surveil_world::bound::weighted_lower_bound`).
+    /// The lower bound on the worst age proven for the scenario's sensing
+    /// rule: `cells · c / ΣV_i` ticks under dwell, `cells / UAVs` under
+    /// tick, the area argument's under swept (see `surveil_world::bound`;
+    /// a fleet has one cell size, so one `c`).
+    pub fn lower_bound(&self) -> f64 {
+        self.lower_bound_under(self.sensing())
+    }
+
+    /// The lower bound as if the scenario sensed by `rule`.
+    pub fn lower_bound_under(&self, rule: SensingRule) -> f64 {
+        surveil_world::bound::lower_bound(rule, self.grid().len(), self.cell_side(), &self.speeds())
+    }
+
+    /// With `[priorities]`: the lower bound on the maximum weighted age
+    /// under the scenario's rule, `max(c · Σ_j w_j / ΣV_i, max_j w_j)` under
+    /// dwell (`surveil_world::bound::weighted_lower_bound`).
     pub fn weighted_lower_bound(&self) -> Option<f64> {
         let p = self.priorities.as_ref().filter(|p| !p.is_empty())?;
         let w = p.weights(&self.grid());
         Some(surveil_world::bound::weighted_lower_bound(
+            self.sensing(),
             &w,
             self.cell_side(),
             &self.speeds(),
@@ -216,6 +230,7 @@ impl Scenario {
                 grid: self.grid(),
                 r_sensor: self.area.r_sensor,
                 speed: self.uav.speed,
+                sensing: self.sensing(),
                 motion: variant.motion.clone(),
                 ticks: self.ticks,
                 fleet,

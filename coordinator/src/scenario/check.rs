@@ -41,6 +41,7 @@ impl Scenario {
         self.check_uavs()?;
         self.check_fleet()?;
         self.check_policies()?;
+        self.sensing.check().map_err(|e| e.within("sensing"))?;
         if let Some(p) = &self.priorities {
             p.check(&self.grid()).map_err(|e| e.within("priorities"))?;
         }

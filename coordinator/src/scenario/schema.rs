@@ -9,6 +9,7 @@ use surveil_world::comms::CommsSpec;
 use surveil_world::failure::FailureSpec;
 use surveil_world::motion::MotionSpec;
 use surveil_world::priority::PrioritySpec;
+use surveil_world::sensor::SensingSpec;
 
 /// Starting positions of the UAVs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -154,6 +155,10 @@ pub struct Scenario {
     pub ages: Ages,
     #[serde(default)]
     pub motion: MotionSpec,
+    /// `[sensing]`: which passes count as seeing a cell (`rule = "tick" |
+    /// "swept" | "dwell"`, default dwell; see `surveil_world::sensor`).
+    #[serde(default)]
+    pub sensing: SensingSpec,
     /// The policy when there are no `[[variants]]`.
     #[serde(default)]
     pub policy: Option<PolicySpec>,

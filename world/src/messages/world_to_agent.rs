@@ -15,9 +15,9 @@ pub struct Tick {
     pub t: TickNo,
     pub uav: UavId,
     pub pose: Pose,
-    /// Seen at `t`: credited on the tick's end, plus the cell the UAV is
-    /// in when its credit is already certain (it will count for `t` or
-    /// later, see [`crate::sensor::DwellSensor::committed`]).
+    /// Seen at `t`: credited on the tick's end, plus (dwell rule) the
+    /// cell the UAV is in when its credit is already certain (it will
+    /// count for `t` or later, see [`crate::sensor::Sensor::committed`]).
     pub seen: Vec<CellId>,
     /// Seen at `t - 1` (passed over during the last integration).
     pub passed: Vec<CellId>,

@@ -1,14 +1,15 @@
 //! Adversarial flights for the sensing tests (`sensing_bound.rs`,
 //! `disc_exploits.rs`): path families, pilots that turn a path into
 //! per-tick commands, and two referees flying the same commands in
-//! lockstep: the real [`World`] (dwell rule) and a disc rule kept here for
-//! comparison only.
+//! lockstep: the real [`World`] under a sensing rule, and (one UAV) a
+//! strict disc rule kept here for comparison only.
 #![allow(dead_code)] // each test crate uses its own part
 
 use surveil_world::geometry::dist_point_segment;
 use surveil_world::messages::Command;
 use surveil_world::motion::kinematic::Kinematic;
 use surveil_world::motion::{Motion, MotionSpec};
+use surveil_world::sensor::SensingRule;
 use surveil_world::{AgeMap, CellId, Grid, Point, Pose, Tick, TimedPoint, World, WorldConfig};
 
 /// How a path becomes commands.
@@ -212,60 +213,83 @@ impl Disc {
     }
 }
 
-/// What one flight measured under both rules.
+/// What one flight measured.
 pub struct Flight {
-    /// Worst age after the warm-up: dwell rule (the real world).
-    pub dwell: Tick,
-    /// Each cell's own worst age after the warm-up under the dwell rule,
-    /// rebuilt from the UAV's credits exactly as the world measures
-    /// (checked against the world's series every tick).
+    /// Worst age after the warm-up under the world's rule.
+    pub worst: Tick,
+    /// Each cell's own worst age after the warm-up under the world's
+    /// rule, rebuilt from every UAV's credits exactly as the world
+    /// measures (checked against the world's series every tick).
     pub cell_worst: Vec<Tick>,
-    /// The same under the disc rule, measured as the old world did
-    /// (before the tick's sightings; the cells under the end at `t + 1`,
-    /// the others at `t`).
+    /// The same flight under the disc referee (one UAV only), measured
+    /// as the swept rule measures (before the tick's sightings; the cells
+    /// under the end at `t + 1`, the others at `t`); 0 without a referee.
     pub disc: Tick,
     /// The world's max-age series (index `i` is tick `i + 1`).
     pub series: Vec<Tick>,
-    /// The disc referee's series.
+    /// The disc referee's series (empty without one).
     pub disc_series: Vec<Tick>,
 }
 
-/// Flies `pilot` for `ticks` at `v` per tick over `g` through the real
-/// world and, in lockstep with the same commands, a kinematic UAV sensed
-/// by `disc`; checks after every tick that both are at the same place.
-pub fn fly(g: Grid, v: f64, mut pilot: Pilot, disc: Disc, ticks: Tick, warmup: Tick) -> Flight {
-    let start = Pose {
-        pos: g.clamp(pilot.start()),
-        heading: 0.0,
-    };
+/// Flies `pilots` (one per UAV) for `ticks` at `v` per tick over `g`
+/// through the real world under `rule`, and with one UAV and a `disc`,
+/// in lockstep with the same commands, a kinematic UAV sensed by the disc;
+/// checks after every tick that both are at the same place.
+pub fn fly(
+    rule: SensingRule,
+    g: Grid,
+    v: f64,
+    mut pilots: Vec<Pilot>,
+    disc: Option<Disc>,
+    ticks: Tick,
+    warmup: Tick,
+) -> Flight {
+    assert!(
+        disc.is_none() || pilots.len() == 1,
+        "the disc referee flies one UAV"
+    );
+    let starts: Vec<Pose> = pilots
+        .iter()
+        .map(|p| Pose {
+            pos: g.clamp(p.start()),
+            heading: 0.0,
+        })
+        .collect();
     let cfg = WorldConfig {
         grid: g,
         r_sensor: g.cell / 2.0,
         speed: v,
+        sensing: rule,
         motion: MotionSpec::Kinematic,
         ticks,
         fleet: vec![],
         priorities: None,
     };
-    let mut world = World::new(cfg, &[start], AgeMap::for_grid(&g));
-    let mut twin = Kinematic::new(start, v);
+    let mut world = World::new(cfg, &starts, AgeMap::for_grid(&g));
+    let mut twin = Kinematic::new(starts[0], v);
     let mut truth = AgeMap::for_grid(&g);
     let mut disc_series = vec![];
     let mut last_seen: Vec<Tick> = vec![0; g.len()];
     let mut cell_worst: Vec<Tick> = vec![0; g.len()];
     let mut path: Vec<TimedPoint> = vec![];
+    let uavs = pilots.len() as u32;
     while !world.finished() {
         let t = world.now();
-        let target = g.clamp(pilot.target(t, world.pose(0).pos, v));
-        world.step(&[Command {
-            t,
-            uav: 0,
-            target,
-            plan_hash: 0,
-        }]);
-        let msg = world.sweep(0).clone();
-        for &c in &msg.passed {
-            last_seen[c as usize] = last_seen[c as usize].max(t);
+        let commands: Vec<Command> = pilots
+            .iter_mut()
+            .zip(0..)
+            .map(|(p, uav)| Command {
+                t,
+                uav,
+                target: g.clamp(p.target(t, world.pose(uav).pos, v)),
+                plan_hash: 0,
+            })
+            .collect();
+        world.step(&commands);
+        for u in 0..uavs {
+            for &c in &world.sweep(u).passed {
+                last_seen[c as usize] = last_seen[c as usize].max(t);
+            }
         }
         let ages = last_seen.iter().map(|&s| t + 1 - s);
         assert_eq!(ages.clone().max(), Some(world.series().max_age[t as usize]));
@@ -274,11 +298,14 @@ pub fn fly(g: Grid, v: f64, mut pilot: Pilot, disc: Disc, ticks: Tick, warmup: T
                 *w = (*w).max(a);
             }
         }
-        for &c in &msg.end {
-            last_seen[c as usize] = last_seen[c as usize].max(t + 1);
+        for u in 0..uavs {
+            for &c in &world.sweep(u).end {
+                last_seen[c as usize] = last_seen[c as usize].max(t + 1);
+            }
         }
+        let Some(disc) = disc else { continue };
         path.clear();
-        twin.advance(target, &mut path);
+        twin.advance(commands[0].target, &mut path);
         assert_eq!(
             twin.pose().pos,
             world.pose(0).pos,
@@ -291,12 +318,15 @@ pub fn fly(g: Grid, v: f64, mut pilot: Pilot, disc: Disc, ticks: Tick, warmup: T
             truth.see(c, if end.contains(&c) { t + 1 } else { t });
         }
     }
-    let worst = |s: &[Tick]| s[warmup as usize..].iter().copied().max().unwrap();
     let series = world.series().max_age.clone();
+    let disc_worst = disc_series
+        .get(warmup as usize..)
+        .and_then(|s| s.iter().copied().max())
+        .unwrap_or(0);
     Flight {
-        dwell: world.series().summarise(warmup).worst_age,
+        worst: world.series().summarise(warmup).worst_age,
         cell_worst,
-        disc: worst(&disc_series),
+        disc: disc_worst,
         series,
         disc_series,
     }

@@ -116,6 +116,7 @@ fn ctx<'a>(
         peers,
         speed: V,
         r_sensor: V / 2.0,
+        sensing: Default::default(),
         membership_changed: false,
         pose_as_heard: None,
     }

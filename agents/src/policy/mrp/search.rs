@@ -341,6 +341,7 @@ mod tests {
                     peers: &peers,
                     speed: c.grid.cell,
                     r_sensor: c.grid.cell / 2.0,
+                    sensing: Default::default(),
                     membership_changed: false,
                     pose_as_heard: None,
                 };

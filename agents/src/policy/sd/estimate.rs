@@ -18,9 +18,10 @@
 //!   the reactive policy actually covers this shape) at a cost of
 //!   `O(ticks × cells)` per rectangle.
 //!
-//! The simulation senses by the world's own dwell rule
-//! ([`surveil_world::sensor`]), chooses as the agents do (knowing of the
-//! cell whose credit is already certain), and measures ages as
+//! The simulation senses by the scenario's own rule
+//! ([`surveil_world::sensor`]), chooses as the agents do (knowing, under
+//! the dwell rule, of the cell whose credit is already certain), and
+//! measures ages as
 //! `surveil_world::metrics` does: the max age of tick `t + 1` after the
 //! credits counted for `t` and before those falling exactly on `t + 1`.
 //! The estimators ignore the other UAVs (each partition is watched by its
@@ -34,7 +35,7 @@ use crate::search::{CellBox, Query, Scratch, SearchMode};
 use serde::{Deserialize, Serialize};
 use surveil_world::motion::Motion;
 use surveil_world::motion::kinematic::Kinematic;
-use surveil_world::sensor::{DwellSensor, Sweep};
+use surveil_world::sensor::{SensingRule, Sensor, Sweep};
 use surveil_world::{CellId, Grid, Point, Pose, Tick};
 
 /// Which estimate the partition optimizer minimises.
@@ -60,9 +61,11 @@ pub struct Estimator {
     pub grid: Grid,
     /// Length units per tick.
     pub speed: f64,
-    /// Carried for the policies; the simulated estimate senses by the
-    /// dwell rule, which does not use it.
+    /// The swept rule's radius.
     pub r_sensor: f64,
+    /// The rule the simulated estimate senses by (the analytic estimate
+    /// counts a tour cell as `c/V` ticks under every rule).
+    pub sensing: SensingRule,
     /// Weight of the in-partition target policy, ticks per unit distance.
     pub w0: f64,
     pub objective: SdObjective,
@@ -71,6 +74,12 @@ pub struct Estimator {
 }
 
 impl Estimator {
+    /// This estimator sensing by `rule`.
+    pub fn with_sensing(mut self, rule: SensingRule) -> Self {
+        self.sensing = rule;
+        self
+    }
+
     /// The configured estimate for `rect` watched by a UAV at `from`.
     pub fn estimate(&self, rect: &Rect, from: Pose) -> Tick {
         match self.objective {
@@ -123,7 +132,7 @@ impl Estimator {
                 .then(|| ((iy - rect.y0) * rect.w + (ix - rect.x0)) as usize)
         };
         let mut last_seen = vec![0 as Tick; rect.len()];
-        let mut sensor = DwellSensor::new(g, self.speed, from.pos);
+        let mut sensor = Sensor::new(self.sensing, g, self.speed, self.r_sensor, from.pos);
         let mut motion = Kinematic::new(from, self.speed);
         let mut sweep = Sweep::default();
         let mut path = Vec::with_capacity(4);
@@ -138,8 +147,8 @@ impl Estimator {
         for t in 0..horizon {
             let pose = motion.pose();
             // The agents are told of a cell whose credit is certain (see
-            // `surveil_world::sensor::DwellSensor::committed`); here only
-            // the choice knows, not the measure.
+            // `surveil_world::sensor::Sensor::committed`); here only the
+            // choice knows, not the measure.
             let here = sensor.committed(g, pose.pos);
             let target = choose_in_rect(g, rect, &pose, self.w0, |c| {
                 let seen = if Some(c) == here { Some(t) } else { None };
@@ -220,6 +229,7 @@ mod tests {
             grid: Grid::new(25, 25, 0.04),
             speed: 0.04,
             r_sensor: 0.02,
+            sensing: SensingRule::Dwell,
             w0: -1.0 / 0.04,
             objective,
             sim_cycles: 3,
@@ -312,6 +322,26 @@ mod tests {
             let slow = choose_in_rect(&g, &rect, &pose, w0, |cell| c.map.age(cell, c.now) as f64);
             proptest::prop_assert_eq!(fast.map(|b| b.cell), Some(slow));
         }
+    }
+
+    /// The simulation senses by its rule: a UAV hovering over a one-cell
+    /// rectangle at half a cell a tick sees it every tick under the tick
+    /// rule and every `c/V = 2` ticks under the dwell rule.
+    #[test]
+    fn simulation_senses_by_the_scenarios_rule() {
+        let one = Rect {
+            x0: 3,
+            y0: 3,
+            w: 1,
+            h: 1,
+        };
+        let worst = |rule| {
+            let mut e = est(SdObjective::Simulated).with_sensing(rule);
+            e.speed = 0.02;
+            e.simulate(&one, at_cell(&e, 3, 3), 3)
+        };
+        assert_eq!(worst(SensingRule::Tick), 1);
+        assert_eq!(worst(SensingRule::Dwell), 2);
     }
 
     #[test]

@@ -142,6 +142,7 @@ fn a_membership_change_triggers_a_new_plan_over_the_believed_members() {
             peers,
             speed: V,
             r_sensor: V / 2.0,
+            sensing: Default::default(),
             membership_changed: changed,
             pose_as_heard: (now > 0).then_some(me),
         };

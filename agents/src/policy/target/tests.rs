@@ -15,6 +15,7 @@ fn ctx<'a>(c: &'a crate::search::testkit::Case, pose: Pose) -> Context<'a> {
         peers: &[],
         speed: c.grid.cell,
         r_sensor: c.grid.cell / 2.0,
+        sensing: Default::default(),
         membership_changed: false,
         pose_as_heard: None,
     }

@@ -1,4 +1,5 @@
-//! What a UAV sees: the **dwell rule**.
+//! The **dwell rule** (`rule = "dwell"`): a cell is seen after `c/V`
+//! ticks inside its square.
 //!
 //! **Rule.** The footprint is the cell ("the sensor footprint equals the
 //! cell dimensions", paper §2, note 3). A cell is seen once the UAV has
@@ -13,15 +14,15 @@
 //!
 //! **Why not a disc.** A rule "seen when the path touches a region `R_j`
 //! around centre `j`", with regions that touch or overlap, is beaten by
-//! paths that touch two regions at once. The old rule (centre within
-//! `r_sensor = c/2` of the path) let a path along a row boundary see both
-//! rows (956 against an honest 1200 in one run at `V = c/2`). Making the
-//! disc strict is not enough: a 45° path midway between two diagonal lines
-//! of centres keeps both lines inside its open strip of width `c` (√2
-//! cells per `c` flown), and a path along a row boundary that wiggles
-//! across it at every column sees both rows (2 per `c`).
-//! `world/tests/disc_exploits.rs` flies both and shows them beat the
-//! bound under a strict disc and not under this rule.
+//! paths that touch two regions at once. The swept rule ([`super::swept`],
+//! centre within `r_sensor = c/2` of the path) lets a path along a row
+//! boundary see both rows (956 against an honest 1200 in one run at
+//! `V = c/2`). Making the disc strict is not enough: a 45° path midway
+//! between two diagonal lines of centres keeps both lines inside its open
+//! strip of width `c` (√2 cells per `c` flown), and a path along a row
+//! boundary that wiggles across it at every column sees both rows (2 per
+//! `c`). `world/tests/disc_exploits.rs` flies both and shows them beat
+//! this rule's bound under a disc and not under this rule.
 //!
 //! **Why no path beats the bound.** The squares tile the area and are
 //! disjoint, so a UAV is in one square at a time, and a credit at instant
@@ -103,6 +104,7 @@
 //! initial condition, as before), and the dwell of that first visit starts
 //! from zero at instant 0, as after a credit.
 
+use super::Sweep;
 use crate::geometry::{Point, TimedPoint};
 use crate::grid::{CellId, Grid};
 
@@ -110,32 +112,6 @@ use crate::grid::{CellId, Grid};
 /// crossing times carry rounding errors of about 1e-16 of a tick, and a
 /// pass straight through a centre dwells exactly `T` in real arithmetic.
 pub const SLACK: f64 = 1e-9;
-
-/// The credits one tick earned, split by the tick they count for.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Sweep {
-    /// Credited exactly at the tick's end: seen at `t + 1`.
-    pub end: Vec<CellId>,
-    /// Credited during the tick, before its end: seen at `t`. A cell may
-    /// be in both lists (hovering at two cells per tick is credited at
-    /// `t + ½` and `t + 1`): the world measures between the two.
-    pub passed: Vec<CellId>,
-}
-
-impl Sweep {
-    pub fn clear(&mut self) {
-        self.end.clear();
-        self.passed.clear();
-    }
-
-    /// Sorts both lists and drops duplicates.
-    fn finish(&mut self) {
-        self.end.sort_unstable();
-        self.end.dedup();
-        self.passed.sort_unstable();
-        self.passed.dedup();
-    }
-}
 
 /// The sensing state of one vehicle, which spans ticks (a visit at one
 /// cell per tick runs from `t − ½` to `t + ½`).
@@ -315,5 +291,5 @@ fn lerp(a: Point, b: Point, s: f64) -> Point {
 }
 
 #[cfg(test)]
-#[path = "sensor_tests.rs"]
+#[path = "dwell_tests.rs"]
 mod tests;
