@@ -53,6 +53,7 @@ fn choice(spec: &PolicySpec, weighted: bool) -> u32 {
         sensing: Default::default(),
         membership_changed: false,
         pose_as_heard: Some(pose),
+        heard: None,
     };
     grid.cell_at(policy.decide(&ctx))
 }
@@ -130,6 +131,7 @@ fn mrp_measures_the_nearest_peer_in_time() {
             sensing: Default::default(),
             membership_changed: false,
             pose_as_heard: Some(pose),
+            heard: None,
         };
         grid.cell_at(policy.decide(&ctx))
     };

@@ -43,6 +43,10 @@ enum Command {
     List,
     /// Time the standard works, pruned search against the plain scan.
     Bench(BenchArgs),
+    /// Write DIR/replay.html: one trial of a traced run (`run --trace`) played back in the browser.
+    Replay(ReplayArgs),
+    /// Write DIR/report.html: a run's or a sweep's results on one page.
+    Report(ReportArgs),
     /// One world or agent process of a processes-mode run (internal).
     #[command(hide = true)]
     Child(processes::ChildArgs),
@@ -81,6 +85,15 @@ struct RunArgs {
     /// (tick, swept, dwell); the summary names the rule and its bound.
     #[arg(long, value_parser = parse_rule)]
     sensing: Option<surveil_world::sensor::SensingRule>,
+    /// Also write a trace of every trial under OUT/trace (Parquet tables;
+    /// see the README's "Traces"). It changes no result.
+    #[arg(long, requires = "out")]
+    trace: bool,
+    /// Whose belief maps the trace follows (the replay shows them beside
+    /// the truth): none (default), all, or UAV ids such as 0,2 (inline
+    /// mode only).
+    #[arg(long, value_name = "all|none|IDS", requires = "trace")]
+    trace_beliefs: Option<String>,
     #[command(flatten)]
     common: Common,
 }
@@ -88,6 +101,30 @@ struct RunArgs {
 fn parse_rule(s: &str) -> Result<surveil_world::sensor::SensingRule, String> {
     surveil_world::sensor::SensingRule::parse(s)
         .ok_or_else(|| format!("{s:?} is not a sensing rule (tick, swept, dwell)"))
+}
+
+#[derive(clap::Args)]
+struct ReplayArgs {
+    /// The --out folder of `surveil run --trace`.
+    dir: PathBuf,
+    /// The trial to play back.
+    #[arg(long, default_value_t = 0)]
+    trial: u64,
+    /// The variant to play back (default: the first).
+    #[arg(long)]
+    variant: Option<String>,
+    /// Where to write the page (default: DIR/replay.html).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct ReportArgs {
+    /// The --out folder of `surveil run` or `surveil sweep`.
+    dir: PathBuf,
+    /// Where to write the page (default: DIR/report.html).
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -224,7 +261,10 @@ fn main() -> ExitCode {
     if let Command::ZenohWorld(args) = cli.command {
         return zenoh_cli::world_child(args, one_line);
     }
-    match dispatch(cli) {
+    match surveil_coordinator::env::check()
+        .map_err(anyhow::Error::from)
+        .and_then(|()| dispatch(cli))
+    {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("surveil: error: {}", one_line(&e));
@@ -282,6 +322,30 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
             Ok(())
         }
         Command::Bench(args) => bench(args),
+        Command::Replay(args) => {
+            let out = args.out.unwrap_or_else(|| args.dir.join("replay.html"));
+            let opts = surveil_coordinator::replay::ReplayOptions {
+                trial: args.trial,
+                variant: args.variant,
+            };
+            surveil_coordinator::replay::write(&args.dir, &opts, &out)?;
+            eprintln!(
+                "replay of {} written to {}",
+                args.dir.display(),
+                out.display()
+            );
+            Ok(())
+        }
+        Command::Report(args) => {
+            let out = args.out.unwrap_or_else(|| args.dir.join("report.html"));
+            surveil_coordinator::report::write(&args.dir, &out)?;
+            eprintln!(
+                "report of {} written to {}",
+                args.dir.display(),
+                out.display()
+            );
+            Ok(())
+        }
         #[cfg(feature = "zenoh")]
         Command::World(args) => zenoh_cli::world(args),
         #[cfg(feature = "zenoh")]
@@ -294,6 +358,9 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
     args.common.apply()?;
+    if let Some(dir) = &args.out {
+        output::check_out_dir(dir)?;
+    }
     let (mut sc, name) = match &args.scenario {
         Some(path) => Scenario::load_named(path)?,
         None => catalog::default_scenario()?,
@@ -301,6 +368,8 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     if let Some(rule) = args.sensing {
         sc.sensing.rule = rule;
     }
+    warn(args.scenario.as_deref(), &sc);
+    let trace = trace_options(&args, &sc)?;
     let opts = RunOptions {
         seed: args.seed,
         trials: args.trials,
@@ -309,10 +378,17 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         mode: args.mode,
         force: args.common.force,
         origin: args.scenario.as_ref().map(|p| p.display().to_string()),
+        trace,
     };
     let results = run_scenario(&sc, &name, &opts)?;
     if let Some(dir) = &args.out {
         output::write_all(&results, dir)?;
+        // The scenario as run, for `surveil report`.
+        let text = match &args.scenario {
+            Some(path) => std::fs::read_to_string(path)?,
+            None => catalog::DEFAULT.1.to_owned(),
+        };
+        output::write_atomic(&dir.join(output::SCENARIO_COPY), text.as_bytes())?;
     }
     if args.json {
         print!("{}", output::summary_json(&results));
@@ -322,8 +398,55 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// A scenario's doubtful settings, on stderr (`file: ` first).
+fn warn(file: Option<&std::path::Path>, sc: &Scenario) {
+    for w in sc.warnings() {
+        match file {
+            Some(f) => eprintln!("surveil: warning: {}: {w}", f.display()),
+            None => eprintln!("surveil: warning: {w}"),
+        }
+    }
+}
+
+/// What `--trace`, `--trace-beliefs` and the scenario's `[trace]` ask
+/// for; `None` without a trace or without `--out`.
+fn trace_options(
+    args: &RunArgs,
+    sc: &Scenario,
+) -> anyhow::Result<Option<surveil_coordinator::trace::TraceOptions>> {
+    use surveil_coordinator::trace::{BeliefMaps, BeliefWord, TraceOptions, TraceRefused};
+    let Some(out) = &args.out else {
+        return Ok(None);
+    };
+    if !args.trace && sc.trace.is_none() {
+        return Ok(None);
+    }
+    let beliefs = match &args.trace_beliefs {
+        Some(text) => {
+            let b = BeliefMaps::parse(text)
+                .map_err(|e| TraceRefused(format!("--trace-beliefs {e}")))?;
+            b.check(sc.uav.count)
+                .map_err(|e| TraceRefused(format!("--trace-beliefs {}: {}", text, e.allowed)))?;
+            if args.mode != RunMode::Inline && b != BeliefMaps::Named(BeliefWord::None) {
+                return Err(TraceRefused(format!(
+                    "--trace-beliefs {text}: belief maps need --mode inline (in {:?} mode the agents run apart from the loop that writes the trace)",
+                    args.mode
+                ))
+                .into());
+            }
+            b
+        }
+        None => sc.trace.clone().unwrap_or_default().beliefs,
+    };
+    Ok(Some(TraceOptions {
+        out: out.clone(),
+        beliefs,
+    }))
+}
+
 fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
     args.common.apply()?;
+    output::check_out_dir(&args.out)?;
     let opts = ReproduceOptions {
         out: args.out,
         trials: args.trials,
@@ -396,6 +519,7 @@ fn run_sweep(args: SweepArgs) -> anyhow::Result<()> {
         let source = Source::file_or_shipped(&args.scenario)?;
         sweep::prepare(&source, &args.set, args.trials)?
     };
+    output::check_out_dir(&args.out)?;
     let opts = SweepOptions {
         out: args.out,
         resume: args.resume,

@@ -10,6 +10,10 @@ use anyhow::Context;
 use std::io::Write;
 use std::path::Path;
 
+/// The copy of the scenario file `surveil run --out` writes beside the
+/// summary, for `surveil report`.
+pub const SCENARIO_COPY: &str = "scenario.toml";
+
 /// The summary as the exact bytes written to `summary.json`.
 pub fn summary_json(results: &RunResults) -> String {
     let mut s = serde_json::to_string_pretty(&results.summary).expect("summary serialises");
@@ -91,8 +95,12 @@ pub fn table(results: &RunResults) -> String {
     let cyclic = s
         .cyclic_bound
         .map_or(String::new(), |b| format!(", cyclic bound {b:.1}"));
+    let alive = s.alive_lower_bound.map_or(String::new(), |b| {
+        let n = s.alive_uavs.unwrap_or(0);
+        format!(" ({b:.1} for the {n} alive, which the ratio is of)")
+    });
     let mut out = format!(
-        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), {} rule, lower bound {:.1}{cyclic}\n",
+        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), {} rule, lower bound {:.1}{alive}{cyclic}\n",
         s.scenario, s.cells, s.uavs, s.trials, s.ticks, s.warmup, s.sensing, s.lower_bound
     );
     let head = s.cyclic_bound.map_or("", |_| " cyclic*");
@@ -119,6 +127,44 @@ pub fn table(results: &RunResults) -> String {
 }
 
 /// Writes summary, curves and plots into `dir` (created if missing).
+/// `--out` names something that cannot be the output folder.
+#[derive(Debug, thiserror::Error)]
+#[error("--out {}: {reason}", path.display())]
+pub struct OutDirError {
+    pub path: std::path::PathBuf,
+    pub reason: String,
+}
+
+/// Checks, before any work, that `dir` can be the output folder: an
+/// existing folder, or a path whose nearest existing ancestor is a folder
+/// (it is created when the results are written).
+pub fn check_out_dir(dir: &Path) -> Result<(), OutDirError> {
+    let bad = |reason: String| OutDirError {
+        path: dir.to_owned(),
+        reason,
+    };
+    let mut at = dir;
+    loop {
+        match std::fs::metadata(at) {
+            Ok(m) if m.is_dir() => return Ok(()),
+            Ok(_) if at == dir => return Err(bad("is a file, not a folder".into())),
+            Ok(_) => return Err(bad(format!("{} is a file, not a folder", at.display()))),
+            // Missing, or under something that is not a folder: look up.
+            Err(e)
+                if e.kind() != std::io::ErrorKind::NotFound
+                    && e.kind() != std::io::ErrorKind::NotADirectory =>
+            {
+                return Err(bad(format!("cannot use {}: {e}", at.display())));
+            }
+            Err(_) => {}
+        }
+        match at.parent() {
+            Some(p) if !p.as_os_str().is_empty() => at = p,
+            _ => return Ok(()),
+        }
+    }
+}
+
 pub fn write_all(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     write_atomic(&dir.join("summary.json"), summary_json(results).as_bytes())?;
@@ -148,6 +194,10 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     use crate::plot;
     let s = &results.summary;
     let mut bound = vec![(format!("lower bound ({} rule)", s.sensing), s.lower_bound)];
+    if let (Some(b), Some(n)) = (s.alive_lower_bound, s.alive_uavs) {
+        bound[0].0 = format!("lower bound ({} rule), full fleet", s.sensing);
+        bound.push((format!("lower bound, the {n} alive"), b));
+    }
     bound.extend(s.cyclic_bound.map(|b| ("cyclic bound".to_owned(), b)));
     let step = results
         .curves

@@ -7,8 +7,9 @@ use std::process::ExitCode;
 use std::time::Duration;
 use surveil_coordinator::experiment::RunOptions;
 use surveil_coordinator::run::RunMode;
-use surveil_coordinator::run::zenoh::{self as net, HostOptions, WorldChildArgs, WorldOptions};
+use surveil_coordinator::run::zenoh::{self as net, HostOptions, WorldChildArgs};
 use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::serve::{WorldOptions, serve_scenario};
 use surveil_coordinator::{catalog, output};
 
 #[derive(clap::Args)]
@@ -69,6 +70,9 @@ pub struct AgentArgs {
 }
 
 pub fn world(args: WorldArgs) -> anyhow::Result<()> {
+    if let Some(dir) = &args.out {
+        output::check_out_dir(dir)?;
+    }
     let (sc, name) = match &args.scenario {
         Some(path) => Scenario::load_named(path)?,
         None => catalog::default_scenario()?,
@@ -91,9 +95,10 @@ pub fn world(args: WorldArgs) -> anyhow::Result<()> {
             mode: RunMode::Zenoh,
             force: args.force,
             origin: args.scenario.as_ref().map(|p| p.display().to_string()),
+            trace: None,
         },
     };
-    let results = net::serve_scenario(&sc, &name, &opts)?;
+    let results = serve_scenario(&sc, &name, &opts)?;
     if let Some(dir) = &args.out {
         output::write_all(&results, dir)?;
     }

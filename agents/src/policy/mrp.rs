@@ -228,6 +228,7 @@ mod tests {
             sensing: Default::default(),
             membership_changed: false,
             pose_as_heard: None,
+            heard: None,
         };
         MrpPolicy::new(w, Box::new(Euclidean)).best(&ctx).cell == 0
     }
@@ -394,6 +395,7 @@ mod tests {
                         plan_hash: 0,
                         view: Default::default(),
                         full_view: None,
+                        gossip: Default::default(),
                     });
                 }
                 let tick = surveil_world::messages::TickMsg {

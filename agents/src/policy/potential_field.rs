@@ -117,6 +117,7 @@ mod tests {
             sensing: Default::default(),
             membership_changed: false,
             pose_as_heard: None,
+            heard: None,
         }
     }
 

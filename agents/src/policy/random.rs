@@ -80,6 +80,7 @@ mod tests {
                 sensing: Default::default(),
                 membership_changed: false,
                 pose_as_heard: None,
+                heard: None,
             };
             let to = p.decide(&ctx);
             pose.pos = to;

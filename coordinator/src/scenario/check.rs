@@ -46,6 +46,9 @@ impl Scenario {
             p.check(&self.grid()).map_err(|e| e.within("priorities"))?;
         }
         self.runtime.check().map_err(|e| e.within("runtime"))?;
+        if let Some(t) = &self.trace {
+            t.check(self.uav.count).map_err(|e| e.within("trace"))?;
+        }
         self.comms
             .check(self.uav.count as usize, self.ticks)
             .map_err(|e| e.within("comms"))?;
@@ -227,7 +230,7 @@ impl Scenario {
                 self.check_speed(&format!("{at}.speed"), v)?;
             }
             if let Some(r) = g.r_sensor
-                && (r - self.area.r_sensor).abs() > 1e-9 * self.area.r_sensor
+                && (r.is_nan() || (r - self.area.r_sensor).abs() > 1e-9 * self.area.r_sensor)
             {
                 return Err(FieldError::new(
                     format!("{at}.r_sensor"),

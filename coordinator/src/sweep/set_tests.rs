@@ -135,7 +135,41 @@ fn axis_labels_name_what_differs() {
     let lists = values(
         "failures=[],[{uav=1,tick=5,kind=\"crash\"}],[{uav=1,tick=5,kind=\"crash\"},{uav=2,tick=9,kind=\"crash\"}]",
     );
-    assert_eq!(short_labels(&lists), ["0 entries", "1 entry", "2 entries"]);
+    assert_eq!(short_labels(&lists), ["none", "UAV 1", "UAVs 1, 2"]);
+    let plain = values("uav.positions=[[0.5,0.5]],[[0.1,0.1],[0.9,0.9]]");
+    assert_eq!(short_labels(&plain), ["1 entry", "2 entries"]);
     let numbers = values("ticks=10,20");
     assert_eq!(short_labels(&numbers), ["10", "20"]);
+}
+
+/// A table swept in one number is plotted against that number; two
+/// differing fields, or a differing text, stay categories; failure lists
+/// of different lengths are drawn against their lengths.
+#[test]
+fn tables_differing_in_one_number_give_a_numeric_axis() {
+    use crate::sweep::labels::{Axis, axis};
+    let burst = values(
+        "comms.loss={model=\"burst\",p_enter=0.0,p_exit=0.2},{model=\"burst\",p_enter=0.05,p_exit=0.2},{model=\"burst\",p_enter=0.2,p_exit=0.2}",
+    );
+    let numbers = |a: Axis| match a {
+        Axis::Numbers { title, xs } => Some((title, xs)),
+        Axis::Categories(_) => None,
+    };
+    assert_eq!(
+        numbers(axis("comms.loss", &burst)),
+        Some(("comms.loss.p_enter".into(), vec![0.0, 0.05, 0.2]))
+    );
+    let two = values(
+        "comms.loss={model=\"burst\",p_enter=0.0,p_exit=0.2},{model=\"burst\",p_enter=0.05,p_exit=0.3}",
+    );
+    assert_eq!(numbers(axis("comms.loss", &two)), None);
+    let text = values("comms.loss={model=\"iid\",rate=0.1},{model=\"range\",rate=0.1}");
+    assert_eq!(numbers(axis("comms.loss", &text)), None);
+    let lists = values(
+        "failures=[],[{uav=1,tick=5,kind=\"crash\"}],[{uav=1,tick=5,kind=\"crash\"},{uav=2,tick=9,kind=\"crash\"}]",
+    );
+    assert_eq!(
+        numbers(axis("failures", &lists)),
+        Some(("failures (entries)".into(), vec![0.0, 1.0, 2.0]))
+    );
 }

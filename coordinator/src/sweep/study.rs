@@ -50,6 +50,10 @@ pub const STUDIES: &[(&str, &str)] = &[
         "cyclic-table1-uavs",
         include_str!("../../../experiments/studies/cyclic-table1-uavs.sweep.toml"),
     ),
+    (
+        "detectors",
+        include_str!("../../../experiments/studies/detectors.sweep.toml"),
+    ),
 ];
 
 /// `(path relative to experiments/, text)` of the scenario files under
@@ -67,6 +71,10 @@ pub const STUDY_SCENARIOS: &[(&str, &str)] = &[
     (
         "studies/partition.toml",
         include_str!("../../../experiments/studies/partition.toml"),
+    ),
+    (
+        "studies/detectors.toml",
+        include_str!("../../../experiments/studies/detectors.toml"),
     ),
 ];
 
@@ -97,7 +105,7 @@ impl Study {
     /// A study file on disk; its scenario and weights files are read
     /// relative to it.
     pub fn load(path: &Path) -> Result<Self, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SweepError::Study {
+        let text = crate::scenario::source::read_input(path).map_err(|e| SweepError::Study {
             path: path.to_owned(),
             reason: format!("cannot read: {e}"),
         })?;

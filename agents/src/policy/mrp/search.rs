@@ -344,6 +344,7 @@ mod tests {
                     sensing: Default::default(),
                     membership_changed: false,
                     pose_as_heard: None,
+                    heard: None,
                 };
                 let model = match radius {
                     Some(r) => Model::Flyable(crate::distance::Flyable { radius: r }),

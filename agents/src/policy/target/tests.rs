@@ -18,6 +18,7 @@ fn ctx<'a>(c: &'a crate::search::testkit::Case, pose: Pose) -> Context<'a> {
         sensing: Default::default(),
         membership_changed: false,
         pose_as_heard: None,
+        heard: None,
     }
 }
 
