@@ -40,6 +40,7 @@ impl Net {
                     comms: comms.clone(),
                     fleet: None,
                     priorities: None,
+                    sensing: Default::default(),
                 })
             })
             .collect();

@@ -81,6 +81,10 @@ struct RunArgs {
     /// How world and agents run; the results do not depend on it.
     #[arg(long, value_enum, default_value = "inline")]
     mode: RunMode,
+    /// Sense by this rule instead of the scenario's `[sensing] rule`
+    /// (tick, swept, dwell); the summary names the rule and its bound.
+    #[arg(long, value_parser = parse_rule)]
+    sensing: Option<surveil_world::sensor::SensingRule>,
     /// Also write a trace of every trial under OUT/trace (Parquet tables;
     /// see the README's "Traces"). It changes no result.
     #[arg(long, requires = "out")]
@@ -92,6 +96,11 @@ struct RunArgs {
     trace_beliefs: Option<String>,
     #[command(flatten)]
     common: Common,
+}
+
+fn parse_rule(s: &str) -> Result<surveil_world::sensor::SensingRule, String> {
+    surveil_world::sensor::SensingRule::parse(s)
+        .ok_or_else(|| format!("{s:?} is not a sensing rule (tick, swept, dwell)"))
 }
 
 #[derive(clap::Args)]
@@ -352,10 +361,13 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.out {
         output::check_out_dir(dir)?;
     }
-    let (sc, name) = match &args.scenario {
+    let (mut sc, name) = match &args.scenario {
         Some(path) => Scenario::load_named(path)?,
         None => catalog::default_scenario()?,
     };
+    if let Some(rule) = args.sensing {
+        sc.sensing.rule = rule;
+    }
     warn(args.scenario.as_deref(), &sc);
     let trace = trace_options(&args, &sc)?;
     let opts = RunOptions {

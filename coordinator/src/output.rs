@@ -100,8 +100,8 @@ pub fn table(results: &RunResults) -> String {
         format!(" ({b:.1} for the {n} alive, which the ratio is of)")
     });
     let mut out = format!(
-        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), lower bound {:.1}{alive}{cyclic}\n",
-        s.scenario, s.cells, s.uavs, s.trials, s.ticks, s.warmup, s.lower_bound
+        "{}: {} cells, {} UAV(s), {} trial(s) of {} ticks (warm-up {}), {} rule, lower bound {:.1}{alive}{cyclic}\n",
+        s.scenario, s.cells, s.uavs, s.trials, s.ticks, s.warmup, s.sensing, s.lower_bound
     );
     let head = s.cyclic_bound.map_or("", |_| " cyclic*");
     out.push_str(&format!(
@@ -193,9 +193,9 @@ fn thinned(curve: &[f64], step: usize) -> Vec<(f64, f64)> {
 pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     use crate::plot;
     let s = &results.summary;
-    let mut bound = vec![("lower bound".to_owned(), s.lower_bound)];
+    let mut bound = vec![(format!("lower bound ({} rule)", s.sensing), s.lower_bound)];
     if let (Some(b), Some(n)) = (s.alive_lower_bound, s.alive_uavs) {
-        bound[0].0 = "lower bound, full fleet".to_owned();
+        bound[0].0 = format!("lower bound ({} rule), full fleet", s.sensing);
         bound.push((format!("lower bound, the {n} alive"), b));
     }
     bound.extend(s.cyclic_bound.map(|b| ("cyclic bound".to_owned(), b)));

@@ -123,7 +123,7 @@ fn four_points<'a>(file: &'a str, out: &'a str) -> Vec<&'a str> {
 
 /// The sweep is interrupted where the test chooses, not after a sleep:
 /// the hook `SURVEIL_TEST_SWEEP_HOLD=2` makes it hold after its second
-/// saved point and say so, and the test sends SIGINT then. So exactly
+/// saved point and say so, and the test sends SIGTERM then. So exactly
 /// two points are saved on any machine, and resuming runs the other two.
 #[test]
 fn an_interrupted_sweep_resumes_to_the_same_bytes() {
@@ -167,11 +167,25 @@ fn an_interrupted_sweep_resumes_to_the_same_bytes() {
             }
         }
     }
+    // SIGTERM rather than SIGINT: a shell that starts the tests in the
+    // background (a CI script, `cmd &`) sets SIGINT to ignored, and the
+    // child inherits that; SIGTERM ends the sweep there as well.
     let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args(["-TERM", &child.id().to_string()])
         .status();
     assert!(kill.unwrap().success());
-    assert!(!child.wait().unwrap().success(), "SIGINT ends a sweep");
+    let until = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if std::time::Instant::now() > until {
+            let _ = child.kill();
+            panic!("the sweep did not end within 60 s of SIGTERM");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    assert!(!status.success(), "SIGTERM ends a sweep");
     assert!(!cut.join("sweep.json").exists());
     let saved = std::fs::read_dir(cut.join("points")).unwrap().flatten();
     let saved = saved

@@ -25,6 +25,7 @@ fn run(kind: FailureKind, fail: Tick) -> (World, Trace) {
         ticks: 120,
         fleet: vec![],
         priorities: None,
+        sensing: crate::sensor::SensingRule::Dwell,
     };
     let starts = [
         Pose {
