@@ -154,3 +154,51 @@ fn a_refuted_silence_widens_that_peers_window() {
         assert_eq!(last, 200 + at, "adapt {adapt}: {declared:?}");
     }
 }
+
+/// The widened window is remembered for `ADAPT_MEMORY_FACTOR ×
+/// suspect_max` ticks after the refutation, then forgotten: a silence
+/// from 200 is declared after the widened 58 ticks, one from 1000 (870
+/// ticks after the refutation at 130, past the 800 of memory) after the
+/// plain 10.
+#[test]
+fn a_widened_window_is_forgotten_after_its_memory() {
+    let c = CommsSpec {
+        adapt: 2.0,
+        suspect_max: Some(100),
+        ..comms(Detector::Gossip)
+    };
+    assert_eq!(ADAPT_MEMORY_FACTOR * 100, 800);
+    for (silent_from, at) in [(200, 58), (1000, 10)] {
+        let mut m = Membership::new(0, 3, &c);
+        let mut fresh = vec![-1; 3];
+        let mut declared = vec![];
+        for now in 1..1200 {
+            m.begin();
+            fresh[1] = now - 1;
+            if now <= 100 || (130..=silent_from).contains(&now) {
+                fresh[2] = now - 1;
+            }
+            if m.settle(now, &fresh).declared.contains(&2) {
+                declared.push(now);
+            }
+        }
+        assert_eq!(
+            declared.last().copied(),
+            Some(silent_from + at),
+            "silent from {silent_from}: {declared:?}"
+        );
+    }
+}
+
+/// A peer heard within half the window, rounded up, shows the agent it is
+/// in touch with the swarm: 5 ticks for `suspect_after = 10`, 3 for 5.
+#[test]
+fn in_touch_is_half_the_window_rounded_up() {
+    for (after, touch) in [(10, 5), (5, 3)] {
+        let c = CommsSpec {
+            suspect_after: after,
+            ..comms(Detector::Gossip)
+        };
+        assert_eq!(Membership::new(0, 3, &c).in_touch_age(), touch);
+    }
+}
