@@ -97,10 +97,8 @@ fn lossy_links_drop_the_same_updates_as_inline() {
     assert_eq!(deterministic(&z), deterministic(&inline::run_trial(&s)));
 }
 
-/// Replicated planning over the network: every agent re-plans after the
-/// crash from what the world relayed, and all agree as in inline mode.
-#[test]
-fn space_decomposition_replans_identically_over_zenoh() {
+/// Three UAVs under SD for 300 ticks, UAV 2 crashed at 100.
+fn sd_with_a_crash() -> TrialSetup {
     let crash = FailureSpec {
         uav: 2,
         tick: 100,
@@ -108,6 +106,14 @@ fn space_decomposition_replans_identically_over_zenoh() {
     };
     let mut s = setup(3, 300, vec![crash]);
     s.policy = surveil_agents::PolicySpec::Sd(Default::default());
+    s
+}
+
+/// Replicated planning over the network: every agent re-plans after the
+/// crash from what the world relayed, and all agree as in inline mode.
+#[test]
+fn space_decomposition_replans_identically_over_zenoh() {
+    let s = sd_with_a_crash();
     let z = run_zenoh(&s, "sd");
     assert_eq!(deterministic(&z), deterministic(&inline::run_trial(&s)));
 }
@@ -190,13 +196,7 @@ fn a_sigkilled_agent_is_found_through_its_token_not_the_deadline() {
 /// the views give zenoh mode the bytes of inline mode.
 #[test]
 fn bursts_and_a_crash_agree_with_inline_over_zenoh() {
-    let crash = FailureSpec {
-        uav: 2,
-        tick: 100,
-        kind: FailureKind::Crash,
-    };
-    let mut s = setup(3, 300, vec![crash]);
-    s.policy = surveil_agents::PolicySpec::Sd(Default::default());
+    let mut s = sd_with_a_crash();
     s.comms.loss = surveil_world::comms::LossModel::Burst {
         p_enter: 0.05,
         p_exit: 0.2,

@@ -126,6 +126,18 @@ pub(crate) fn figures(dir: &Path) -> anyhow::Result<String> {
     Ok(out)
 }
 
+/// The closing sections of every report: its plots, then the scenario.
+pub(crate) fn plots_and_scenario(dir: &Path, name: &str) -> anyhow::Result<String> {
+    let mut out = String::from("<h2>Plots</h2>\n");
+    out.push_str(&figures(dir)?);
+    out.push_str("<h2>Scenario</h2>\n");
+    out.push_str(&match scenario_text(dir, name) {
+        Some(t) => format!("<pre id=\"scenario\">{}</pre>\n", esc(&t)),
+        None => "<p>The scenario file is not in this folder.</p>\n".into(),
+    });
+    Ok(out)
+}
+
 /// The scenario's text: `dir`'s copy ([`crate::output::SCENARIO_COPY`]),
 /// else the shipped experiment or study of that name.
 pub(crate) fn scenario_text(dir: &Path, name: &str) -> Option<String> {

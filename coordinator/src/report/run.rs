@@ -1,7 +1,7 @@
 //! The report of one run's output folder (`summary.json`, the plots, the
 //! replays and the trace beside them).
 
-use super::{cell, esc, figures, read_json, scenario_text, shell, table};
+use super::{cell, esc, plots_and_scenario, read_json, shell, table};
 use serde_json::Value;
 use std::path::Path;
 
@@ -18,13 +18,7 @@ pub fn page(dir: &Path) -> anyhow::Result<String> {
     body.push_str(&trial_table(&variants));
     body.push_str(&recovery(&variants));
     body.push_str(&failures(&variants));
-    body.push_str("<h2>Plots</h2>\n");
-    body.push_str(&figures(dir)?);
-    body.push_str("<h2>Scenario</h2>\n");
-    body.push_str(&match scenario_text(dir, &name) {
-        Some(t) => format!("<pre id=\"scenario\">{}</pre>\n", esc(&t)),
-        None => "<p>The scenario file is not in this folder.</p>\n".into(),
-    });
+    body.push_str(&plots_and_scenario(dir, &name)?);
     Ok(shell(&format!("{name}: report"), &body))
 }
 

@@ -2,7 +2,7 @@
 //! one row per point, its values as the plot's axis names them, each
 //! variant's worst age, and a small plot of the point.
 
-use super::{cell, esc, figures, read_json, scenario_text, shell, table};
+use super::{cell, esc, plots_and_scenario, read_json, shell, table};
 use serde_json::Value;
 use std::path::Path;
 
@@ -86,13 +86,7 @@ pub fn page(dir: &Path) -> anyhow::Result<String> {
             .join(" × ")),
         table(&head, &rows, params.len())
     );
-    body.push_str("<h2>Plots</h2>\n");
-    body.push_str(&figures(dir)?);
-    body.push_str("<h2>Scenario</h2>\n");
-    body.push_str(&match scenario_text(dir, &name) {
-        Some(t) => format!("<pre id=\"scenario\">{}</pre>\n", esc(&t)),
-        None => "<p>The scenario file is not in this folder.</p>\n".into(),
-    });
+    body.push_str(&plots_and_scenario(dir, &name)?);
     Ok(shell(&format!("{name}: sweep report"), &body))
 }
 

@@ -25,10 +25,6 @@ pub const BELIEF_ROW: u64 = 24;
 pub const LEARNED_ROW: u64 = 28;
 pub const INITIAL_ROW: u64 = 16;
 
-/// Environment variable capping a trace's estimated bytes (default: the
-/// free space of the file system it goes to).
-pub const TRACE_LIMIT_ENV: &str = crate::env::TRACE_LIMIT;
-
 /// The estimated bytes of the whole trace and of its largest trial.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TraceEstimate {
@@ -104,7 +100,7 @@ pub fn free_bytes(dir: &std::path::Path) -> Option<u64> {
     free(std::path::Path::new("."))
 }
 
-/// Refuses a trace whose estimate exceeds the limit: [`TRACE_LIMIT_ENV`]
+/// Refuses a trace whose estimate exceeds the limit: [`crate::env::TRACE_LIMIT`]
 /// if set, else the free space where `out` is.
 pub fn check_size(
     sc: &Scenario,
@@ -118,7 +114,7 @@ pub fn check_size(
     // Checked at start-up (`env::check`), so a bad value never gets here.
     let env = crate::env::trace_limit().ok().flatten();
     let (limit, limit_is) = match env {
-        Some(l) => (Some(l), format!("limit {TRACE_LIMIT_ENV} sets")),
+        Some(l) => (Some(l), format!("limit {} sets", crate::env::TRACE_LIMIT)),
         None => (free_bytes(out), format!("free at {}", out.display())),
     };
     match limit {
