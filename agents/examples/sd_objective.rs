@@ -9,7 +9,7 @@ use std::time::Instant;
 use surveil_agents::optimize::pcga::GaConfig;
 use surveil_agents::partition::{self, Rect};
 use surveil_agents::policy::sd::estimate::{Estimator, SdObjective};
-use surveil_agents::policy::sd::{self, SdSettings};
+use surveil_agents::policy::sd::{self, SdSpec};
 use surveil_world::messages::UavId;
 use surveil_world::rng::{Purpose, normal, stream, uniform, unit};
 use surveil_world::{Grid, Point, Pose, Tick};
@@ -18,9 +18,9 @@ const V: f64 = 0.04;
 const LONG: u32 = 12;
 
 fn estimator(objective: SdObjective) -> Estimator {
-    SdSettings {
+    SdSpec {
         objective,
-        ..SdSettings::default()
+        ..SdSpec::default()
     }
     .estimator(Grid::new(25, 25, V), V, V / 2.0)
 }

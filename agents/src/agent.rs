@@ -10,9 +10,9 @@ use crate::decide::{BuildArgs, Context, Heard, Policy};
 use crate::gossip::Gossip;
 use crate::membership::Membership;
 use crate::policy::agree::SETTLE;
+use crate::policy::spec::PolicySpec;
 use crate::pose_log::PoseLog;
 use crate::radio::Radio;
-use crate::spec::PolicySpec;
 use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;
 use surveil_world::comms::CommsSpec;
@@ -86,7 +86,7 @@ impl Agent {
             seed: cfg.seed,
             trial: cfg.trial,
             fleet: cfg.fleet.clone(),
-            weights: cfg
+            priorities: cfg
                 .priorities
                 .as_ref()
                 .filter(|p| !p.is_empty())

@@ -101,11 +101,25 @@ pub struct BuildArgs {
     pub fleet: Option<Fleet>,
     /// Per-cell priority weights by cell id (`surveil_world::priority`);
     /// `None`: every cell weighs 1.
-    pub weights: Option<Weights>,
+    pub priorities: Option<CellWeights>,
 }
 
-/// Per-cell priority weights, shared by a policy and its agent.
-pub type Weights = std::sync::Arc<[f64]>;
+impl BuildArgs {
+    /// The target weight this UAV flies: see [`w0_for`].
+    pub fn w0(&self, given: Option<f64>) -> f64 {
+        w0_for(given, self.fleet.as_ref(), self.uav, self.speed)
+    }
+
+    /// `V/V_i`, what a weight written at the scenario's speed is
+    /// multiplied by for this UAV ([`Fleet::own_scale`]; 1 without a
+    /// fleet).
+    pub fn own_scale(&self) -> f64 {
+        self.fleet.as_ref().map_or(1.0, |f| f.own_scale(self.uav))
+    }
+}
+
+/// Per-cell priority weights by cell id, shared by a policy and its agent.
+pub type CellWeights = std::sync::Arc<[f64]>;
 
 /// The speeds of a heterogeneous fleet, as every agent is told them.
 ///
@@ -140,6 +154,18 @@ impl Fleet {
 /// The speed of `uav` under an optional fleet.
 pub fn speed_of(fleet: Option<&Fleet>, uav: UavId, fallback: f64) -> f64 {
     fleet.map_or(fallback, |f| f.speed(uav, fallback))
+}
+
+/// The target weight UAV `uav` flies at its own speed `speed`: a written
+/// `w0`, given in ticks per unit distance at the scenario's speed, scaled
+/// to the UAV's own ([`Fleet::own_scale`]); else the default for its own
+/// speed ([`default_w0`]). Every policy that weighs distance against age
+/// takes its `w0` from here.
+pub fn w0_for(given: Option<f64>, fleet: Option<&Fleet>, uav: UavId, speed: f64) -> f64 {
+    match given {
+        Some(w) => w * fleet.map_or(1.0, |f| f.own_scale(uav)),
+        None => default_w0(speed),
+    }
 }
 
 /// The paper's target weight `w0 = −1/V` ticks per unit distance: from

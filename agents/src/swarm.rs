@@ -5,7 +5,7 @@
 //! inline mode is the real one; this keeps the policy tests free of it.
 
 use crate::agent::{Agent, AgentConfig};
-use crate::spec::PolicySpec;
+use crate::policy::spec::PolicySpec;
 use surveil_world::comms::CommsSpec;
 use surveil_world::messages::{Answer, PeerUpdate, UavId};
 use surveil_world::{AgeMap, Grid, Pose, Tick, World, WorldConfig};

@@ -6,7 +6,7 @@
 //! off too (`relay = false`, `detector = "timeout"`) and must then fail.
 
 use std::sync::Arc;
-use surveil_agents::{Agent, AgentConfig, PolicySpec};
+use surveil_agents::{Agent, AgentConfig};
 use surveil_world::comms::{CommsSpec, Detector, LossModel, Partition};
 use surveil_world::messages::{PeerUpdate, Report, TickMsg, UavId};
 use surveil_world::{AgeMap, Grid, Point, Pose, Tick};
@@ -29,11 +29,11 @@ impl Net {
                     grid,
                     r_sensor: 0.05,
                     speed: 0.1,
-                    policy: PolicySpec::Target {
+                    policy: surveil_agents::PolicySpec::new(surveil_agents::policy::TargetSpec {
                         w0: None,
                         distance: Default::default(),
                         search: Default::default(),
-                    },
+                    }),
                     initial: AgeMap::for_grid(&grid),
                     seed: 5,
                     trial: 0,

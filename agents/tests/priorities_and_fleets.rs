@@ -2,8 +2,8 @@
 //! distances in time: each test fails when its policy ignores them.
 
 use surveil_agents::PolicySpec;
-use surveil_agents::decide::{BuildArgs, Context, Fleet, Weights};
-use surveil_agents::policy::sd::SdSettings;
+use surveil_agents::decide::{BuildArgs, CellWeights, Context, Fleet};
+use surveil_agents::policy::sd::SdSpec;
 use surveil_agents::policy::sd::estimate::SdObjective;
 use surveil_world::messages::UavId;
 use surveil_world::rng::{Purpose, stream};
@@ -11,7 +11,7 @@ use surveil_world::{AgeMap, Grid, Point, Pose};
 
 const NOW: i64 = 1000;
 
-fn args(weights: Option<Weights>, fleet: Option<Fleet>, speed: f64) -> BuildArgs {
+fn args(priorities: Option<CellWeights>, fleet: Option<Fleet>, speed: f64) -> BuildArgs {
     BuildArgs {
         uav: 0,
         speed,
@@ -19,7 +19,7 @@ fn args(weights: Option<Weights>, fleet: Option<Fleet>, speed: f64) -> BuildArgs
         seed: 0,
         trial: 0,
         fleet,
-        weights,
+        priorities,
     }
 }
 
@@ -35,7 +35,7 @@ fn choice(spec: &PolicySpec, weighted: bool) -> u32 {
     let map = AgeMap::on_grid(&grid, seen);
     let mut w = vec![1.0; 10];
     w[2] = 4.0;
-    let weights: Option<Weights> = weighted.then(|| w.into());
+    let weights: Option<CellWeights> = weighted.then(|| w.into());
     let mut policy = spec.build(args(weights, None, 1.0));
     let pose = Pose {
         pos: grid.centre(0),
@@ -59,19 +59,23 @@ fn choice(spec: &PolicySpec, weighted: bool) -> u32 {
 }
 
 fn specs() -> Vec<PolicySpec> {
-    let target = PolicySpec::Target {
+    let target = surveil_agents::PolicySpec::new(surveil_agents::policy::TargetSpec {
         w0: None,
         distance: Default::default(),
         search: Default::default(),
-    };
-    let mrp = PolicySpec::Mrp {
+    });
+    let mrp = surveil_agents::PolicySpec::new(surveil_agents::policy::MrpSpec {
         w0: None,
         w1: None,
         per_uav: vec![],
         distance: Default::default(),
         search: Default::default(),
-    };
-    vec![target, mrp, PolicySpec::Sd(SdSettings::default())]
+    });
+    vec![
+        target,
+        mrp,
+        surveil_agents::PolicySpec::new(SdSpec::default()),
+    ]
 }
 
 #[test]
@@ -97,13 +101,13 @@ fn mrp_measures_the_nearest_peer_in_time() {
     seen[5] = NOW - 60;
     seen[2] = NOW - 40;
     let map = AgeMap::on_grid(&grid, seen);
-    let spec = PolicySpec::Mrp {
+    let spec = surveil_agents::PolicySpec::new(surveil_agents::policy::MrpSpec {
         w0: Some(-1.0),
         w1: Some(1.0),
         per_uav: vec![],
         distance: Default::default(),
         search: Default::default(),
-    };
+    });
     let decide = |peer_speed: f64| {
         let fleet = Fleet {
             speeds: vec![1.0, peer_speed],
@@ -147,14 +151,14 @@ fn a_faster_uav_gets_a_larger_sd_rectangle() {
     use surveil_agents::optimize::pcga::GaConfig;
     use surveil_agents::policy::sd::plan_fleet;
     let grid = Grid::new(20, 10, 1.0);
-    let settings = SdSettings {
+    let settings = SdSpec {
         objective: SdObjective::Analytic,
         ga: GaConfig {
             population: 16,
             generations: 12,
             ..GaConfig::default()
         },
-        ..SdSettings::default()
+        ..SdSpec::default()
     };
     let uavs: Vec<(UavId, Pose)> = [(0, 2.5), (1, 17.5)]
         .map(|(u, x)| {

@@ -9,7 +9,6 @@
 //! independently of the rule, its choice must never have a higher peak of
 //! the max-age curve than the other (the paper's `M_left`, `M_right`).
 
-use surveil_agents::PolicySpec;
 use surveil_agents::decide::{BuildArgs, Context};
 use surveil_agents::distance::DistanceSpec;
 use surveil_world::rng::{Purpose, stream};
@@ -56,11 +55,11 @@ fn policy_choice(x: f64, v: f64, t1: i64, t2: i64, heading: f64) -> Side {
     let grid = Grid::new(2, 1, 1.0);
     let now = 1000;
     let map = AgeMap::from_last_seen(vec![now - t1, now - t2]);
-    let spec = PolicySpec::Target {
+    let spec = surveil_agents::PolicySpec::new(surveil_agents::policy::TargetSpec {
         w0: None,
         distance: DistanceSpec::Euclidean,
         search: Default::default(),
-    };
+    });
     let mut policy = spec.build(BuildArgs {
         uav: 0,
         speed: v,
@@ -68,7 +67,7 @@ fn policy_choice(x: f64, v: f64, t1: i64, t2: i64, heading: f64) -> Side {
         seed: 0,
         trial: 0,
         fleet: None,
-        weights: None,
+        priorities: None,
     });
     let ctx = Context {
         grid: &grid,

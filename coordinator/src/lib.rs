@@ -4,6 +4,7 @@
 
 pub mod bench;
 pub mod catalog;
+pub mod cli;
 pub mod env;
 pub mod experiment;
 pub mod limits;

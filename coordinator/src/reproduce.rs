@@ -171,10 +171,7 @@ pub fn retune(name: &str, progress: bool) -> anyhow::Result<Scenario> {
                 .iter_mut()
                 .filter(|sv| sv.name.as_deref() == Some(t.variant.as_str()))
             {
-                sv.policy = sv
-                    .policy
-                    .with_weights(&w.weights)
-                    .map_err(anyhow::Error::msg)?;
+                sv.policy = w.apply(&sv.policy).map_err(|m| anyhow::anyhow!("{m}"))?;
             }
         }
         let new = tune_scenario(&start, name, &opts)?;

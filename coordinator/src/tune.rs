@@ -19,7 +19,7 @@ use crate::scenario::{ResolvedVariant, Scenario};
 use crate::weights::{Tuning, WeightsFile};
 use rayon::prelude::*;
 use surveil_agents::optimize::isis::{IsisConfig, IsisResult, minimise};
-use surveil_agents::{Layout, Weights};
+use surveil_agents::{PolicySpec, TuneEnv};
 
 /// Mean worst age of the trials `trials`, each built by `build(params, t)`.
 pub fn mean_worst_age<F>(build: &F, params: &[f64], trials: std::ops::Range<u64>) -> f64
@@ -96,7 +96,7 @@ pub enum TuneError {
     #[error("no variant named {0:?} (variants: {1})")]
     NoSuchVariant(String, String),
     /// The variant's policy has no weights to tune.
-    #[error("variant {0:?} uses policy {1:?}, which has no tunable weights (target and mrp do)")]
+    #[error("variant {0:?} uses policy {1:?}, which has no tunable parameters")]
     NotTunable(String, String),
 }
 
@@ -119,27 +119,19 @@ pub fn tune_scenario(sc: &Scenario, name: &str, opts: &TuneOptions) -> anyhow::R
             .ok_or_else(|| TuneError::NoSuchVariant(n.clone(), names))?,
         None => &variants[0],
     };
-    let speed = sc.uav.speed;
-    let current = variant
+    let env = TuneEnv::new(sc.uav.speed, sc.uav.count as usize, opts.per_uav);
+    let tunable = variant
         .policy
-        .weights(speed, sc.uav.count as usize)
-        .ok_or_else(|| TuneError::NotTunable(variant.name.clone(), variant.policy.name()))?;
-    let layout = if opts.per_uav {
-        Layout::PerUav
-    } else {
-        Layout::Shared
-    };
-    let with = |w: &Weights| ResolvedVariant {
-        policy: variant
-            .policy
-            .with_weights(w)
-            .expect("weights fit the policy they came from"),
+        .tunable(&env)
+        .ok_or_else(|| TuneError::NotTunable(variant.name.clone(), variant.policy.label()))?;
+    let with = |policy: PolicySpec| ResolvedVariant {
+        policy,
         ..variant.clone()
     };
     let seed = sc.seed;
     let build = |x: &[f64], trial: u64| {
         sc.trial(
-            &with(&current.from_params(x, speed)),
+            &with(variant.policy.tuned(x, &env)),
             seed,
             TUNING_TRIAL_OFFSET + trial,
         )
@@ -158,38 +150,40 @@ pub fn tune_scenario(sc: &Scenario, name: &str, opts: &TuneOptions) -> anyhow::R
     let result = tune(
         build,
         opts.trials,
-        &current.bounds(layout),
-        Some(&current.params(speed, layout)),
+        &tunable.bounds,
+        Some(&tunable.start),
         &cfg,
         opts.seed,
         &|g| bar.set_position(g),
     );
     bar.finish_and_clear();
-    let tuned = current.from_params(&result.best, speed);
-    let check = |w: &Weights| {
-        let v = with(w);
+    let tuned = variant.policy.tuned(&result.best, &env);
+    let check = |policy: &PolicySpec| {
+        let v = with(policy.clone());
         mean_worst_age(
             &|_: &[f64], t| sc.trial(&v, seed, t),
             &[],
             0..sc.trials as u64,
         )
     };
-    Ok(WeightsFile {
-        tuning: Some(Tuning {
-            scenario: name.to_owned(),
-            variant: variant.name.clone(),
-            trials_per_evaluation: opts.trials,
-            generations: opts.generations,
-            population: opts.population,
-            isis_seed: opts.seed,
-            per_uav: opts.per_uav,
-            evaluations: result.evaluations,
-            check_trials: sc.trials,
-            tuned_worst_age: check(&tuned),
-            analytic_worst_age: check(&current.analytic(speed)),
-        }),
-        weights: tuned,
-    })
+    let reference = variant
+        .policy
+        .reference()
+        .unwrap_or_else(|| variant.policy.clone());
+    let tuning = Tuning {
+        scenario: name.to_owned(),
+        variant: variant.name.clone(),
+        trials_per_evaluation: opts.trials,
+        generations: opts.generations,
+        population: opts.population,
+        isis_seed: opts.seed,
+        per_uav: opts.per_uav,
+        evaluations: result.evaluations,
+        check_trials: sc.trials,
+        tuned_worst_age: check(&tuned),
+        analytic_worst_age: check(&reference),
+    };
+    Ok(WeightsFile::of(&tuned, Some(tuning)))
 }
 
 #[cfg(test)]
@@ -204,11 +198,11 @@ mod tests {
 
     fn build(x: &[f64], t: u64) -> TrialSetup {
         let sc = tiny();
-        let policy = surveil_agents::PolicySpec::Target {
+        let policy = surveil_agents::PolicySpec::new(surveil_agents::policy::TargetSpec {
             w0: Some(x[0]),
             distance: Default::default(),
             search: Default::default(),
-        };
+        });
         sc.trial(&sc.variant_with("t", &policy), sc.seed, t)
     }
 
@@ -263,6 +257,6 @@ mod tests {
             progress: false,
         };
         let e = tune_scenario(&sc, "r", &opts).unwrap_err();
-        assert!(e.to_string().contains("no tunable weights"), "{e}");
+        assert!(e.to_string().contains("no tunable parameters"), "{e}");
     }
 }

@@ -127,7 +127,7 @@ fn space_decomposition_replans_at_the_detection_tick_identically_in_every_mode()
         kind: FailureKind::Crash,
     };
     let mut s = setup(3, 300, vec![crash]);
-    s.policy = surveil_agents::PolicySpec::Sd(Default::default());
+    s.policy = surveil_agents::PolicySpec::new(surveil_agents::policy::SdSpec::default());
     let i = inline::run_trial(&s);
     assert_eq!(i.events.failures.len(), 1);
     let by: Vec<_> = i.events.failures[0]
@@ -169,7 +169,7 @@ fn cyclic_respaces_identically_in_every_mode() {
         kind: FailureKind::Crash,
     };
     let mut s = setup(3, 300, vec![crash]);
-    s.policy = surveil_agents::PolicySpec::Cyclic(Default::default());
+    s.policy = surveil_agents::PolicySpec::new(surveil_agents::policy::CyclicSpec::default());
     let i = inline::run_trial(&s);
     assert_eq!(i.events.failures.len(), 1);
     assert_eq!(i.events.plan_agreement.disagreeing_ticks, 0);
@@ -193,7 +193,7 @@ fn cyclic_survivors_respace_evenly_after_a_crash() {
         kind: FailureKind::Crash,
     };
     let mut s = setup(3, 700, vec![crash]);
-    s.policy = surveil_agents::PolicySpec::Cyclic(Default::default());
+    s.policy = surveil_agents::PolicySpec::new(surveil_agents::policy::CyclicSpec::default());
     let o = inline::run_trial(&s);
     let worst = |from: usize, to: usize| o.series.max_age[from..to].iter().copied().max().unwrap();
     let before = worst(60, 120);
@@ -212,11 +212,11 @@ fn cyclic_survivors_respace_evenly_after_a_crash() {
 /// cells waiting longer.
 #[test]
 fn sd_with_rectangle_tours_keeps_every_cell_within_the_longest_tour() {
-    use surveil_agents::policy::sd::{SdSettings, inside::Inside};
+    use surveil_agents::policy::sd::{SdSpec, inside::Inside};
     let s = setup(3, 700, vec![]);
     let run = |inside| {
         let mut s = s.clone();
-        s.policy = surveil_agents::PolicySpec::Sd(SdSettings {
+        s.policy = surveil_agents::PolicySpec::new(SdSpec {
             inside,
             ..Default::default()
         });

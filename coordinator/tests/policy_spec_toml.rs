@@ -2,15 +2,16 @@
 //! with defaults for what is left out and errors for unknown fields.
 
 use surveil_agents::PolicySpec;
+use surveil_agents::policy::MrpSpec;
 use surveil_agents::policy::mrp::MrpWeights;
-use surveil_agents::policy::sd::SdSettings;
+use surveil_agents::policy::sd::SdSpec;
 use surveil_agents::policy::sd::estimate::SdObjective;
 
 #[test]
 fn sd_with_no_fields_takes_the_defaults() {
     let s: PolicySpec = toml::from_str(r#"policy = "sd""#).unwrap();
-    assert_eq!(s, PolicySpec::Sd(SdSettings::default()));
-    assert_eq!(s.name(), "sd");
+    assert_eq!(s, surveil_agents::PolicySpec::new(SdSpec::default()));
+    assert_eq!(s.label(), "sd");
 }
 
 #[test]
@@ -19,13 +20,11 @@ fn sd_fields_override_the_defaults() {
         "policy = \"sd\"\nobjective = \"simulated\"\nsim_cycles = 3\n[ga]\npopulation = 10\n",
     )
     .unwrap();
-    let PolicySpec::Sd(set) = s else {
-        panic!("not sd: {s:?}")
-    };
+    let set = s.get::<SdSpec>().expect("sd");
     assert_eq!(set.objective, SdObjective::Simulated);
     assert_eq!(set.sim_cycles, 3);
     assert_eq!(set.ga.population, 10);
-    assert_eq!(set.ga.generations, SdSettings::default().ga.generations);
+    assert_eq!(set.ga.generations, SdSpec::default().ga.generations);
 }
 
 #[test]
@@ -33,9 +32,15 @@ fn mrp_weights_per_uav_and_shared() {
     let s: PolicySpec =
         toml::from_str("policy = \"mrp\"\nw1 = 5.0\nper_uav = [{ w0 = -1.0, w1 = 2.0 }]\n")
             .unwrap();
-    assert_eq!(s.name(), "mrp");
-    assert_eq!(s.mrp_weights(0, 0.04), MrpWeights { w0: -1.0, w1: 2.0 });
-    assert_eq!(s.mrp_weights(3, 0.04), MrpWeights { w0: -25.0, w1: 5.0 });
+    assert_eq!(s.label(), "mrp");
+    assert_eq!(
+        s.get::<MrpSpec>().unwrap().weights_of(0, 0.04),
+        MrpWeights { w0: -1.0, w1: 2.0 }
+    );
+    assert_eq!(
+        s.get::<MrpSpec>().unwrap().weights_of(3, 0.04),
+        MrpWeights { w0: -25.0, w1: 5.0 }
+    );
 }
 
 #[test]

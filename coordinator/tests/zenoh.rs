@@ -105,7 +105,7 @@ fn sd_with_a_crash() -> TrialSetup {
         kind: FailureKind::Crash,
     };
     let mut s = setup(3, 300, vec![crash]);
-    s.policy = surveil_agents::PolicySpec::Sd(Default::default());
+    s.policy = surveil_agents::PolicySpec::new(surveil_agents::policy::SdSpec::default());
     s
 }
 

@@ -5,6 +5,8 @@
 
 pub mod dubins;
 pub mod euclidean;
+pub mod flyable_bound;
+pub mod span;
 
 use serde::{Deserialize, Serialize};
 use surveil_world::{Point, Pose};
@@ -41,7 +43,7 @@ pub trait Metric: Copy {
     fn upper(&self, straight: f64) -> f64;
     /// At least `dist(from, q)` for every point `q` of `span`, at most
     /// `upper` of its farthest point in a line.
-    fn upper_over(&self, from: &Pose, span: &crate::search::Span) -> f64 {
+    fn upper_over(&self, from: &Pose, span: &span::Span) -> f64 {
         self.upper(span.max_dist(from.pos))
     }
     /// What [`Metric::dist`] needs of a pose, computed once for many
@@ -99,10 +101,10 @@ impl Metric for Flyable {
         (straight + (std::f64::consts::TAU + 1.0) * self.radius) * (1.0 + 1e-9) + 1e-9
     }
     /// From the turn circles' place relative to the box
-    /// ([`crate::search::flyable`]).
-    fn upper_over(&self, from: &Pose, span: &crate::search::Span) -> f64 {
+    /// ([`crate::distance::flyable_bound`]).
+    fn upper_over(&self, from: &Pose, span: &span::Span) -> f64 {
         let generic = self.upper(span.max_dist(from.pos));
-        crate::search::flyable::upper_over(from, span, self.radius, generic)
+        flyable_bound::upper_over(from, span, self.radius, generic)
     }
     type Prepared = surveil_world::dubins::Prepared;
     fn prepare(&self, from: &Pose) -> Self::Prepared {

@@ -37,10 +37,41 @@
 //! heading change toward the first cell wins, then the lower cell id (the
 //! paper's tie-break). The worst case settles `O(20^h)` labels.
 
-use crate::decide::{Best, Context, Policy, heading_change};
+use super::def::PolicyDef;
+use crate::decide::{Best, BuildArgs, Context, Policy, heading_change};
+use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use surveil_world::{CellId, Point};
+
+/// Longest planning horizon: the search settles up to `20^h` labels per
+/// tick, 160 000 at 4 (the paper stops at 3); 5 would be 3.2 million.
+pub const MAX_HORIZON: u32 = 4;
+
+/// `policy = "planning"`: the longest path of `horizon` moves through the
+/// 20-neighbour cell graph; results name it `planning-h<horizon>`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanningSpec {
+    /// Moves looked ahead, 1 to [`MAX_HORIZON`]; the paper uses 1–3.
+    pub horizon: u32,
+}
+
+impl PolicyDef for PlanningSpec {
+    const NAME: &'static str = "planning";
+
+    fn label(&self) -> String {
+        format!("planning-h{}", self.horizon)
+    }
+
+    fn check(&self) -> surveil_world::check::Checked {
+        surveil_world::check::int_in("horizon", self.horizon, 1, MAX_HORIZON)
+    }
+
+    fn build(&self, _args: BuildArgs) -> Box<dyn Policy> {
+        Box::new(PlanningPolicy::new(self.horizon as usize))
+    }
+}
 
 /// Squared reach of one move, in cell sides (see the module doc).
 const REACH2: i32 = 5;

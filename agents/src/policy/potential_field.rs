@@ -21,28 +21,96 @@
 //! cells under the footprint have age 0 at decision time and add nothing.
 //! A zero output keeps the heading (see [`crate::policy::sum_of_value::step_along`]).
 
+use super::def::{MAX_WEIGHT, PolicyDef, Tunable, TuneEnv};
 use super::sum_of_value::step_along;
-use crate::decide::{Context, Policy};
+use crate::decide::{BuildArgs, Context, Policy};
+use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2};
 use surveil_world::Point;
+use surveil_world::check::{Checked, finite};
 use surveil_world::geometry::wrap_angle;
 
-/// Rows: (forward, left) output; columns: sensors
-/// (front-left, back-left, back-right, front-right).
-pub type Weights = [[f64; 4]; 2];
+/// The linear map from sensors to a direction of flight. Rows: (forward,
+/// left) output; columns: sensors (front-left, back-left, back-right,
+/// front-right).
+pub type Gains = [[f64; 4]; 2];
 
-/// The default weights: each sensor pulls along the bisector of its
+/// The default gains: each sensor pulls along the bisector of its
 /// quadrant with unit gain, so the output is the plain attraction of a
 /// potential field sampled by four sensors. This is the untuned baseline;
-/// tuned weights come from the ISIS example in the coordinator crate.
-pub const DEFAULT_WEIGHTS: Weights = [
+/// tuned gains come from `surveil tune` ([`PotentialFieldSpec::tunable`]).
+pub const DEFAULT_GAINS: Gains = [
     [FRAC_1_SQRT_2, -FRAC_1_SQRT_2, -FRAC_1_SQRT_2, FRAC_1_SQRT_2],
     [FRAC_1_SQRT_2, FRAC_1_SQRT_2, -FRAC_1_SQRT_2, -FRAC_1_SQRT_2],
 ];
 
-/// The serde default for [`crate::PolicySpec::PotentialField`].
-pub fn default_weights() -> Weights {
-    DEFAULT_WEIGHTS
+fn default_gains() -> Gains {
+    DEFAULT_GAINS
+}
+
+/// `policy = "potential-field"`: four body-frame quadrant sensors
+/// (`Σ age/d²`) mapped linearly to a direction of flight.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PotentialFieldSpec {
+    /// The map's gains, written `weights` in scenario files; default:
+    /// each quadrant pulls along its bisector ([`DEFAULT_GAINS`]).
+    #[serde(default = "default_gains")]
+    pub weights: Gains,
+}
+
+impl Default for PotentialFieldSpec {
+    fn default() -> Self {
+        Self {
+            weights: DEFAULT_GAINS,
+        }
+    }
+}
+
+impl PolicyDef for PotentialFieldSpec {
+    const NAME: &'static str = "potential-field";
+
+    fn check(&self) -> Checked {
+        for (r, row) in self.weights.iter().enumerate() {
+            for (c, &w) in row.iter().enumerate() {
+                finite(&format!("weights[{r}][{c}]"), w, MAX_WEIGHT)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn build(&self, _args: BuildArgs) -> Box<dyn Policy> {
+        Box::new(PotentialFieldPolicy::new(self.weights))
+    }
+
+    /// The eight gains in `[−1, 1]`: the policy only uses the direction
+    /// of its output, so gains are defined up to a positive factor and
+    /// the box merely fixes the scale.
+    fn tunable(&self, _env: &TuneEnv) -> Option<Tunable> {
+        let names = (0..2)
+            .flat_map(|r| (0..4).map(move |c| format!("weights[{r}][{c}]")))
+            .collect();
+        Some(Tunable {
+            names,
+            start: self.weights.iter().flatten().copied().collect(),
+            bounds: vec![(-1.0, 1.0); 8],
+        })
+    }
+
+    fn tuned(&self, x: &[f64], _env: &TuneEnv) -> Self {
+        PotentialFieldSpec {
+            weights: [[x[0], x[1], x[2], x[3]], [x[4], x[5], x[6], x[7]]],
+        }
+    }
+
+    /// The default gains (pure attraction).
+    fn reference(&self) -> Option<Self> {
+        Some(Self::default())
+    }
+
+    fn tuned_fields() -> &'static [&'static str] {
+        &["weights"]
+    }
 }
 
 /// Distances below this are "under the UAV": no bearing exists.
@@ -50,12 +118,12 @@ const MIN_DIST: f64 = 1e-12;
 
 /// The potential-field policy for one UAV.
 pub struct PotentialFieldPolicy {
-    weights: Weights,
+    gains: Gains,
 }
 
 impl PotentialFieldPolicy {
-    pub fn new(weights: Weights) -> Self {
-        Self { weights }
+    pub fn new(gains: Gains) -> Self {
+        Self { gains }
     }
 
     /// The four sensor readings (front-left, back-left, back-right,
@@ -86,7 +154,7 @@ impl PotentialFieldPolicy {
     pub fn direction(&self, ctx: &Context) -> (f64, f64) {
         let s = Self::sensors(ctx);
         let dot = |row: &[f64; 4]| row.iter().zip(&s).map(|(w, x)| w * x).sum::<f64>();
-        let (fwd, left) = (dot(&self.weights[0]), dot(&self.weights[1]));
+        let (fwd, left) = (dot(&self.gains[0]), dot(&self.gains[1]));
         let (c, sn) = (ctx.pose.heading.cos(), ctx.pose.heading.sin());
         (fwd * c - left * sn, fwd * sn + left * c)
     }
@@ -140,12 +208,12 @@ mod tests {
         assert!((s[1] - 40.0 / 2.0).abs() < 1e-12);
         assert_eq!(s[2], 0.0);
         assert_eq!(s[3], 0.0);
-        let to = PotentialFieldPolicy::new(DEFAULT_WEIGHTS).decide(&c);
+        let to = PotentialFieldPolicy::new(DEFAULT_GAINS).decide(&c);
         let want = Point::new(1.5 - 0.1 * FRAC_1_SQRT_2, 1.5 - 0.1 * FRAC_1_SQRT_2);
         assert!(to.dist(want) < 1e-12, "{to:?}");
     }
 
-    /// Weights that only look ahead fly straight on, whatever is behind.
+    /// Gains that only look ahead fly straight on, whatever is behind.
     #[test]
     fn a_forward_only_map_ignores_cells_behind() {
         let g = Grid::new(3, 3, 1.0);

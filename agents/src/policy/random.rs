@@ -11,10 +11,25 @@
 //! uniform distribution over the area invariant, so the random walk is not
 //! handicapped by the boundary rule.
 
-use crate::decide::{Context, Policy};
+use super::def::PolicyDef;
+use crate::decide::{BuildArgs, Context, Policy};
 use rand_chacha::ChaCha8Rng;
 use surveil_world::Point;
 use surveil_world::rng::uniform;
+
+/// `policy = "random"`: nothing to set. A struct with braces, so that
+/// `deny_unknown_fields` refuses a misspelt field.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomSpec {}
+
+impl PolicyDef for RandomSpec {
+    const NAME: &'static str = "random";
+
+    fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
+        Box::new(RandomPolicy::new(args.rng))
+    }
+}
 
 /// The random policy for one UAV.
 pub struct RandomPolicy {

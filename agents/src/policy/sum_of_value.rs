@@ -20,9 +20,43 @@
 //! clamped into the area, so a UAV facing a wall slides along it and one
 //! facing out of a corner waits there until some cell gains value.
 
-use crate::decide::{Context, Policy};
-use crate::distance::Distance;
+use super::def::{PolicyDef, check_weight};
+use crate::decide::{BuildArgs, Context, Policy};
+use crate::distance::{Distance, DistanceSpec};
+use serde::{Deserialize, Serialize};
+use surveil_world::check::Checked;
 use surveil_world::{Point, Pose};
+
+/// `policy = "sum-of-value"`: fly one step along
+/// `Σ_j (V_j / d_j)·unit(c_j - p)` with the target policy's `V_j`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SumOfValueSpec {
+    /// Ticks per unit distance; `None` means [`crate::decide::default_w0`],
+    /// the value the target policy uses, so the two differ only in how
+    /// they combine the cells.
+    #[serde(default)]
+    pub w0: Option<f64>,
+    #[serde(default)]
+    pub distance: DistanceSpec,
+}
+
+impl PolicyDef for SumOfValueSpec {
+    const NAME: &'static str = "sum-of-value";
+
+    fn check(&self) -> Checked {
+        check_weight("w0", self.w0)?;
+        self.distance.check().map_err(|e| e.within("distance"))
+    }
+
+    fn resolve(&mut self, turn_radius: Option<f64>) {
+        self.distance = self.distance.clone().with_turn_radius(turn_radius);
+    }
+
+    fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
+        Box::new(SumOfValuePolicy::new(args.w0(self.w0), self.distance.build()))
+    }
+}
 
 /// Distances below this are "under the UAV": no bearing exists.
 const MIN_DIST: f64 = 1e-12;
@@ -35,7 +69,7 @@ pub struct SumOfValuePolicy {
 
 impl SumOfValuePolicy {
     /// `w0` in ticks per unit distance (the paper's `-1/V` by default, see
-    /// [`crate::PolicySpec::SumOfValue`]); `distance` weighs the value.
+    /// [`SumOfValueSpec`]); `distance` weighs the value.
     /// The vector direction is always the straight line to the cell.
     pub fn new(w0: f64, distance: Box<dyn Distance>) -> Self {
         Self { w0, distance }

@@ -33,12 +33,12 @@
 //! constructed maps) the search declines and the caller scans.
 
 pub mod engine;
-pub mod flyable;
 pub mod geom;
 pub mod peers;
 
+pub use crate::distance::span::Span;
 pub use engine::Scratch;
-pub use geom::{CellBox, Span};
+pub use geom::CellBox;
 
 use serde::{Deserialize, Serialize};
 use surveil_world::{AgeMap, Grid, Pose, Tick};

@@ -8,7 +8,7 @@
 //! buckets a box covers; a peer in ring `r ≥ 1` is at least `(r − 1)`
 //! bucket sides from the box, which is when a ring search may stop.
 
-use super::geom::Span;
+use crate::distance::span::Span;
 use surveil_world::Point;
 
 /// Up to this many peers, queries visit every peer in one pass instead of

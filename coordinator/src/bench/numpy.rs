@@ -39,7 +39,11 @@ pub fn run_script(script: &PathBuf, work: &Work) -> anyhow::Result<NumpyRun> {
         .map(|p| [p.pos.x, p.pos.y, p.heading])
         .collect();
     let v = &sc.variants()[0];
-    let w = v.policy.mrp_weights(0, sc.uav.speed);
+    let w = v
+        .policy
+        .get::<surveil_agents::policy::MrpSpec>()
+        .expect("the numpy works run MRP")
+        .weights_of(0, sc.uav.speed);
     let input = serde_json::json!({
         "side": work.side,
         "cell": sc.cell_side(),

@@ -188,8 +188,8 @@ impl Scenario {
     ) -> ResolvedVariant {
         let radius = motion.turn_radius(self.uav.speed);
         ResolvedVariant {
-            name: name.unwrap_or_else(|| policy.name()),
-            policy: policy.clone().with_turn_radius(radius),
+            name: name.unwrap_or_else(|| policy.label()),
+            policy: policy.clone().resolved(radius),
             motion: motion.clone(),
         }
     }

@@ -320,7 +320,7 @@ impl Scenario {
                 .check_motion(radius(motion))
                 .map_err(|e| e.within(&table))?;
             self.check_group_motions(&v.policy)?;
-            let name = v.name.clone().unwrap_or_else(|| v.policy.name());
+            let name = v.name.clone().unwrap_or_else(|| v.policy.label());
             check_name(&name).map_err(|e| e.within(&format!("{at}.name")))?;
             if names.contains(&name) {
                 return Err(FieldError::new(

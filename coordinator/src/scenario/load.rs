@@ -5,7 +5,7 @@
 
 use super::Scenario;
 use super::source::Source;
-use crate::weights::WeightsFile;
+use crate::weights::{Misfit, WeightsFile};
 use std::path::{Path, PathBuf};
 use surveil_world::check::FieldError;
 
@@ -124,19 +124,30 @@ impl Scenario {
             let (wpath, wtext) = read(&name).map_err(|e| bad(format!("cannot read: {e}")))?;
             let file: WeightsFile = from_toml(&wtext, &wpath)?;
             let invalid = |e: FieldError| ScenarioLoadError::invalid(&wpath, &wtext, e);
-            file.weights.check().map_err(invalid)?;
-            if let surveil_agents::Weights::Mrp { per_uav } = &file.weights
-                && per_uav.len() != uavs
-            {
-                return Err(invalid(FieldError::new(
-                    "per_uav",
-                    format!("{} pairs", per_uav.len()),
-                    format!("must hold one pair per UAV of the scenario ({uavs})"),
-                )));
-            }
-            v.policy = v.policy.with_weights(&file.weights).map_err(bad)?;
+            let policy = file.apply(&v.policy).map_err(|m| match m {
+                Misfit::Policy { file, variant } => bad(format!(
+                    "weights for policy {file:?} do not fit policy {variant:?}"
+                )),
+                Misfit::Field { field, reason } => {
+                    invalid(FieldError::new(&field, field_value(&file, &field), reason))
+                }
+            })?;
+            policy.check().map_err(invalid)?;
+            policy.check_tuned(uavs).map_err(invalid)?;
+            v.policy = policy;
         }
         Ok(())
+    }
+}
+
+/// The value a weights file gives `field` (its first segment), as an
+/// error shows it.
+fn field_value(file: &WeightsFile, field: &str) -> String {
+    let top = field.split(['.', '[']).next().unwrap_or(field);
+    match file.fields.get(top) {
+        Some(serde_value::Value::F64(x)) => surveil_world::check::num(*x),
+        Some(serde_value::Value::Seq(s)) => format!("{} entries", s.len()),
+        Some(_) | None => "(a table)".into(),
     }
 }
 
@@ -146,26 +157,42 @@ pub fn from_toml<T: serde::de::DeserializeOwned>(
     text: &str,
     path: &Path,
 ) -> Result<T, ScenarioLoadError> {
-    let error = |e: &toml::de::Error, field: String| {
+    // `line`: where the field is written, when the span only gives its
+    // table (a policy's own fields).
+    let error = |e: &toml::de::Error, field: String, message: &str, line: Option<usize>| {
         let offset = e.span().map_or(0, |s| s.start);
-        let (line, column) = line_col(text, offset);
+        let (line, column) = match line {
+            Some(l) => (l, 1),
+            None => line_col(text, offset),
+        };
         ScenarioLoadError::Parse {
             path: path.to_owned(),
             line,
             column,
             field,
-            message: one_line(e.message()),
+            message: one_line(message),
         }
     };
-    let de = toml::Deserializer::parse(text).map_err(|e| error(&e, "(syntax)".into()))?;
+    let de = toml::Deserializer::parse(text)
+        .map_err(|e| error(&e, "(syntax)".into(), e.message(), None))?;
     serde_path_to_error::deserialize(de).map_err(|e| {
         let mut field = e.path().to_string();
         if field == "." {
             field.clear();
         }
         let inner = e.inner();
+        // A policy table's own error names where in the table it is.
+        let (at, message) = within(inner.message());
+        let nested = at.is_some();
+        if let Some(at) = at {
+            field = if field.is_empty() {
+                at
+            } else {
+                format!("{field}.{at}")
+            };
+        }
         // A missing field is reported at its table: name the field itself.
-        if let Some(missing) = missing_field(inner.message()) {
+        if let Some(missing) = missing_field(message) {
             field = if field.is_empty() {
                 missing
             } else {
@@ -175,8 +202,21 @@ pub fn from_toml<T: serde::de::DeserializeOwned>(
         if field.is_empty() {
             field = "(top level)".into();
         }
-        error(inner, field)
+        let line = nested.then(|| line_of(text, &field)).flatten();
+        error(inner, field, message, line)
     })
+}
+
+/// `("ga.population", "rest")` from a policy table's error
+/// `` at `ga.population`: rest `` (`surveil_agents::policy::registry::ParseError`).
+fn within(message: &str) -> (Option<String>, &str) {
+    let Some(rest) = message.strip_prefix("at `") else {
+        return (None, message);
+    };
+    match rest.split_once("`: ") {
+        Some((path, rest)) => (Some(path.to_owned()), rest),
+        None => (None, message),
+    }
 }
 
 /// `x` from serde's "missing field `x`".

@@ -130,7 +130,7 @@ fn ctx<'a>(
 fn a_peer_declared_failed_triggers_respacing() {
     let g = grid();
     let map = AgeMap::for_grid(&g);
-    let mut c = CyclicPolicy::new(0, CyclicSettings::default());
+    let mut c = CyclicPolicy::new(0, CyclicSpec::default());
     let me = starts()[0];
     let all: Vec<(UavId, Pose)> = (1..3).map(|i| (i, starts()[i as usize])).collect();
     c.decide(&ctx(&g, &map, 0, me, &[]));
@@ -155,7 +155,7 @@ fn on_the_slot_the_uav_follows_the_tour_step_by_step() {
     let g = grid();
     let tour = Tour::boustrophedon(&g);
     let map = AgeMap::for_grid(&g);
-    let mut c = CyclicPolicy::new(0, CyclicSettings::default());
+    let mut c = CyclicPolicy::new(0, CyclicSpec::default());
     let start = starts()[1];
     c.decide(&ctx(&g, &map, 0, start, &[]));
     let mut pose = start;
@@ -194,7 +194,7 @@ fn hashes_under_bursts(detector: surveil_world::comms::Detector) -> Vec<Vec<u64>
         },
         ..CommsSpec::default()
     };
-    let spec = crate::spec::PolicySpec::Cyclic(CyclicSettings::default());
+    let spec = crate::PolicySpec::new(CyclicSpec::default());
     let mut swarm = crate::swarm::Swarm::new(grid(), &starts(), &spec, &comms, 400);
     swarm
         .run()

@@ -8,7 +8,7 @@
 //! `w1 ≥ 0` by `w1` times the least, over peers, of their greatest
 //! distance to the box (straight-line, or for flyable distances each
 //! peer's bound over the box from its own pose and heading,
-//! [`crate::search::flyable`]); with `w1 < 0` by the least distance of
+//! [`crate::distance::flyable_bound`]); with `w1 < 0` by the least distance of
 //! any peer to the box.
 //!
 //! **The exact value.** A cell's nearest peer is among the peers whose

@@ -5,6 +5,7 @@
 //! rule).
 
 use super::*;
+use surveil_world::Tick;
 use surveil_world::comms::{Detector, LossModel, Partition};
 
 fn sd(replan: bool, agree: bool) -> PolicySpec {
@@ -12,15 +13,12 @@ fn sd(replan: bool, agree: bool) -> PolicySpec {
 }
 
 fn sd_with(replan: bool, agree: bool, reuse: bool) -> PolicySpec {
-    match spec() {
-        PolicySpec::Sd(s) => PolicySpec::Sd(SdSettings {
-            replan,
-            agree,
-            reuse,
-            ..s
-        }),
-        _ => unreachable!(),
-    }
+    PolicySpec::new(SdSpec {
+        replan,
+        agree,
+        reuse,
+        ..spec().get::<SdSpec>().unwrap().clone()
+    })
 }
 
 /// `(tick, agent, peers it declared)`.
@@ -158,11 +156,8 @@ fn lossy(rate: f64, relay: bool) -> CommsSpec {
 /// runs out (`1 + suspect_after`), and this fails.
 #[test]
 fn every_agent_plans_from_the_start_poses_under_loss() {
-    let ga = match spec() {
-        PolicySpec::Sd(s) => s.ga,
-        _ => unreachable!(),
-    };
-    let est = SdSettings::default().estimator(grid(), V, V / 2.0);
+    let ga = spec().get::<SdSpec>().unwrap().ga.clone();
+    let est = SdSpec::default().estimator(grid(), V, V / 2.0);
     let uavs: Vec<(UavId, Pose)> = (0..4).map(|i| (i, starts()[i as usize])).collect();
     let direct = plan(&est, &ga, &uavs, &mut rng::stream(42, 3, 0, Purpose::Plan)).hash();
     for (relay, soon) in [(true, true), (false, false)] {

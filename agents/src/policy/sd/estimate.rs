@@ -48,7 +48,7 @@ pub enum SdObjective {
     /// (Spearman 0.80–0.99 against 1.00) at about 1/10 000 of the cost,
     /// and the GA plans it yields were 2–9 % worse in the long run while
     /// planning in milliseconds instead of ~10 s per agent
-    /// (`coordinator/tests/sd_objective.rs`).
+    /// (`agents/examples/sd_objective.rs`).
     #[default]
     Analytic,
     /// A short single-UAV simulation inside the rectangle.

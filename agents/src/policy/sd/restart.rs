@@ -1,5 +1,5 @@
 //! When the in-rectangle policy forgets the ages an old plan left behind
-//! ([`super::SdSettings::restart_ages`]).
+//! ([`super::SdSpec::restart_ages`]).
 //!
 //! The in-rectangle target policy is reactive, and the cycle it settles
 //! into depends on the ages it starts from: from the uniform ages of a

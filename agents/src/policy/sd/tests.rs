@@ -2,7 +2,9 @@
 //! assignment sense and re-planning on membership change.
 
 use super::*;
-use crate::spec::PolicySpec;
+use crate::optimize::pcga::GaConfig;
+use crate::policy::spec::PolicySpec;
+use surveil_world::Tick;
 use crate::swarm::Swarm;
 use surveil_world::comms::CommsSpec;
 use surveil_world::{AgeMap, Grid};
@@ -24,13 +26,13 @@ fn starts() -> Vec<Pose> {
 }
 
 fn spec() -> PolicySpec {
-    PolicySpec::Sd(SdSettings {
+    crate::PolicySpec::new(SdSpec {
         ga: GaConfig {
             population: 12,
             generations: 8,
             ..GaConfig::default()
         },
-        ..SdSettings::default()
+        ..SdSpec::default()
     })
 }
 
@@ -53,11 +55,8 @@ fn independent_agents_agree_on_the_plan() {
         assert!(h[0] != 0 && h.iter().all(|&x| x == h[0]), "{h:?}");
     }
     // The plan is the one computed directly from the start poses.
-    let SdSettings { ga, .. } = match spec() {
-        PolicySpec::Sd(s) => s,
-        _ => unreachable!(),
-    };
-    let est = SdSettings::default().estimator(grid(), V, V / 2.0);
+    let SdSpec { ga, .. } = spec().get::<SdSpec>().unwrap().clone();
+    let est = SdSpec::default().estimator(grid(), V, V / 2.0);
     let uavs: Vec<(UavId, Pose)> = starts()
         .into_iter()
         .enumerate()
@@ -72,7 +71,7 @@ fn independent_agents_agree_on_the_plan() {
 
 #[test]
 fn plan_covers_the_grid_and_gives_every_uav_one_rectangle() {
-    let est = SdSettings::default().estimator(grid(), V, V / 2.0);
+    let est = SdSpec::default().estimator(grid(), V, V / 2.0);
     let uavs: Vec<(UavId, Pose)> = starts()
         .into_iter()
         .enumerate()
@@ -106,7 +105,7 @@ fn plan_covers_the_grid_and_gives_every_uav_one_rectangle() {
 #[test]
 fn each_uav_gets_the_part_it_is_in() {
     let g = Grid::new(10, 10, 1.0);
-    let est = SdSettings::default().estimator(g, 1.0, 0.5);
+    let est = SdSpec::default().estimator(g, 1.0, 0.5);
     let at = |x, y| Pose {
         pos: Point::new(x, y),
         heading: 0.0,
@@ -129,7 +128,7 @@ fn each_uav_gets_the_part_it_is_in() {
 fn a_membership_change_triggers_a_new_plan_over_the_believed_members() {
     let g = grid();
     let map = AgeMap::for_grid(&g);
-    let mut sd = SdPolicy::new(0, 7, 0, SdSettings::default());
+    let mut sd = SdPolicy::new(0, 7, 0, SdSpec::default());
     let me = starts()[0];
     let all: Vec<(UavId, Pose)> = (1..4).map(|i| (i, starts()[i as usize])).collect();
     let decide = |now: Tick, peers: &[(UavId, Pose)], changed: bool, sd: &mut SdPolicy| {
@@ -174,9 +173,9 @@ fn a_member_set_planned_before_costs_no_ga() {
     for (reuse, runs) in [(true, 2), (false, 3)] {
         let g = grid();
         let map = AgeMap::for_grid(&g);
-        let settings = SdSettings {
+        let settings = SdSpec {
             reuse,
-            ..SdSettings::default()
+            ..SdSpec::default()
         };
         let mut sd = SdPolicy::new(0, 7, 0, settings);
         let mut log = crate::pose_log::PoseLog::new(4, 8);

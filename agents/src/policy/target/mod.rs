@@ -15,17 +15,89 @@
 //! (exact by construction; a per-node maximum weight would let the search
 //! prune again and is not built yet).
 
-use crate::decide::{Best, Context, Policy, heading_change};
-use crate::distance::{Metric, Model};
+use super::def::{PolicyDef, Tunable, TuneEnv, check_weight};
+use crate::decide::{Best, BuildArgs, CellWeights, Context, Policy, heading_change};
+use crate::distance::{DistanceSpec, Metric, Model};
 use crate::search::{self, CellBox, Query, Scratch, SearchMode, Span, Valuation};
+use serde::{Deserialize, Serialize};
+use surveil_world::check::Checked;
 use surveil_world::{Grid, Point, Pose};
+
+/// `policy = "target"`: `V_j = max(T_j + w0·d_ij, 0)`, fly to the maximum.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TargetSpec {
+    /// Ticks per unit distance; `None` means [`crate::decide::default_w0`].
+    #[serde(default)]
+    pub w0: Option<f64>,
+    #[serde(default)]
+    pub distance: DistanceSpec,
+    /// How the best cell is found; the decisions do not depend on it.
+    #[serde(default, skip_serializing_if = "SearchMode::is_pruned")]
+    pub search: SearchMode,
+}
+
+impl PolicyDef for TargetSpec {
+    const NAME: &'static str = "target";
+
+    fn check(&self) -> Checked {
+        check_weight("w0", self.w0)?;
+        self.distance.check().map_err(|e| e.within("distance"))
+    }
+
+    fn resolve(&mut self, turn_radius: Option<f64>) {
+        self.distance = self.distance.clone().with_turn_radius(turn_radius);
+    }
+
+    fn set_search(&mut self, mode: SearchMode) {
+        self.search = mode;
+    }
+
+    fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
+        Box::new(
+            TargetPolicy::new(args.w0(self.w0), self.distance.model(), self.search)
+                .with_priorities(args.priorities),
+        )
+    }
+
+    /// `w0` in units of `1/V` (times the speed), so one box suits every
+    /// speed: `[−10, 0]`, never rewarding distance; the paper's value is
+    /// `−1` there.
+    fn tunable(&self, env: &TuneEnv) -> Option<Tunable> {
+        let w0 = self.w0.unwrap_or_else(|| crate::decide::default_w0(env.speed));
+        Some(Tunable {
+            names: vec!["w0".into()],
+            start: vec![w0 * env.speed],
+            bounds: vec![(-10.0, 0.0)],
+        })
+    }
+
+    fn tuned(&self, x: &[f64], env: &TuneEnv) -> Self {
+        TargetSpec {
+            w0: Some(x[0] / env.speed),
+            ..self.clone()
+        }
+    }
+
+    /// The paper's `w0 = −1/V`.
+    fn reference(&self) -> Option<Self> {
+        Some(TargetSpec {
+            w0: None,
+            ..self.clone()
+        })
+    }
+
+    fn tuned_fields() -> &'static [&'static str] {
+        &["w0"]
+    }
+}
 
 pub struct TargetPolicy {
     w0: f64,
     model: Model,
     search: SearchMode,
     scratch: Scratch,
-    weights: Option<crate::decide::Weights>,
+    priorities: Option<CellWeights>,
 }
 
 impl TargetPolicy {
@@ -35,20 +107,20 @@ impl TargetPolicy {
             model,
             search,
             scratch: Scratch::default(),
-            weights: None,
+            priorities: None,
         }
     }
 
-    /// This policy weighting each cell's age by `weights` (by cell id).
-    pub fn with_weights(mut self, weights: Option<crate::decide::Weights>) -> Self {
-        self.weights = weights;
+    /// This policy weighting each cell's age by `priorities` (by cell id).
+    pub fn with_priorities(mut self, priorities: Option<CellWeights>) -> Self {
+        self.priorities = priorities;
         self
     }
 
     /// The chosen cell and its value.
     pub fn best(&mut self, ctx: &Context) -> Best {
         let region = CellBox::of_grid(ctx.grid);
-        if !self.search.is_plain() && self.weights.is_none() {
+        if !self.search.is_plain() && self.priorities.is_none() {
             let q = Query {
                 grid: ctx.grid,
                 map: ctx.map,
@@ -70,8 +142,8 @@ impl TargetPolicy {
     /// The reference: every cell in id order.
     pub fn scan(&self, ctx: &Context) -> Best {
         match self.model {
-            Model::Straight(m) => scan_with(ctx, self.w0, m, self.weights.as_deref()),
-            Model::Flyable(m) => scan_with(ctx, self.w0, m, self.weights.as_deref()),
+            Model::Straight(m) => scan_with(ctx, self.w0, m, self.priorities.as_deref()),
+            Model::Flyable(m) => scan_with(ctx, self.w0, m, self.priorities.as_deref()),
         }
     }
 }

@@ -19,7 +19,7 @@
 //! margins of 1e-9 (angles, relative lengths), far beyond the few ulps of
 //! the closed forms.
 
-use super::geom::Span;
+use super::span::Span;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use surveil_world::dubins::circle_centre;
 use surveil_world::{Point, Pose};

@@ -1,16 +1,16 @@
 //! `surveil world` and `surveil agent` (runs across hosts over zenoh), and
 //! the hidden world process of `--mode zenoh`: arguments and entry points.
-//! The work is in `surveil_coordinator::run::zenoh`.
+//! The work is in `crate::run::zenoh`.
 
+use crate::experiment::RunOptions;
+use crate::run::RunMode;
+use crate::run::zenoh::{self as net, HostOptions, WorldChildArgs};
+use crate::scenario::Scenario;
+use crate::serve::{WorldOptions, serve_scenario};
+use crate::{catalog, output};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
-use surveil_coordinator::experiment::RunOptions;
-use surveil_coordinator::run::RunMode;
-use surveil_coordinator::run::zenoh::{self as net, HostOptions, WorldChildArgs};
-use surveil_coordinator::scenario::Scenario;
-use surveil_coordinator::serve::{WorldOptions, serve_scenario};
-use surveil_coordinator::{catalog, output};
 
 #[derive(clap::Args)]
 pub struct WorldArgs {

@@ -36,7 +36,7 @@
 //! **Motion.** The tour turns through right angles and reverses at cell
 //! centres: only a vehicle that turns on the spot (the kinematic model)
 //! flies it; scenarios reject `cyclic` with a turn-radius model
-//! ([`crate::spec::PolicySpec::check_motion`]).
+//! ([`crate::policy::def::PolicyDef::check_motion`]).
 
 pub mod plan;
 
@@ -52,7 +52,7 @@ use surveil_world::{Point, Pose, Tick};
 /// `[comms]`).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct CyclicSettings {
+pub struct CyclicSpec {
     /// Adopt a peer's view that beats the own (the agreement rule of
     /// [`crate::policy::agree`]). Off, each agent spaces from what it
     /// heard itself; only to show what the rule does.
@@ -64,16 +64,31 @@ fn is_true(b: &bool) -> bool {
     *b
 }
 
-impl Default for CyclicSettings {
+impl Default for CyclicSpec {
     fn default() -> Self {
         Self { agree: true }
     }
 }
 
-impl CyclicSettings {
-    /// Checks every setting; field paths are relative to the policy table.
-    pub fn check(&self) -> surveil_world::check::Checked {
-        Ok(())
+impl crate::policy::def::PolicyDef for CyclicSpec {
+    const NAME: &'static str = "cyclic";
+
+    /// The tour turns through right angles and reverses at cell centres,
+    /// which only a vehicle that turns on the spot (`turn_radius` `None`)
+    /// can fly.
+    fn check_motion(&self, turn_radius: Option<f64>) -> surveil_world::check::Checked {
+        match turn_radius {
+            Some(r) => Err(surveil_world::check::FieldError::new(
+                "model",
+                format!("a turn radius of {}", surveil_world::check::num(r)),
+                "policy \"cyclic\" needs model = \"kinematic\": its tour turns through right angles and reverses at cell centres (lanes flyable with a turn radius are not built yet)",
+            )),
+            None => Ok(()),
+        }
+    }
+
+    fn build(&self, args: crate::decide::BuildArgs) -> Box<dyn Policy> {
+        Box::new(CyclicPolicy::new(args.uav, self.clone()).with_fleet(args.fleet))
     }
 }
 
@@ -93,7 +108,7 @@ pub struct CyclicPolicy {
 }
 
 impl CyclicPolicy {
-    pub fn new(me: UavId, settings: CyclicSettings) -> Self {
+    pub fn new(me: UavId, settings: CyclicSpec) -> Self {
         Self {
             me,
             tour: None,

@@ -1,0 +1,114 @@
+//! `policy = "sd"` as a scenario writes it.
+
+use super::estimate::{self, Estimator};
+use super::{SdPolicy, inside};
+use crate::decide::{BuildArgs, Policy};
+use crate::optimize::pcga::GaConfig;
+use crate::policy::def::{PolicyDef, check_weight};
+use crate::search::SearchMode;
+use surveil_world::check::Checked;
+
+/// `policy = "sd"`: space decomposition, a replicated GA partition plus
+/// bottleneck assignment, then the target policy inside the own rectangle.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SdSpec {
+    /// Weight of the in-partition target policy; `None` means
+    /// [`crate::decide::default_w0`].
+    pub w0: Option<f64>,
+    pub objective: estimate::SdObjective,
+    /// Tours the simulated estimate measures. 2: the first tour after
+    /// settling already shows a shape's steady pattern, the second catches
+    /// the patterns that alternate.
+    pub sim_cycles: u32,
+    pub ga: GaConfig,
+    /// Re-plan when the believed membership changes (off: the first plan
+    /// is flown to the end, whoever fails).
+    pub replan: bool,
+    /// Adopt a peer's view that beats the own ([`agree`]): the agreement
+    /// rule. Off only to show what the rule does.
+    pub agree: bool,
+    /// Propose a member set planned before with its old view, so that
+    /// its plan is reused ([`agree`]). Off only to show what it saves.
+    pub reuse: bool,
+    /// Once this UAV has flown a new rectangle for a sixteenth of its tour,
+    /// rate its cells by the ticks since it took it over at most: the
+    /// reactive in-rectangle policy settles into much better cycles from
+    /// uniform ages ([`restart`]). Off: always the true ages.
+    pub restart_ages: bool,
+    /// How a UAV covers its rectangle: the paper's target policy or, beyond
+    /// the paper, the rectangle's closed tour ([`inside`]).
+    #[serde(skip_serializing_if = "inside::Inside::is_target")]
+    pub inside: inside::Inside,
+    /// How the in-rectangle choice finds its cell; decisions do not
+    /// depend on it.
+    #[serde(skip_serializing_if = "SearchMode::is_pruned")]
+    pub search: SearchMode,
+}
+
+impl Default for SdSpec {
+    fn default() -> Self {
+        Self {
+            w0: None,
+            objective: estimate::SdObjective::default(),
+            sim_cycles: 2,
+            ga: GaConfig::default(),
+            replan: true,
+            agree: true,
+            reuse: true,
+            restart_ages: true,
+            inside: Default::default(),
+            search: Default::default(),
+        }
+    }
+}
+
+impl SdSpec {
+    /// The estimator for a scenario's geometry (every UAV at `speed`).
+    pub fn estimator(&self, grid: surveil_world::Grid, speed: f64, r_sensor: f64) -> Estimator {
+        self.member_estimator(grid, None, 0, speed, r_sensor)
+    }
+
+    /// The estimator of member `uav` flying at its own `speed` in `fleet`:
+    /// its `w0` is [`crate::decide::w0_for`]'s.
+    pub fn member_estimator(
+        &self,
+        grid: surveil_world::Grid,
+        fleet: Option<&crate::decide::Fleet>,
+        uav: surveil_world::messages::UavId,
+        speed: f64,
+        r_sensor: f64,
+    ) -> Estimator {
+        Estimator {
+            grid,
+            speed,
+            r_sensor,
+            sensing: Default::default(),
+            w0: crate::decide::w0_for(self.w0, fleet, uav, speed),
+            objective: self.objective,
+            sim_cycles: self.sim_cycles,
+        }
+    }
+}
+
+impl PolicyDef for SdSpec {
+    const NAME: &'static str = "sd";
+
+    fn check(&self) -> Checked {
+        check_weight("w0", self.w0)?;
+        surveil_world::check::int_in("sim_cycles", self.sim_cycles, 1, 100)?;
+        self.ga.check().map_err(|e| e.within("ga"))
+    }
+
+    fn set_search(&mut self, mode: SearchMode) {
+        self.search = mode;
+    }
+
+    fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
+        Box::new(
+            SdPolicy::new(args.uav, args.seed, args.trial, self.clone())
+                .with_fleet(args.fleet)
+                .with_priorities(args.priorities),
+        )
+    }
+}
