@@ -9,7 +9,7 @@
 //!
 //! `cargo bench -p surveil-coordinator --bench lockstep`
 
-#[path = "../tests/common/mod.rs"]
+#[path = "../tests/it/common.rs"]
 mod common;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};

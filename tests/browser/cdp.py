@@ -1,5 +1,5 @@
 """A small headless-Chromium driver over the DevTools protocol, standard
-library only: used by tests/tests/browser.rs to load the replay and report
+library only: used by coordinator/tests/it/browser.rs to load the replay and report
 pages, step them, screenshot them and read what they log.
 
     python3 cdp.py CHROMIUM STEPS.json   # prints one JSON object

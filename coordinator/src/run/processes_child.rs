@@ -8,8 +8,8 @@
 //! Fault injection: [`CHILD_EXIT_ENV`] makes one child fail during
 //! start-up, like the small fixture programs of dora-rs'
 //! `tests/fault_tolerance/`. Used by `an_agent_dying_at_start_up_fails_the_run_naming_it`
-//! (coordinator/tests/processes.rs) and
-//! `f_the_error_of_a_failing_child_is_printed_once` (tests/tests/runtime_cli.rs).
+//! (coordinator/tests/it/processes.rs) and
+//! `f_the_error_of_a_failing_child_is_printed_once` (coordinator/tests/it/runtime_cli.rs).
 
 use super::{READY_FILE, error_file};
 use crate::run::lockstep::{READY_TIMEOUT, agent_idle_bound, drive_agent, drive_world};

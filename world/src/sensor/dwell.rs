@@ -21,7 +21,7 @@
 //! between two diagonal lines of centres keeps both lines inside its open
 //! strip of width `c` (√2 cells per `c` flown), and a path along a row
 //! boundary that wiggles across it at every column sees both rows (2 per
-//! `c`). `world/tests/disc_exploits.rs` flies both and shows them beat
+//! `c`). `world/tests/it/disc_exploits.rs` flies both and shows them beat
 //! this rule's bound under a disc and not under this rule.
 //!
 //! **Why no path beats the bound.** The squares tile the area and are
@@ -47,7 +47,7 @@
 //!    credits in `[n − k·W, n)`, where the UAVs can earn at most
 //!    `k·W·ΣV_u/c + m`. So `W ≥ (N − m/k)·c/ΣV_u`. The same holds for
 //!    any `s` of the cells in place of all `N`, with `W` their worst age
-//!    (`world/tests/sensing_bound.rs` checks every `s`).
+//!    (`world/tests/it/sensing_bound.rs` checks every `s`).
 //!
 //! What is proven: for one UAV, real-time gaps of `N·c/V` (1.), and a
 //! measured worst age of at least `⌈N·c/V⌉ − 1` ticks from such a gap

@@ -12,7 +12,7 @@
 //! **A path sees more than its swath.** With `r = c/2` the discs of two
 //! neighbouring centres touch: a path along a row boundary is within
 //! reach of both rows, two cells per `c` flown where a path through the
-//! centres sees one (`world/tests/disc_exploits.rs`). So `cells · c / ΣV`
+//! centres sees one (`world/tests/it/disc_exploits.rs`). So `cells · c / ΣV`
 //! is no bound here.
 //!
 //! **What is proven (an area argument).** Take `ρ = ` [`CORE`]` · c`,

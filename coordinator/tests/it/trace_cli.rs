@@ -3,11 +3,10 @@
 //! issue's example, the summary unchanged by tracing, pandas recomputing
 //! every trial's worst age from the trace, and bad trace options refused
 //! in one line with nothing written.
-#![cfg(feature = "trace")]
 
+use crate::cli_common::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use surveil_tests::*;
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")

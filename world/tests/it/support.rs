@@ -3,7 +3,7 @@
 //! per-tick commands, and two referees flying the same commands in
 //! lockstep: the real [`World`] under a sensing rule, and (one UAV) a
 //! strict disc rule kept here for comparison only.
-#![allow(dead_code)] // each test crate uses its own part
+#![allow(dead_code)] // the strict disc and some paths serve one test module only
 
 use surveil_world::geometry::dist_point_segment;
 use surveil_world::messages::Command;

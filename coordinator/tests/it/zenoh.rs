@@ -2,11 +2,7 @@
 //! and lossy links; a killed agent process is found through its token;
 //! nothing is left behind. Every wait is bounded.
 
-#![cfg(feature = "zenoh")]
-
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;

@@ -9,13 +9,12 @@
 //! it, the heat map changes between two ticks, the page rebuilds the true
 //! max age the summary records, nothing is logged as an error, and the
 //! report shows every plot of the run.
-#![cfg(feature = "trace")]
 
+use crate::cli_common::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use surveil_coordinator::trace::{Manifest, read_trial};
-use surveil_tests::*;
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")

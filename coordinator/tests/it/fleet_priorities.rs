@@ -2,9 +2,7 @@
 //! summaries in inline, threads and processes modes, and the summary of a
 //! run with priorities holds the weighted maximum age.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::Path;
 use surveil_coordinator::experiment::{RunOptions, run_scenario_with};
 use surveil_coordinator::output::summary_json;

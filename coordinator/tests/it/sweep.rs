@@ -3,9 +3,9 @@
 //! same bytes, refusals (exit code 2, one line, nothing written), and a
 //! study file.
 
+use crate::cli_common::*;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
-use surveil_tests::*;
 
 fn surveil(args: &[&str]) -> Output {
     Command::new(surveil_bin())

@@ -5,14 +5,12 @@
 //! deleted by the test ([`Netns`]'s `Drop`, also on failure); without the
 //! rights (not root, no `CAP_NET_ADMIN`) the tests say so and skip.
 
-#![cfg(feature = "zenoh")]
-
+use crate::cli_common::*;
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
-use surveil_tests::*;
 
 const BOUND: Duration = Duration::from_secs(180);
 const PORT: u16 = 7447;
@@ -120,7 +118,7 @@ impl Drop for Netns {
     }
 }
 
-// `Procs` (surveil_tests): declare it after the [`Netns`], so the
+// `Procs` (cli_common): declare it after the [`Netns`], so the
 // processes are killed before the namespaces they live in go.
 
 /// Waits (bounded) for process `i` to end and returns whether it succeeded.

@@ -63,6 +63,9 @@ pub fn options(prefix: &str) -> ProcessOptions {
 
 /// The prefix of one test: fixed, so that repeated runs share the one
 /// node-counter file iceoryx2 keeps per prefix instead of piling them up.
+/// Every module's tests run at once in one process, so a tag must be
+/// unique across the whole binary, not only its file (a test checking
+/// that its prefix left nothing would see another test's run).
 pub fn test_prefix(tag: &str) -> String {
     format!("svt_{tag}_")
 }

@@ -9,9 +9,7 @@
 //! same bytes. Switched off (`replan = false`, or `suspect_after` longer
 //! than the run) SD's mean worst age is 4139.5 and the first test fails.
 
-mod common;
-
-use common::{deterministic, options, test_prefix};
+use crate::common::{deterministic, options, test_prefix};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use surveil_coordinator::experiment::{RunOptions, RunResults, VariantSummary, run_scenario};
@@ -121,7 +119,7 @@ fn after_a_crash_sd_replans_at_detection_and_both_policies_recover() {
 
 #[test]
 fn a_crash_gives_the_same_bytes_in_every_mode() {
-    assert_modes_agree(&scenario(1, ""), "crash");
+    assert_modes_agree(&scenario(1, ""), "rec_crash");
 }
 
 /// 30 % of peer updates lost: every mode still gives the same bytes, and
@@ -167,7 +165,7 @@ fn iid_loss_of_half_ends_in_processes_mode_as_inline() {
 /// deadline miss. (False suspicions are not zero here: with the crash a
 /// burst on the links left can silence a live peer to everyone for
 /// longer than its window, 0.6 a trial over 10 trials at the default
-/// `adapt = 2`; `agents/tests/links.rs` holds the claim without a crash.)
+/// `adapt = 2`; `agents/tests/it/links.rs` holds the claim without a crash.)
 #[test]
 fn bursts_and_a_crash_give_the_same_bytes_in_every_mode_and_the_counts_add_up() {
     let comms = "[comms]\nloss = { model = \"burst\", p_enter = 0.05, p_exit = 0.2 }\n";

@@ -1,57 +1,17 @@
-//! Helpers for the integration tests in `tests/`, which spawn the real
-//! `surveil` binary.
-//!
-//! `env!("CARGO_BIN_EXE_surveil")` exists only for tests of the package
-//! that owns the binary, so [`surveil_bin`] builds it instead (a no-op
-//! when up to date) with the cargo that runs the tests, with the profile
-//! the tests were built with (`test`, or `release` under `--release`) and
-//! the `zenoh` and `trace` features when this crate has them, and returns
-//! `target/<profile dir>/surveil`.
+//! Fixtures of the tests that run the real `surveil` binary (cargo builds
+//! it once, with the tests' own profile and features, and names it in
+//! `CARGO_BIN_EXE_surveil`): scratch folders, a small scenario file, the
+//! files and processes a run may leave behind.
+
+// Some serve only the zenoh or trace tests, compiled with their feature.
+#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command};
-use std::sync::OnceLock;
+use std::process::Child;
 
-/// The `surveil` binary, built once per test process.
+/// The `surveil` binary under test.
 pub fn surveil_bin() -> &'static Path {
-    static BIN: OnceLock<PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| {
-        // target/<profile>/deps/<test exe>
-        let exe = std::env::current_exe().expect("test executable");
-        let profile_dir = exe
-            .parent()
-            .and_then(Path::parent)
-            .expect("target/<profile>");
-        let release = profile_dir.file_name().is_some_and(|n| n == "release");
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let mut cmd = Command::new(cargo);
-        cmd.args([
-            "build",
-            "-q",
-            "-p",
-            "surveil-coordinator",
-            "--bin",
-            "surveil",
-        ]);
-        // The profile the tests were built with, so the build reuses their
-        // artifacts instead of compiling every dependency again.
-        cmd.args(["--profile", if release { "release" } else { "test" }]);
-        // The features the tests were built with (`--all-features` turns on
-        // this crate's `zenoh`), so the binary has the commands they run.
-        let features: Vec<&str> = [
-            ("zenoh", cfg!(feature = "zenoh")),
-            ("trace", cfg!(feature = "trace")),
-        ]
-        .into_iter()
-        .filter_map(|(f, on)| on.then_some(f))
-        .collect();
-        if !features.is_empty() {
-            cmd.args(["--features", &features.join(",")]);
-        }
-        let status = cmd.status().expect("running cargo build");
-        assert!(status.success(), "cargo build of surveil failed");
-        profile_dir.join("surveil")
-    })
+    Path::new(env!("CARGO_BIN_EXE_surveil"))
 }
 
 /// A fresh, empty scratch folder for one test.

@@ -25,10 +25,8 @@
 //! swept rule's row-boundary paths go below both (`disc_exploits.rs`
 //! flies each of these on purpose).
 
-mod support;
-
+use crate::support::{Pilot, centre_tour, diagonals, fly, row_boundaries, wiggle_for_speed};
 use proptest::prelude::*;
-use support::{Pilot, centre_tour, diagonals, fly, row_boundaries, wiggle_for_speed};
 use surveil_world::bound::{lower_bound, windowed_bound, windows};
 use surveil_world::sensor::{SLACK, SensingRule};
 use surveil_world::{Grid, Point, Tick};

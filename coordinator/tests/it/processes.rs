@@ -8,9 +8,7 @@
 //! coordinator that `a_killed_coordinator_leaves_nothing_after_the_next_run`
 //! starts (this test binary, re-run with `--ignored --exact`) and kills.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -139,7 +137,7 @@ fn a_killed_coordinator_leaves_nothing_after_the_next_run() {
         .args([
             "--ignored",
             "--exact",
-            "killed_coordinator_fixture",
+            "processes::killed_coordinator_fixture",
             "--nocapture",
         ])
         .env(FIXTURE_PREFIX, &prefix)

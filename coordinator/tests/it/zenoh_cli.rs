@@ -3,12 +3,10 @@
 //! wrong scenario hash or UAV in one line with exit code 2, and names the
 //! agents that never came. Every wait is bounded.
 
-#![cfg(feature = "zenoh")]
-
+use crate::cli_common::*;
 use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
-use surveil_tests::*;
 
 const BOUND: Duration = Duration::from_secs(120);
 

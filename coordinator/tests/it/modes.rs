@@ -1,9 +1,7 @@
 //! Every run mode gives the same outcome for the same setup, with and
 //! without failures, and processes mode leaves nothing behind.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use surveil_coordinator::run::{inline, processes, threads};
 use surveil_world::failure::{FailureKind, FailureRecord, FailureSpec};
 use surveil_world::reports::{Declaration, Recovery, RecoveryKind};

@@ -2,8 +2,8 @@
 //! 2, one line on stderr naming the file, the field and the value, nothing
 //! written under `--out`, and no panic. One table, one row per mistake.
 
+use crate::cli_common::*;
 use std::process::Command;
-use surveil_tests::*;
 
 const GOOD: &str = "seed = 1\nticks = 100\nwarmup = 10\n[area]\nr_sensor = 0.1\n[uav]\ncount = 2\nspeed = 0.2\n[policy]\npolicy = \"target\"\n";
 

@@ -1,12 +1,12 @@
 //! The run modes through the real CLI: `surveil run SCENARIO --mode M
 //! --out DIR`. Each test isolates its iceoryx2 files with its own
 //! `SURVEIL_IOX_PREFIX` and its run directories with its own `TMPDIR`.
-//! The library-level versions of these tests live in `coordinator/tests/`.
+//! The library-level versions of these tests are `modes` and `processes`.
 
+use crate::cli_common::*;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-use surveil_tests::*;
 
 const BOUND: Duration = Duration::from_secs(120);
 

@@ -2,8 +2,8 @@
 //! stderr with exit code 2 and leaves nothing behind; a good run writes
 //! its results and the same run twice writes the same summary.
 
+use crate::cli_common::*;
 use std::process::{Command, Output};
-use surveil_tests::*;
 
 fn surveil(args: &[&str]) -> Output {
     Command::new(surveil_bin())
