@@ -59,8 +59,45 @@ struct Held {
     sent: Tick,
 }
 
-/// One origin's records kept, by tick modulo the ring's length.
-type Ring = Vec<Option<Held>>;
+/// One origin's records kept, slot `t mod len` for tick `t`. Slots are
+/// allocated as ticks reach them, so memory follows the ticks a run has
+/// had (its traffic), not the span a long `delay` asks for: a 100-tick run
+/// with `delay = 999999` holds 100 slots an origin, not two million.
+#[derive(Clone, Debug)]
+struct Ring {
+    len: usize,
+    slots: Vec<Option<Held>>,
+}
+
+impl Ring {
+    fn new(len: usize) -> Self {
+        Self { len, slots: vec![] }
+    }
+
+    fn index(&self, t: Tick) -> usize {
+        t.rem_euclid(self.len as Tick) as usize
+    }
+
+    fn get(&self, t: Tick) -> Option<&Held> {
+        let slot = self.slots.get(self.index(t))?;
+        slot.as_ref().filter(|h| h.t == t)
+    }
+
+    fn get_mut(&mut self, t: Tick) -> Option<&mut Held> {
+        let i = self.index(t);
+        let slot = self.slots.get_mut(i)?;
+        slot.as_mut().filter(|h| h.t == t)
+    }
+
+    /// The slot of tick `t`, allocated (empty) if no tick reached it yet.
+    fn slot(&mut self, t: Tick) -> &mut Option<Held> {
+        let i = self.index(t);
+        if i >= self.slots.len() {
+            self.slots.resize(i + 1, None);
+        }
+        &mut self.slots[i]
+    }
+}
 
 /// One agent's gossip state.
 #[derive(Clone, Debug)]
@@ -97,7 +134,7 @@ impl Gossip {
             digests: relay || comms.detector == Detector::Gossip,
             relay,
             fresh: vec![-1 - delay; roster],
-            held: vec![vec![None; ring]; if relay { roster } else { 0 }],
+            held: vec![Ring::new(ring); if relay { roster } else { 0 }],
             wanted: vec![],
             listed: vec![(0, Tick::MIN); roster],
         }
@@ -200,22 +237,19 @@ impl Gossip {
         }
     }
 
-    fn slot(ring: &Ring, t: Tick) -> usize {
-        t.rem_euclid(ring.len() as Tick) as usize
-    }
-
     fn held(&self, origin: usize, t: Tick) -> Option<&Held> {
-        let ring = self.held.get(origin)?;
-        ring[Self::slot(ring, t)].as_ref().filter(|h| h.t == t)
+        self.held.get(origin)?.get(t)
     }
 
     fn keep(&mut self, origin: UavId, t: Tick, pose: Pose, seen: &[CellId], passed: &[CellId]) {
         let Some(ring) = self.held.get_mut(origin as usize) else {
             return;
         };
-        let i = Self::slot(ring, t);
-        let slot = &mut ring[i];
-        if t >= 0 && slot.as_ref().is_none_or(|h| h.t < t) {
+        if t < 0 {
+            return;
+        }
+        let slot = ring.slot(t);
+        if slot.as_ref().is_none_or(|h| h.t < t) {
             *slot = Some(Held {
                 t,
                 pose,
@@ -279,8 +313,7 @@ impl Gossip {
             let Some(ring) = self.held.get_mut(o as usize) else {
                 continue;
             };
-            let i = Self::slot(ring, t);
-            let Some(h) = ring[i].as_mut().filter(|h| h.t == t) else {
+            let Some(h) = ring.get_mut(t) else {
                 continue;
             };
             if h.sent != Tick::MIN && now - h.sent <= round_trip {

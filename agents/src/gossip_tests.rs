@@ -172,3 +172,34 @@ fn in_a_large_swarm_about_relays_peers_relay_a_record_and_every_origin_resends()
         "{share} against {expected}"
     );
 }
+
+/// Records are held in slots allocated as ticks reach them: with
+/// `delay = 999999` (a span of two million ticks) an agent that heard 50
+/// ticks holds 50 slots an origin, each record still found by its tick,
+/// and a long run's rings stop at the span (the slots are reused).
+#[test]
+fn a_long_delay_holds_slots_for_the_ticks_heard_not_for_its_span() {
+    let late = CommsSpec {
+        delay: 999_999,
+        suspect_after: 1_000_000,
+        ..lossy()
+    };
+    let mut g = Gossip::new(0, 3, &late);
+    for t in 0..50 {
+        g.hear(&[update(t, 1, vec![], vec![])], |_, _, _| {});
+        g.keep_own(t, Pose::default(), &[], &[]);
+    }
+    assert!(g.held.iter().all(|r| r.slots.len() <= 50));
+    assert_eq!(g.held(1, 7).map(|h| h.seen.clone()), Some(vec![17]));
+    assert!(g.held(2, 7).is_none());
+
+    let mut short = Gossip::new(0, 2, &lossy());
+    let len = (Gossip::span(0, surveil_world::comms::DEFAULT_WINDOW as Tick) + 1) as usize;
+    for t in 0..3 * len as Tick {
+        short.hear(&[update(t, 1, vec![], vec![])], |_, _, _| {});
+    }
+    assert_eq!(short.held[1].slots.len(), len);
+    let last = 3 * len as Tick - 1;
+    assert!(short.held(1, last).is_some());
+    assert!(short.held(1, last - len as Tick).is_none());
+}
