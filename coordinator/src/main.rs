@@ -544,6 +544,9 @@ fn run_sweep(args: SweepArgs) -> anyhow::Result<()> {
 fn tune(args: TuneArgs) -> anyhow::Result<()> {
     args.common.apply()?;
     let (sc, name) = catalog::scenario_or_file(&args.scenario)?;
+    if let Some(out) = &args.out {
+        output::check_out_file(out)?;
+    }
     let opts = TuneOptions {
         variant: args.variant,
         trials: args.trials,

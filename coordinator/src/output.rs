@@ -126,7 +126,6 @@ pub fn table(results: &RunResults) -> String {
     out
 }
 
-/// Writes summary, curves and plots into `dir` (created if missing).
 /// `--out` names something that cannot be the output folder.
 #[derive(Debug, thiserror::Error)]
 #[error("--out {}: {reason}", path.display())]
@@ -137,7 +136,9 @@ pub struct OutDirError {
 
 /// Checks, before any work, that `dir` can be the output folder: an
 /// existing folder, or a path whose nearest existing ancestor is a folder
-/// (it is created when the results are written).
+/// (it is created when the results are written), and that folders can be
+/// made there ([`probe_writable`]): a folder of `/proc` or a read-only
+/// mount is refused now, not after the run.
 pub fn check_out_dir(dir: &Path) -> Result<(), OutDirError> {
     let bad = |reason: String| OutDirError {
         path: dir.to_owned(),
@@ -146,7 +147,7 @@ pub fn check_out_dir(dir: &Path) -> Result<(), OutDirError> {
     let mut at = dir;
     loop {
         match std::fs::metadata(at) {
-            Ok(m) if m.is_dir() => return Ok(()),
+            Ok(m) if m.is_dir() => return probe_writable(at).map_err(bad),
             Ok(_) if at == dir => return Err(bad("is a file, not a folder".into())),
             Ok(_) => return Err(bad(format!("{} is a file, not a folder", at.display()))),
             // Missing, or under something that is not a folder: look up.
@@ -165,6 +166,48 @@ pub fn check_out_dir(dir: &Path) -> Result<(), OutDirError> {
     }
 }
 
+/// Checks, before any work, that a file can be written at `file` (the
+/// `--out` of `surveil tune`): not a folder, in an existing folder where
+/// entries can be made.
+pub fn check_out_file(file: &Path) -> Result<(), OutDirError> {
+    let bad = |reason: String| OutDirError {
+        path: file.to_owned(),
+        reason,
+    };
+    if file.is_dir() {
+        return Err(bad("is a folder, not a file".into()));
+    }
+    let parent = match file.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    match std::fs::metadata(parent) {
+        Ok(m) if m.is_dir() => probe_writable(parent).map_err(bad),
+        Ok(_) => Err(bad(format!("{} is a file, not a folder", parent.display()))),
+        Err(e) => Err(bad(format!("cannot use {}: {e}", parent.display()))),
+    }
+}
+
+/// Whether a folder can be made inside `folder`: making (and removing at
+/// once) an empty one is the only test that every file system answers
+/// truly. Permission bits do not tell (root passes them, and `/proc`
+/// refuses new entries whatever its bits say). Nothing is left behind.
+fn probe_writable(folder: &Path) -> Result<(), String> {
+    let probe = folder.join(format!(".surveil-out-probe-{}", std::process::id()));
+    match std::fs::create_dir(&probe) {
+        Ok(()) => {
+            let _ = std::fs::remove_dir(&probe);
+            Ok(())
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(()),
+        Err(e) => Err(format!(
+            "cannot create folders in {}: {e}",
+            folder.display()
+        )),
+    }
+}
+
+/// Writes summary, curves and plots into `dir` (created if missing).
 pub fn write_all(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     write_atomic(&dir.join("summary.json"), summary_json(results).as_bytes())?;
@@ -302,4 +345,50 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `/proc` is a folder whose every permission check passes as root,
+    /// yet nothing can be made in it: refused before the run, naming it.
+    #[test]
+    fn out_under_proc_is_refused_before_the_run() {
+        let e = check_out_dir(Path::new("/proc/surveil-out/x")).unwrap_err();
+        assert_eq!(e.path, Path::new("/proc/surveil-out/x"));
+        assert!(
+            e.reason.starts_with("cannot create folders in /proc:"),
+            "{e}"
+        );
+    }
+
+    /// A weights file under `/proc`, or in a folder that does not exist,
+    /// is refused before the tuning.
+    #[test]
+    fn out_file_under_proc_or_in_no_folder_is_refused() {
+        let e = check_out_file(Path::new("/proc/w.toml")).unwrap_err();
+        assert!(
+            e.reason.starts_with("cannot create folders in /proc:"),
+            "{e}"
+        );
+        let e = check_out_file(Path::new("/nonexistent-surveil/w.toml")).unwrap_err();
+        assert!(
+            e.reason.starts_with("cannot use /nonexistent-surveil:"),
+            "{e}"
+        );
+        check_out_file(&std::env::temp_dir().join("w.toml")).unwrap();
+    }
+
+    /// A writable place passes, and the probe leaves nothing there.
+    #[test]
+    fn out_in_a_writable_folder_passes_and_leaves_nothing() {
+        let dir = std::env::temp_dir().join(format!("surveil-probe-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        check_out_dir(&dir.join("new/out")).unwrap();
+        check_out_dir(&dir).unwrap();
+        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        std::fs::remove_dir(&dir).unwrap();
+        assert!(left.is_empty(), "{left:?}");
+    }
 }

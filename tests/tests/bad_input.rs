@@ -320,6 +320,33 @@ fn every_bad_file_argument_and_variable_exits_2_with_one_line() {
             want: vec![s("{dir}/a-file is a file")],
         },
         Case {
+            name: "--out under /proc",
+            args: vec![
+                s("run"),
+                s("{dir}/good.toml"),
+                s("--quiet"),
+                s("--out"),
+                s("/proc/surveil-out"),
+            ],
+            env: vec![],
+            want: vec![
+                s("--out /proc/surveil-out"),
+                s("cannot create folders in /proc"),
+            ],
+        },
+        Case {
+            name: "tune --out under /proc",
+            args: vec![
+                s("tune"),
+                s("{dir}/good.toml"),
+                s("--quiet"),
+                s("--out"),
+                s("/proc/w.toml"),
+            ],
+            env: vec![],
+            want: vec![s("--out /proc/w.toml"), s("cannot create folders in /proc")],
+        },
+        Case {
             name: "sweep --out is a file",
             args: sweep("ticks=50,60", "{dir}/a-file", false),
             env: vec![],
@@ -385,14 +412,18 @@ fn every_bad_file_argument_and_variable_exits_2_with_one_line() {
     ];
     let mut failures = vec![];
     for c in &cases {
-        let modes: &[&str] = if c.args[0] == "run" {
-            &["inline", "processes"]
-        } else {
-            &["inline"]
+        // `tune` has no run modes (it runs inline).
+        let modes: &[&str] = match c.args[0].as_str() {
+            "run" => &["inline", "processes"],
+            "tune" => &[""],
+            _ => &["inline"],
         };
         for mode in modes {
             let mut cmd = Command::new(surveil_bin());
-            cmd.args(&c.args).args(["--mode", mode]);
+            cmd.args(&c.args);
+            if !mode.is_empty() {
+                cmd.args(["--mode", mode]);
+            }
             for (k, v) in &c.env {
                 cmd.env(k, v);
             }
