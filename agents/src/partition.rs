@@ -16,17 +16,25 @@
 //! **Snapping.** Lines lie on cell boundaries: a rectangle `L` cells long
 //! across the line is cut after `round(f·L)` cells. The cut is then
 //! clamped so each part has at least as many cells as UAVs (`⌈k_lo/S⌉ ≤ c
-//! ≤ L − ⌈k_hi/S⌉`, `S` the side along the line). If no cut in the chosen
-//! orientation can do that, the other orientation is tried; if neither
-//! can (only in tiny grids with nearly as many UAVs as cells), the
-//! rectangle is cut along its longer side with both parts non-empty when
-//! possible, and a part that runs out of cells yields *empty* rectangles
-//! (`w = 0` or `h = 0`). Every cell is still covered exactly once and there
-//! are always exactly `m` rectangles; a UAV given an empty one has nothing
-//! of its own to watch (the space decomposition lets it patrol the whole
-//! area).
+//! ≤ L − ⌈k_hi/S⌉`, `S` the side along the line), and moved to the
+//! nearest position (the lower one on a tie) whose two parts can each
+//! still be cut into non-empty rectangles for their UAVs
+//! ([`Feasibility`]). Enough cells is not enough: whole rows and
+//! columns lose cells to rounding, so a 3 × 3 part cannot give 8 UAVs a
+//! cell each by halving cuts, and without that look-ahead the optimizer's
+//! cuts made such parts on grids with room to spare (3 × 39 cells with 15
+//! UAVs). If no cut in the chosen orientation works, the other is tried.
+//! If neither can, the rectangle itself is infeasible (only when the
+//! whole grid is: too few cells, or too few in whole rows and columns,
+//! e.g. 3 × 3 with 8 UAVs): it is cut along its longer side with both
+//! parts non-empty when possible, and a part that runs out of cells
+//! yields *empty* rectangles (`w = 0` or `h = 0`). Every cell is still
+//! covered exactly once and there are always exactly `m` rectangles; a
+//! UAV given an empty one has nothing of its own to watch (the space
+//! decomposition lets it patrol the whole area).
 
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 use surveil_world::{CellId, Grid, Point};
 
 /// A rectangle of whole cells: columns `x0 .. x0 + w`, rows `y0 .. y0 + h`.
@@ -93,7 +101,8 @@ pub fn decode(grid: &Grid, genes: &[f64], m: usize) -> Vec<Rect> {
     assert_eq!(genes.len(), gene_count(m), "need m - 1 genes");
     let mut out = Vec::with_capacity(m);
     let mut next = 0;
-    split(Rect::of_grid(grid), m, genes, &mut next, &mut out);
+    let mut feasible = Feasibility::default();
+    split(Rect::of_grid(grid), m, genes, &mut next, &mut feasible, &mut out);
     debug_assert_eq!(out.len(), m);
     out
 }
@@ -115,7 +124,7 @@ fn balanced(r: Rect, k: usize, genes: &mut Vec<f64>) {
     let vertical = r.w >= r.h;
     let orient = if vertical { 0.0 } else { 1.0 };
     genes.push(orient + lo as f64 / k as f64);
-    let (a, b) = cut(r, k, genes[genes.len() - 1]);
+    let (a, b) = cut(r, k, genes[genes.len() - 1], &mut Feasibility::default());
     balanced(a, lo, genes);
     balanced(b, hi, genes);
 }
@@ -125,7 +134,14 @@ fn halves(k: usize) -> (usize, usize) {
     (k.div_ceil(2), k / 2)
 }
 
-fn split(r: Rect, k: usize, genes: &[f64], next: &mut usize, out: &mut Vec<Rect>) {
+fn split(
+    r: Rect,
+    k: usize,
+    genes: &[f64],
+    next: &mut usize,
+    feasible: &mut Feasibility,
+    out: &mut Vec<Rect>,
+) {
     if k == 1 {
         out.push(r);
         return;
@@ -133,14 +149,62 @@ fn split(r: Rect, k: usize, genes: &[f64], next: &mut usize, out: &mut Vec<Rect>
     let gene = genes[*next];
     *next += 1;
     let (lo, hi) = halves(k);
-    let (a, b) = cut(r, k, gene);
-    split(a, lo, genes, next, out);
-    split(b, hi, genes, next, out);
+    let (a, b) = cut(r, k, gene, feasible);
+    split(a, lo, genes, next, feasible, out);
+    split(b, hi, genes, next, feasible, out);
+}
+
+/// Rectangles past this many memoized shapes are taken as feasible (the
+/// old rule: enough cells), so that a huge swarm on a huge grid cannot
+/// make decoding slow; the count is deterministic, so the answer is too.
+/// 20 000 shapes are far more than any feasible case short of that needs
+/// (grids where `k ≤` the longer side answer at once).
+const FEASIBILITY_BUDGET: usize = 20_000;
+
+/// Whether a `w × h` rectangle can be cut by the halving rule into `k`
+/// non-empty rectangles, memoized per shape for one decode.
+#[derive(Default)]
+pub struct Feasibility {
+    memo: HashMap<(u32, u32, usize), bool>,
+}
+
+impl Feasibility {
+    /// Exact (within [`FEASIBILITY_BUDGET`]): fewer cells than UAVs never
+    /// fit; `k` no more than the longer side always does (cut strips along
+    /// it: each part keeps at least as many rows or columns as UAVs);
+    /// otherwise some cut must leave both parts feasible.
+    pub fn check(&mut self, w: u32, h: u32, k: usize) -> bool {
+        if (w as u64 * h as u64) < k as u64 {
+            return false;
+        }
+        if k <= w.max(h) as usize {
+            return true;
+        }
+        let key = (w.min(h), w.max(h), k);
+        if let Some(&f) = self.memo.get(&key) {
+            return f;
+        }
+        if self.memo.len() >= FEASIBILITY_BUDGET {
+            return true;
+        }
+        let (lo, hi) = halves(k);
+        let r = Rect { x0: 0, y0: 0, w, h };
+        let f = [true, false].into_iter().any(|v| {
+            let len = if v { w } else { h };
+            (1..len).any(|c| self.parts_fit(parts(r, v, c), lo, hi))
+        });
+        self.memo.insert(key, f);
+        f
+    }
+
+    fn parts_fit(&mut self, (a, b): (Rect, Rect), lo: usize, hi: usize) -> bool {
+        self.check(a.w, a.h, lo) && self.check(b.w, b.h, hi)
+    }
 }
 
 /// Cuts `r` (holding `k` UAVs) as `gene` says, applying the snapping
 /// rules of the module docs.
-fn cut(r: Rect, k: usize, gene: f64) -> (Rect, Rect) {
+fn cut(r: Rect, k: usize, gene: f64, feasible: &mut Feasibility) -> (Rect, Rect) {
     let g = if gene.is_finite() {
         gene.clamp(0.0, 2.0 - 1e-12)
     } else {
@@ -150,7 +214,13 @@ fn cut(r: Rect, k: usize, gene: f64) -> (Rect, Rect) {
     let frac = g - g.floor();
     let (lo, hi) = halves(k);
     for v in [vertical, !vertical] {
-        if let Some(c) = cut_index(r, v, frac, lo, hi) {
+        if let Some(c) = cut_index(r, v, frac, lo, hi, Some(&mut *feasible)) {
+            return parts(r, v, c);
+        }
+    }
+    // `r` itself is infeasible: enough cells per part, if either way can.
+    for v in [vertical, !vertical] {
+        if let Some(c) = cut_index(r, v, frac, lo, hi, None) {
             return parts(r, v, c);
         }
     }
@@ -166,9 +236,18 @@ fn cut(r: Rect, k: usize, gene: f64) -> (Rect, Rect) {
     parts(r, v, c)
 }
 
-/// The snapped, clamped cut position, or `None` if no position in this
-/// orientation leaves each part as many cells as UAVs.
-fn cut_index(r: Rect, vertical: bool, frac: f64, lo: usize, hi: usize) -> Option<u32> {
+/// The snapped, clamped cut position nearest the gene's whose parts are
+/// both feasible (the lower one on a tie; with no `feasible`, the
+/// clamped position itself), or `None` if no position in this
+/// orientation has that.
+fn cut_index(
+    r: Rect,
+    vertical: bool,
+    frac: f64,
+    lo: usize,
+    hi: usize,
+    feasible: Option<&mut Feasibility>,
+) -> Option<u32> {
     let (len, side) = if vertical { (r.w, r.h) } else { (r.h, r.w) };
     if side == 0 || len < 2 {
         return None;
@@ -179,7 +258,23 @@ fn cut_index(r: Rect, vertical: bool, frac: f64, lo: usize, hi: usize) -> Option
         return None;
     }
     let c = ((frac * len as f64).round() as u64).clamp(min_c, max_c);
-    Some(c as u32)
+    let Some(f) = feasible else {
+        return Some(c as u32);
+    };
+    let mut fits = |at: u64| {
+        (min_c..=max_c).contains(&at) && f.parts_fit(parts(r, vertical, at as u32), lo, hi)
+    };
+    for d in 0..=(max_c - min_c) {
+        if let Some(at) = c.checked_sub(d)
+            && fits(at)
+        {
+            return Some(at as u32);
+        }
+        if d > 0 && fits(c + d) {
+            return Some((c + d) as u32);
+        }
+    }
+    None
 }
 
 fn parts(r: Rect, vertical: bool, c: u32) -> (Rect, Rect) {
@@ -205,124 +300,5 @@ fn parts(r: Rect, vertical: bool, c: u32) -> (Rect, Rect) {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use proptest::prelude::*;
-
-    /// How many rectangles cover each cell.
-    fn cover_counts(grid: &Grid, rects: &[Rect]) -> Vec<u32> {
-        let mut n = vec![0u32; grid.len()];
-        for r in rects {
-            for c in r.cells(grid) {
-                n[c as usize] += 1;
-            }
-        }
-        n
-    }
-
-    proptest! {
-        #[test]
-        fn decoding_is_an_exact_cover_with_m_parts(
-            nx in 1u32..12, ny in 1u32..12, m in 1usize..12,
-            seed in proptest::collection::vec(-0.5f64..2.5, 11),
-        ) {
-            let grid = Grid::new(nx, ny, 1.0);
-            let rects = decode(&grid, &seed[..gene_count(m)], m);
-            prop_assert_eq!(rects.len(), m);
-            prop_assert!(cover_counts(&grid, &rects).iter().all(|&k| k == 1));
-            for r in &rects {
-                prop_assert!(r.x0 + r.w <= nx && r.y0 + r.h <= ny);
-            }
-            // With room to spare, no part is ever empty.
-            if grid.len() >= 4 * m {
-                prop_assert!(rects.iter().all(|r| !r.is_empty()));
-            }
-        }
-
-        #[test]
-        fn balanced_genes_give_near_equal_areas(m in 1usize..=12) {
-            let grid = Grid::new(25, 25, 0.04);
-            let rects = decode(&grid, &balanced_genes(&grid, m), m);
-            let ideal = grid.len() as f64 / m as f64;
-            for r in &rects {
-                // One row or column of slack per cut level.
-                prop_assert!((r.len() as f64 - ideal).abs() <= 25.0 * 4.0, "{r:?}");
-            }
-        }
-    }
-
-    #[test]
-    fn odd_count_gives_the_extra_uav_to_the_lower_left_part() {
-        // 3 UAVs, first cut vertical at the middle: the left half holds two
-        // parts (cut again), the right half one.
-        let grid = Grid::new(10, 10, 1.0);
-        let rects = decode(&grid, &[0.5, 1.5], 3);
-        assert_eq!(
-            rects[0],
-            Rect {
-                x0: 0,
-                y0: 0,
-                w: 5,
-                h: 5
-            }
-        );
-        assert_eq!(
-            rects[1],
-            Rect {
-                x0: 0,
-                y0: 5,
-                w: 5,
-                h: 5
-            }
-        );
-        assert_eq!(
-            rects[2],
-            Rect {
-                x0: 5,
-                y0: 0,
-                w: 5,
-                h: 10
-            }
-        );
-    }
-
-    #[test]
-    fn cut_is_clamped_so_each_part_has_a_cell_per_uav() {
-        // A line at the very edge would leave the right part empty.
-        let grid = Grid::new(4, 1, 1.0);
-        let rects = decode(&grid, &[0.99, 0.0, 0.0], 4);
-        assert!(rects.iter().all(|r| r.len() == 1), "{rects:?}");
-        // Orientation 1 is impossible in one row, so the cut turns vertical.
-        let rects = decode(&grid, &[1.5], 2);
-        assert_eq!(rects[0].w + rects[1].w, 4);
-        assert!(rects.iter().all(|r| r.h == 1));
-    }
-
-    #[test]
-    fn too_many_uavs_yield_empty_parts_but_an_exact_cover() {
-        let grid = Grid::new(1, 1, 1.0);
-        let rects = decode(&grid, &[0.5, 0.5], 3);
-        assert_eq!(rects.len(), 3);
-        assert_eq!(rects.iter().filter(|r| !r.is_empty()).count(), 1);
-        assert_eq!(cover_counts(&grid, &rects), vec![1]);
-    }
-
-    #[test]
-    fn nearest_centre_is_inside_and_closest() {
-        let grid = Grid::new(10, 10, 1.0);
-        let r = Rect {
-            x0: 2,
-            y0: 3,
-            w: 3,
-            h: 2,
-        };
-        assert_eq!(
-            r.nearest_centre(&grid, Point::new(0.0, 0.0)),
-            Some(grid.centre_of(2, 3))
-        );
-        assert_eq!(
-            r.nearest_centre(&grid, Point::new(3.4, 4.2)),
-            Some(grid.centre_of(3, 4))
-        );
-    }
-}
+#[path = "partition_tests.rs"]
+mod tests;
