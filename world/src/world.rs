@@ -250,11 +250,13 @@ impl World {
 
     /// Integrates tick `now → now + 1`. `commands` holds the commands that
     /// arrived for this tick, in any order; a live UAV without one keeps
-    /// flying toward its previous target. Commands for other ticks or from
-    /// dead UAVs are ignored.
+    /// flying toward its previous target. Commands for other ticks, from
+    /// dead UAVs or toward a point that is not a number (NaN: no agent
+    /// sends one, but bytes from elsewhere may decode so) are ignored.
     pub fn step(&mut self, commands: &[Command]) {
         for c in commands {
             if c.t == self.now
+                && !(c.target.x.is_nan() || c.target.y.is_nan())
                 && let Some(v) = self.vehicles.get_mut(c.uav as usize)
                 && v.alive
             {
