@@ -102,7 +102,14 @@ pub fn decode(grid: &Grid, genes: &[f64], m: usize) -> Vec<Rect> {
     let mut out = Vec::with_capacity(m);
     let mut next = 0;
     let mut feasible = Feasibility::default();
-    split(Rect::of_grid(grid), m, genes, &mut next, &mut feasible, &mut out);
+    split(
+        Rect::of_grid(grid),
+        m,
+        genes,
+        &mut next,
+        &mut feasible,
+        &mut out,
+    );
     debug_assert_eq!(out.len(), m);
     out
 }
