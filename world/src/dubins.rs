@@ -24,13 +24,21 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// Arcs closer than this to a full turn (radians) are taken as no turn:
 /// after flying a tangent the target is dead ahead up to rounding, and
 /// rounding must not schedule a 360° loop. The lateral error this allows
-/// at distance `d` is `1e-7·d`.
+/// at distance `d` is `1e-7·d`. A CC path's first arc snapped so ends
+/// within `3e-7·R` of its target (the second circle moves by at most
+/// `2R·1e-7`): this, not [`ON_CIRCLE_EPS`], is what lets a target up to
+/// about `1e-7·R` inside a turn circle take the on-circle path (shorter
+/// than the exact one, which loops), how far depending on where on the
+/// circle it lies; from `1e-6·R` inside every path ends on its target.
 const FULL_TURN_EPS: f64 = 1e-7;
 
 /// A target this close (relative to `R`) inside a turn circle counts as on
-/// it. A vehicle flying the last arc of a path keeps its target on the
-/// circle only up to rounding, and a target rounded inside would make
-/// every short path infeasible and send the vehicle round a long loop.
+/// it for that circle's own paths (CS, and CC turning that way first). A
+/// vehicle flying the last arc of a path keeps its target on the circle
+/// only up to rounding, and a target rounded inside would make every
+/// short path infeasible and send the vehicle round a long loop. The
+/// CC paths of the other side reach such targets through
+/// [`FULL_TURN_EPS`], which allows more (see there).
 const ON_CIRCLE_EPS: f64 = 1e-9;
 
 /// The two families of minimum-length free-final-heading paths.
@@ -401,16 +409,59 @@ mod tests {
 
         #[test]
         fn flying_the_path_ends_on_the_target((p, t, r) in pose_and_target()) {
-            let path = shortest(&p, t, r);
-            let e = arc_end(&p, if path.turn == 0.0 { 1.0 } else { path.turn }, r, path.arc);
-            let end = match path.kind {
-                Kind::TurnStraight => {
-                    let (sin, cos) = e.heading.sin_cos();
-                    Point::new(e.pos.x + path.tail * cos, e.pos.y + path.tail * sin)
-                }
-                Kind::TurnTurn => arc_end(&e, -path.turn, r, path.tail).pos,
-            };
+            let end = end_of(&p, &shortest(&p, t, r), r);
             prop_assert!(end.dist(t) < 1e-6 * r.max(1.0), "ends {end:?}, target {t:?}");
+        }
+    }
+
+    /// Where flying `path` from `p` ends.
+    fn end_of(p: &Pose, path: &Path, r: f64) -> Point {
+        let e = arc_end(
+            p,
+            if path.turn == 0.0 { 1.0 } else { path.turn },
+            r,
+            path.arc,
+        );
+        match path.kind {
+            Kind::TurnStraight => {
+                let (sin, cos) = e.heading.sin_cos();
+                Point::new(e.pos.x + path.tail * cos, e.pos.y + path.tail * sin)
+            }
+            Kind::TurnTurn => arc_end(&e, -path.turn, r, path.tail).pos,
+        }
+    }
+
+    /// The tolerances as their docs state them, on targets `ε·R` inside
+    /// the left turn circle all round it: up to `1e-7·R` inside, paths end
+    /// within `3e-7·R` of the target, and at `1e-8` and `1e-7` some take
+    /// the on-circle path (ending off it by more than rounding); from
+    /// `1e-6·R` every path ends on it.
+    #[test]
+    fn targets_just_inside_a_turn_circle_end_within_the_stated_tolerance() {
+        let (p, r) = (Pose::default(), 2.0);
+        let c = circle_centre(&p, 1.0, r);
+        for (eps, tol) in [
+            (1e-10, 3e-7),
+            (1e-9, 3e-7),
+            (1e-8, 3e-7),
+            (1e-7, 3e-7),
+            (1e-6, 1e-12),
+        ] {
+            let worst = (1..720)
+                .map(|i| {
+                    let a = TAU * i as f64 / 720.0 - FRAC_PI_2;
+                    let t = Point::new(
+                        c.x + r * (1.0 - eps) * a.cos(),
+                        c.y + r * (1.0 - eps) * a.sin(),
+                    );
+                    end_of(&p, &shortest(&p, t, r), r).dist(t) / r
+                })
+                .fold(0.0, f64::max);
+            assert!(worst <= tol, "{eps:e} inside: ends {worst:e}·R away");
+            assert!(
+                worst > 1e-9 || !(1e-8..=1e-7).contains(&eps),
+                "{eps:e}: {worst:e}"
+            );
         }
     }
 }
