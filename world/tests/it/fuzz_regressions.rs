@@ -3,7 +3,7 @@
 //! input that ever crashed one (`world/fuzz/regressions/<target>/`, each
 //! named after what broke), through the targets' own checks.
 
-#[path = "../fuzz/src/lib.rs"]
+#[path = "../../fuzz/src/lib.rs"]
 mod checks;
 
 use std::path::{Path, PathBuf};
