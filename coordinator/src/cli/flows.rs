@@ -198,6 +198,9 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<()> {
 pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
     args.common.apply()?;
     let (sc, name) = catalog::scenario_or_file(&args.scenario)?;
+    if let Some(out) = &args.out {
+        output::check_out_file(out)?;
+    }
     let opts = TuneOptions {
         variant: args.variant,
         trials: args.trials,

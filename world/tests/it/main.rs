@@ -4,5 +4,6 @@
 
 mod disc_exploits;
 mod dynamics;
+mod fuzz_regressions;
 mod sensing_bound;
 mod support;
