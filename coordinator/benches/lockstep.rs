@@ -14,7 +14,7 @@ mod common;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::time::Duration;
-use surveil_coordinator::run::{TrialSetup, inline, processes, threads};
+use surveil_coordinator::runtime::{TrialSetup, inline, processes, threads};
 
 const MODES: &[&str] = &[
     "inline",
@@ -33,11 +33,11 @@ fn run_ms(mode: &str, s: &TrialSetup) -> f64 {
         "threads" => threads::run_trial(s).unwrap().timing.run_ms,
         #[cfg(feature = "zenoh")]
         "zenoh" => {
-            let opts = surveil_coordinator::run::zenoh::ZenohOptions {
+            let opts = surveil_coordinator::runtime::zenoh::ZenohOptions {
                 exe: Some(env!("CARGO_BIN_EXE_surveil").into()),
                 ..Default::default()
             };
-            surveil_coordinator::run::zenoh::run_trial(s, &opts)
+            surveil_coordinator::runtime::zenoh::run_trial(s, &opts)
                 .unwrap()
                 .timing
                 .run_ms

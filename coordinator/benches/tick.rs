@@ -5,8 +5,8 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::Path;
-use surveil_coordinator::run::inline::Lockstep;
-use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::lab::scenario::Scenario;
+use surveil_coordinator::runtime::inline::Lockstep;
 
 fn scenario(side: u32, uavs: u32) -> Scenario {
     let cell = 1.0 / side as f64;

@@ -8,8 +8,8 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use surveil_coordinator::catalog;
-use surveil_coordinator::run::{RunMode, TraceRequest, run_trial};
+use surveil_coordinator::lab::catalog;
+use surveil_coordinator::runtime::{RunMode, TraceRequest, run_trial};
 
 fn bench_trace(c: &mut Criterion) {
     let sc = catalog::scenario("table1-5").expect("a shipped experiment");
@@ -21,7 +21,8 @@ fn bench_trace(c: &mut Criterion) {
         group.bench_function(BenchmarkId::new(&v.name, "untraced"), |b| {
             b.iter(|| black_box(run_trial(RunMode::Inline, &setup).unwrap()))
         });
-        let written = |b: &mut criterion::Bencher, setup: &surveil_coordinator::run::TrialSetup| {
+        let written = |b: &mut criterion::Bencher,
+                       setup: &surveil_coordinator::runtime::TrialSetup| {
             // A new folder each time, as a run writes new files: renaming
             // over an old file makes ext4 flush it to the disk first.
             let mut k = 0u64;
@@ -31,7 +32,8 @@ fn bench_trace(c: &mut Criterion) {
                 let g = &setup.world.grid;
                 k += 1;
                 let dir = out.join(k.to_string());
-                surveil_coordinator::trace::write_trial(&dir, &v.name, 0, g, t, &o.series).unwrap();
+                surveil_coordinator::lab::trace::write_trial(&dir, &v.name, 0, g, t, &o.series)
+                    .unwrap();
             })
         };
         setup.trace = Some(TraceRequest::default());

@@ -2,28 +2,11 @@
 //! Scenario files, run modes, experiments, outputs and plots live here;
 //! the `surveil` binary is a thin CLI over this library.
 
-pub mod bench;
-pub mod catalog;
 pub mod cli;
 pub mod env;
-pub mod experiment;
-pub mod limits;
-pub mod output;
-pub mod plot;
+pub mod lab;
 pub mod progress;
-pub mod recovery;
-pub mod replay;
-pub mod report;
-pub mod reproduce;
-pub mod run;
-pub mod scenario;
-#[cfg(feature = "zenoh")]
-pub mod serve;
-pub mod sweep;
-pub mod trace;
-pub mod transport;
-pub mod tune;
-pub mod weights;
+pub mod runtime;
 
 /// Declares which error types are the user's input (the CLI exits with
 /// 2 for them) and which are not (exit 1): every error type of this crate
@@ -47,28 +30,28 @@ macro_rules! error_kinds {
 
 error_kinds! {
     input: [
-        scenario::ScenarioLoadError,
-        scenario::source::ReadError,
-        limits::ResourceError,
-        reproduce::UnknownExperiment,
-        tune::TuneError,
-        sweep::SweepError,
-        sweep::set::SetError,
-        output::OutDirError,
+        lab::scenario::ScenarioLoadError,
+        lab::scenario::source::ReadError,
+        lab::limits::ResourceError,
+        lab::reproduce::UnknownExperiment,
+        lab::tune::TuneError,
+        lab::sweep::SweepError,
+        lab::sweep::set::SetError,
+        lab::output::OutDirError,
         env::EnvError,
-        trace::TraceLimitError,
-        trace::TraceRefused,
-        trace::TraceError,
-        report::ReportError,
+        lab::trace::TraceLimitError,
+        lab::trace::TraceRefused,
+        lab::trace::TraceError,
+        lab::report::ReportError,
     ],
     // The machine, a transport, a child process or a plot backend failed.
-    other: [run::RunError, transport::TransportError, plot::PlotError],
+    other: [runtime::RunError, runtime::transport::TransportError, lab::plot::PlotError],
 }
 
 /// A world refused an agent (scenario hash, protocol version, UAV id).
 #[cfg(feature = "zenoh")]
 fn refused(c: &(dyn std::error::Error + 'static)) -> bool {
-    c.is::<run::zenoh::JoinRefused>()
+    c.is::<runtime::zenoh::JoinRefused>()
 }
 
 #[cfg(not(feature = "zenoh"))]
@@ -155,13 +138,13 @@ mod tests {
 
     #[test]
     fn an_input_error_deep_in_the_chain_is_input() {
-        let e = anyhow::Error::new(output::OutDirError {
+        let e = anyhow::Error::new(lab::output::OutDirError {
             path: "x".into(),
             reason: "is a file".into(),
         })
         .context("writing");
         assert!(is_input_error(&e));
-        let e = anyhow::Error::new(run::RunError::Timeout {
+        let e = anyhow::Error::new(runtime::RunError::Timeout {
             what: "x".into(),
             ms: 1,
         });

@@ -18,7 +18,7 @@ value of every cell, a Python loop over ticks and UAVs for the rest.
   toward the commanded point, stopping on it.
 - Agents: each with its own map, its own sightings at once and its peers'
   (with their poses) one tick late, in the lockstep order of
-  coordinator/src/run/inline.rs.
+  coordinator/src/runtime/inline.rs.
 - Decisions: MRP, V_j = max(T_j + w0 d_ij + w1 min_k d_kj, 0) (just the
   target policy with one UAV), flying toward the best cell's centre.
 

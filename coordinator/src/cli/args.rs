@@ -1,6 +1,6 @@
 //! The arguments of each command.
 
-use crate::run::RunMode;
+use crate::runtime::RunMode;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -158,7 +158,7 @@ pub(super) struct BenchArgs {
     #[arg(long)]
     pub(super) numpy: bool,
     /// The numpy script.
-    #[arg(long, default_value = crate::bench::numpy::DEFAULT_SCRIPT)]
+    #[arg(long, default_value = crate::lab::bench::numpy::DEFAULT_SCRIPT)]
     pub(super) numpy_script: PathBuf,
     /// Skip works with more UAVs than this.
     #[arg(long)]

@@ -1,14 +1,16 @@
 //! What each command does with its arguments, over the library.
 
 use super::args::*;
-use crate::experiment::{RunOptions, run_scenario};
-use crate::reproduce::{ReproduceOptions, Reproducible, reproduce_one, reproduce_study, select};
-use crate::run::RunMode;
-use crate::scenario::Scenario;
-use crate::sweep::study::{self, Study};
-use crate::sweep::{self, Source, SweepError, SweepOptions};
-use crate::tune::{TuneOptions, tune_scenario};
-use crate::{catalog, output};
+use crate::lab::experiment::{RunOptions, run_scenario};
+use crate::lab::reproduce::{
+    ReproduceOptions, Reproducible, reproduce_one, reproduce_study, select,
+};
+use crate::lab::scenario::Scenario;
+use crate::lab::sweep::study::{self, Study};
+use crate::lab::sweep::{self, Source, SweepError, SweepOptions};
+use crate::lab::tune::{TuneOptions, tune_scenario};
+use crate::lab::{catalog, output};
+use crate::runtime::RunMode;
 
 pub(super) fn run(args: RunArgs) -> anyhow::Result<()> {
     args.common.apply()?;
@@ -67,8 +69,8 @@ fn warn(file: Option<&std::path::Path>, sc: &Scenario) {
 fn trace_options(
     args: &RunArgs,
     sc: &Scenario,
-) -> anyhow::Result<Option<crate::trace::TraceOptions>> {
-    use crate::trace::{BeliefMaps, BeliefWord, TraceOptions, TraceRefused};
+) -> anyhow::Result<Option<crate::lab::trace::TraceOptions>> {
+    use crate::lab::trace::{BeliefMaps, BeliefWord, TraceOptions, TraceRefused};
     let Some(out) = &args.out else {
         return Ok(None);
     };
@@ -128,7 +130,7 @@ pub(super) fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
 }
 
 pub(super) fn bench(args: BenchArgs) -> anyhow::Result<()> {
-    use crate::bench;
+    use crate::lab::bench;
     let opts = bench::BenchOptions {
         quick: args.quick,
         numpy: args.numpy,
@@ -218,7 +220,7 @@ pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
             t.variant, t.tuned_worst_age, t.analytic_worst_age, t.check_trials
         );
     }
-    let text = crate::weights::file_text(&file, &command)?;
+    let text = crate::lab::weights::file_text(&file, &command)?;
     match &args.out {
         Some(out) => output::write_atomic(out, text.as_bytes())?,
         None => print!("{text}"),

@@ -8,7 +8,7 @@ mod flows;
 #[cfg(feature = "zenoh")]
 mod zenoh;
 
-use crate::run::processes;
+use crate::runtime::processes;
 use args::*;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -55,7 +55,7 @@ enum Command {
     /// The world process of a zenoh-mode trial (internal).
     #[cfg(feature = "zenoh")]
     #[command(hide = true)]
-    ZenohWorld(crate::run::zenoh::WorldChildArgs),
+    ZenohWorld(crate::runtime::zenoh::WorldChildArgs),
 }
 
 /// The `surveil` command line with the shipped policies.
@@ -132,18 +132,18 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Child(args) => processes::child_main(&args),
         Command::Tune(args) => flows::tune(args),
         Command::List => {
-            print!("{}", crate::catalog::listing()?);
-            print!("{}", crate::sweep::study::listing()?);
+            print!("{}", crate::lab::catalog::listing()?);
+            print!("{}", crate::lab::sweep::study::listing()?);
             Ok(())
         }
         Command::Bench(args) => flows::bench(args),
         Command::Replay(args) => {
             let out = args.out.unwrap_or_else(|| args.dir.join("replay.html"));
-            let opts = crate::replay::ReplayOptions {
+            let opts = crate::lab::replay::ReplayOptions {
                 trial: args.trial,
                 variant: args.variant,
             };
-            crate::replay::write(&args.dir, &opts, &out)?;
+            crate::lab::replay::write(&args.dir, &opts, &out)?;
             eprintln!(
                 "replay of {} written to {}",
                 args.dir.display(),
@@ -153,7 +153,7 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Report(args) => {
             let out = args.out.unwrap_or_else(|| args.dir.join("report.html"));
-            crate::report::write(&args.dir, &out)?;
+            crate::lab::report::write(&args.dir, &out)?;
             eprintln!(
                 "report of {} written to {}",
                 args.dir.display(),
@@ -167,6 +167,6 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Agent(args) => zenoh::agent(args, one_line),
         // Handled before dispatch; kept total for the match.
         #[cfg(feature = "zenoh")]
-        Command::ZenohWorld(args) => crate::run::zenoh::world_child_main(&args),
+        Command::ZenohWorld(args) => crate::runtime::zenoh::world_child_main(&args),
     }
 }

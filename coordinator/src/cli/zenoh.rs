@@ -1,13 +1,13 @@
 //! `surveil world` and `surveil agent` (runs across hosts over zenoh), and
 //! the hidden world process of `--mode zenoh`: arguments and entry points.
-//! The work is in `crate::run::zenoh`.
+//! The work is in `crate::runtime::zenoh`.
 
-use crate::experiment::RunOptions;
-use crate::run::RunMode;
-use crate::run::zenoh::{self as net, HostOptions, WorldChildArgs};
-use crate::scenario::Scenario;
-use crate::serve::{WorldOptions, serve_scenario};
-use crate::{catalog, output};
+use crate::lab::experiment::RunOptions;
+use crate::lab::scenario::Scenario;
+use crate::lab::serve::{WorldOptions, serve_scenario};
+use crate::lab::{catalog, output};
+use crate::runtime::RunMode;
+use crate::runtime::zenoh::{self as net, HostOptions, WorldChildArgs};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;

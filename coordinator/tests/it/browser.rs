@@ -14,7 +14,7 @@ use crate::cli_common::*;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use surveil_coordinator::trace::{Manifest, read_trial};
+use surveil_coordinator::lab::trace::{Manifest, read_trial};
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -205,7 +205,7 @@ fn replay_shows_the_uavs_of_the_trace_and_the_report_every_plot() {
                 if crowded {
                     continue;
                 }
-                let want = hex(&surveil_coordinator::plot::uav_colour_hex(u, n));
+                let want = hex(&surveil_coordinator::lab::plot::uav_colour_hex(u, n));
                 let got = shot.at(x, y);
                 assert!(
                     near(got, want),

@@ -5,9 +5,9 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use surveil_coordinator::run::processes::ProcessOptions;
-use surveil_coordinator::run::{TrialOutcome, TrialSetup};
-use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::lab::scenario::Scenario;
+use surveil_coordinator::runtime::processes::ProcessOptions;
+use surveil_coordinator::runtime::{TrialOutcome, TrialSetup};
 use surveil_world::failure::{FailureKind, FailureSpec};
 
 /// A 12×12 scenario of `uavs` target-policy UAVs at seeded random points,

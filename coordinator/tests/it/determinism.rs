@@ -2,9 +2,9 @@
 //! worker threads and however often it runs.
 
 use std::path::Path;
-use surveil_coordinator::experiment::{RunOptions, run_scenario};
-use surveil_coordinator::output::{max_age_csv, summary_json};
-use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::lab::experiment::{RunOptions, run_scenario};
+use surveil_coordinator::lab::output::{max_age_csv, summary_json};
+use surveil_coordinator::lab::scenario::Scenario;
 
 const SCENARIO: &str = r#"
 seed = 3

@@ -7,8 +7,8 @@
 //! model, fleet group and priority area has one here).
 
 use std::path::Path;
-use surveil_coordinator::catalog;
-use surveil_coordinator::scenario::{Scenario, ScenarioLoadError};
+use surveil_coordinator::lab::catalog;
+use surveil_coordinator::lab::scenario::{Scenario, ScenarioLoadError};
 
 const BASE: &str =
     "seed = 1\nticks = 100\nwarmup = 10\n[area]\nr_sensor = 0.1\n[uav]\ncount = 2\nspeed = 0.2\n";

@@ -4,10 +4,10 @@
 
 use crate::common::*;
 use std::path::Path;
-use surveil_coordinator::experiment::{RunOptions, run_scenario_with};
-use surveil_coordinator::output::summary_json;
-use surveil_coordinator::run::{inline, processes, threads};
-use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::lab::experiment::{RunOptions, run_scenario_with};
+use surveil_coordinator::lab::output::summary_json;
+use surveil_coordinator::lab::scenario::Scenario;
+use surveil_coordinator::runtime::{inline, processes, threads};
 
 /// 12×12 cells, 2 fast UAVs (one cell a tick) and 2 slow (half), every
 /// policy that uses the fleet's speeds.
@@ -75,7 +75,7 @@ fn summaries(sc: &Scenario, tag: &str) -> [String; 3] {
         force: true,
         ..RunOptions::default()
     };
-    let run = |runner: &surveil_coordinator::experiment::TrialRunner| {
+    let run = |runner: &surveil_coordinator::lab::experiment::TrialRunner| {
         summary_json(&run_scenario_with(sc, tag, &opts, runner).unwrap())
     };
     let prefix = test_prefix(tag);

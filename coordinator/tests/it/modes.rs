@@ -2,7 +2,7 @@
 //! without failures, and processes mode leaves nothing behind.
 
 use crate::common::*;
-use surveil_coordinator::run::{inline, processes, threads};
+use surveil_coordinator::runtime::{inline, processes, threads};
 use surveil_world::failure::{FailureKind, FailureRecord, FailureSpec};
 use surveil_world::reports::{Declaration, Recovery, RecoveryKind};
 
@@ -21,7 +21,10 @@ fn inline_threads_and_processes_agree_on_three_uavs() {
     );
     assert!(p.events.failures.is_empty());
     assert_eq!(p.events.deadline_misses, 0);
-    assert_eq!(p.timing.mode, surveil_coordinator::run::RunMode::Processes);
+    assert_eq!(
+        p.timing.mode,
+        surveil_coordinator::runtime::RunMode::Processes
+    );
     assert!(files_with_prefix(&prefix).is_empty());
 }
 

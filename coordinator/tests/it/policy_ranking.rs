@@ -6,8 +6,8 @@
 
 use std::path::Path;
 use std::sync::OnceLock;
-use surveil_coordinator::experiment::{RunOptions, RunResults, run_scenario};
-use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::lab::experiment::{RunOptions, RunResults, run_scenario};
+use surveil_coordinator::lab::scenario::Scenario;
 
 /// 10×10 cells of 0.1 (r_sensor 0.05), V 0.06: the Fig. 5 ratio of speed
 /// to cell side (0.6), a lower bound of 100 · 0.1 / 0.06 = 166.7 ticks,

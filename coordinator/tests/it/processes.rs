@@ -12,14 +12,14 @@ use crate::common::*;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-use surveil_coordinator::run::{RunError, inline, processes};
+use surveil_coordinator::runtime::{RunError, inline, processes};
 use surveil_world::failure::{FailureKind, FailureSpec};
 
 const BOUND: Duration = Duration::from_secs(60);
 
 /// A setup whose world sits in a long deadline wait at tick 1 (UAV 0 is
 /// silent from there), keeping every process alive for a while.
-fn stalled_setup(uavs: u32, stall_ms: u64) -> surveil_coordinator::run::TrialSetup {
+fn stalled_setup(uavs: u32, stall_ms: u64) -> surveil_coordinator::runtime::TrialSetup {
     let silent = FailureSpec {
         uav: 0,
         tick: 1,

@@ -12,9 +12,9 @@
 use crate::common::{deterministic, options, test_prefix};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-use surveil_coordinator::experiment::{RunOptions, RunResults, VariantSummary, run_scenario};
-use surveil_coordinator::run::{inline, processes, threads};
-use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::lab::experiment::{RunOptions, RunResults, VariantSummary, run_scenario};
+use surveil_coordinator::lab::scenario::Scenario;
+use surveil_coordinator::runtime::{inline, processes, threads};
 
 const BOUND: f64 = 625.0 / 4.0;
 const TRIALS: u32 = 4;

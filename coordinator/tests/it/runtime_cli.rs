@@ -156,7 +156,7 @@ fn e_after_a_killed_coordinator_the_next_run_starts_and_cleans() {
 /// (`transport: X: X`), and by the child rather than by the coordinator
 /// naming it. The
 /// child fails through the fault-injection hook `SURVEIL_TEST_CHILD_EXIT`
-/// (see `coordinator/src/run/processes_child.rs`).
+/// (see `coordinator/src/runtime/processes/child.rs`).
 #[test]
 fn f_the_error_of_a_failing_child_is_printed_once() {
     let dir = scratch("once");

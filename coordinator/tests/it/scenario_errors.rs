@@ -2,7 +2,7 @@
 //! mistake, in one line.
 
 use std::path::Path;
-use surveil_coordinator::scenario::{Scenario, ScenarioLoadError};
+use surveil_coordinator::lab::scenario::{Scenario, ScenarioLoadError};
 
 const GOOD: &str = r#"
 ticks = 100

@@ -4,8 +4,8 @@
 //! and with three, never go below that bound under any rule.
 
 use std::path::Path;
-use surveil_coordinator::experiment::{RunOptions, run_scenario};
-use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::lab::experiment::{RunOptions, run_scenario};
+use surveil_coordinator::lab::scenario::Scenario;
 use surveil_world::sensor::SensingRule;
 
 /// 8×8 cells of 0.125, the target policy and MRP (analytic weights), 1200

@@ -6,8 +6,8 @@ use crate::common::*;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::Duration;
-use surveil_coordinator::run::zenoh::{self, HostOptions, ZenohOptions, host_on_loopback};
-use surveil_coordinator::run::{RunMode, TrialSetup, inline};
+use surveil_coordinator::runtime::zenoh::{self, HostOptions, ZenohOptions, host_on_loopback};
+use surveil_coordinator::runtime::{RunMode, TrialSetup, inline};
 use surveil_world::failure::{FailureKind, FailureSpec};
 
 fn surveil() -> PathBuf {
@@ -32,7 +32,7 @@ fn scratch(tag: &str) -> PathBuf {
 
 /// Runs `s` in zenoh mode under a fresh run root, checks the run left no
 /// file there, and returns the outcome.
-fn run_zenoh(s: &TrialSetup, tag: &str) -> surveil_coordinator::run::TrialOutcome {
+fn run_zenoh(s: &TrialSetup, tag: &str) -> surveil_coordinator::runtime::TrialOutcome {
     let root = scratch(tag);
     let out = zenoh::run_trial(s, &options(&root)).unwrap();
     let left: Vec<_> = std::fs::read_dir(&root).unwrap().flatten().collect();

@@ -1,0 +1,17 @@
+pub mod bench;
+pub mod catalog;
+pub mod experiment;
+pub mod limits;
+pub mod output;
+pub mod plot;
+pub mod recovery;
+pub mod replay;
+pub mod report;
+pub mod reproduce;
+pub mod scenario;
+#[cfg(feature = "zenoh")]
+pub mod serve;
+pub mod sweep;
+pub mod trace;
+pub mod tune;
+pub mod weights;
