@@ -8,11 +8,11 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use surveil_coordinator::lab::catalog;
+use surveil_coordinator::lab::scenario::shipped;
 use surveil_coordinator::runtime::{RunMode, TraceRequest, run_trial};
 
 fn bench_trace(c: &mut Criterion) {
-    let sc = catalog::scenario("table1-5").expect("a shipped experiment");
+    let sc = shipped::scenario("table1-5").expect("a shipped experiment");
     let out = std::env::temp_dir().join(format!("surveil-bench-trace-{}", std::process::id()));
     let mut group = c.benchmark_group("trace");
     group.sample_size(10);

@@ -6,6 +6,7 @@ use crate::lab::reproduce::{
     ReproduceOptions, Reproducible, reproduce_one, reproduce_study, select,
 };
 use crate::lab::scenario::Scenario;
+use crate::lab::scenario::shipped;
 use crate::lab::sweep::study::{self, Study};
 use crate::lab::sweep::{self, Source, SweepError, SweepOptions};
 use crate::lab::tune::{TuneOptions, tune_scenario};
@@ -19,7 +20,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<()> {
     }
     let (mut sc, name) = match &args.scenario {
         Some(path) => Scenario::load_named(path)?,
-        None => catalog::default_scenario()?,
+        None => shipped::default_scenario()?,
     };
     if let Some(rule) = args.sensing {
         sc.sensing.rule = rule;
@@ -44,7 +45,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<()> {
             Some(path) => std::fs::read_to_string(path)?,
             None => catalog::DEFAULT.1.to_owned(),
         };
-        output::write_atomic(&dir.join(output::SCENARIO_COPY), text.as_bytes())?;
+        crate::files::write_atomic(&dir.join(output::SCENARIO_COPY), text.as_bytes())?;
     }
     if args.json {
         print!("{}", output::summary_json(&results));
@@ -70,7 +71,8 @@ fn trace_options(
     args: &RunArgs,
     sc: &Scenario,
 ) -> anyhow::Result<Option<crate::lab::trace::TraceOptions>> {
-    use crate::lab::trace::{BeliefMaps, BeliefWord, TraceOptions, TraceRefused};
+    use crate::lab::scenario::trace_spec::{BeliefMaps, BeliefWord};
+    use crate::lab::trace::{TraceOptions, TraceRefused};
     let Some(out) = &args.out else {
         return Ok(None);
     };
@@ -199,7 +201,7 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<()> {
 
 pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
     args.common.apply()?;
-    let (sc, name) = catalog::scenario_or_file(&args.scenario)?;
+    let (sc, name) = shipped::scenario_or_file(&args.scenario)?;
     if let Some(out) = &args.out {
         output::check_out_file(out)?;
     }
@@ -222,7 +224,7 @@ pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
     }
     let text = crate::lab::weights::file_text(&file, &command)?;
     match &args.out {
-        Some(out) => output::write_atomic(out, text.as_bytes())?,
+        Some(out) => crate::files::write_atomic(out, text.as_bytes())?,
         None => print!("{text}"),
     }
     Ok(())

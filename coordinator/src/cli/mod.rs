@@ -4,6 +4,7 @@
 //! line, with its own policies, from [`main_with`].
 
 mod args;
+mod exit;
 mod flows;
 #[cfg(feature = "zenoh")]
 mod zenoh;
@@ -87,7 +88,7 @@ pub fn main_with(registry: Registry) -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("surveil: error: {}", one_line(&e));
-            ExitCode::from(if crate::is_input_error(&e) { 2 } else { 1 })
+            ExitCode::from(if exit::is_input_error(&e) { 2 } else { 1 })
         }
     }
 }
@@ -132,7 +133,7 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
         Command::Child(args) => processes::child_main(&args),
         Command::Tune(args) => flows::tune(args),
         Command::List => {
-            print!("{}", crate::lab::catalog::listing()?);
+            print!("{}", crate::lab::scenario::shipped::listing()?);
             print!("{}", crate::lab::sweep::study::listing()?);
             Ok(())
         }

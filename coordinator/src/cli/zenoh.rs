@@ -3,9 +3,10 @@
 //! The work is in `crate::runtime::zenoh`.
 
 use crate::lab::experiment::RunOptions;
+use crate::lab::output;
 use crate::lab::scenario::Scenario;
+use crate::lab::scenario::shipped;
 use crate::lab::serve::{WorldOptions, serve_scenario};
-use crate::lab::{catalog, output};
 use crate::runtime::RunMode;
 use crate::runtime::zenoh::{self as net, HostOptions, WorldChildArgs};
 use std::path::PathBuf;
@@ -75,7 +76,7 @@ pub fn world(args: WorldArgs) -> anyhow::Result<()> {
     }
     let (sc, name) = match &args.scenario {
         Some(path) => Scenario::load_named(path)?,
-        None => catalog::default_scenario()?,
+        None => shipped::default_scenario()?,
     };
     let quiet = args.quiet || args.json;
     let opts = WorldOptions {

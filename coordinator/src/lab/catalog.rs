@@ -4,9 +4,6 @@
 //! and the `priorities` map), and the default that `surveil run` uses
 //! when no file is given.
 
-use crate::lab::scenario::{Scenario, ScenarioLoadError};
-use std::path::Path;
-
 /// `(name, TOML text)` of every shipped experiment, in reproduce order.
 pub const EXPERIMENTS: &[(&str, &str)] = &[
     ("fig5", include_str!("../../../experiments/fig5.toml")),
@@ -141,41 +138,4 @@ pub fn weights(name: &str) -> Result<(std::path::PathBuf, String), String> {
         .find(|(n, _)| *n == name)
         .map(|(n, t)| (std::path::Path::new("experiments").join(n), (*t).to_owned()))
         .ok_or_else(|| format!("no shipped weights file {name:?}"))
-}
-
-/// A shipped experiment, parsed, with its weights resolved from the binary.
-pub fn scenario(name: &str) -> Result<Scenario, ScenarioLoadError> {
-    let text = find(name).unwrap_or("");
-    let path = std::path::PathBuf::from(format!("experiments/{name}.toml"));
-    Scenario::parse_with(text, &path, &weights)
-}
-
-/// The embedded default scenario and its name.
-pub fn default_scenario() -> Result<(Scenario, String), ScenarioLoadError> {
-    let (name, text) = DEFAULT;
-    let sc = Scenario::parse_with(text, Path::new("<embedded default>"), &weights)?;
-    Ok((sc, name.to_owned()))
-}
-
-/// A scenario file, or a shipped experiment by name when no such file
-/// exists; with the name its results carry.
-pub fn scenario_or_file(arg: &str) -> Result<(Scenario, String), ScenarioLoadError> {
-    let source = crate::lab::scenario::Source::file_or_shipped(arg)?;
-    Ok((source.load()?, source.name))
-}
-
-/// One line per shipped experiment: its name and the first line of its
-/// description.
-pub fn listing() -> Result<String, ScenarioLoadError> {
-    let mut out = String::new();
-    for (name, _) in EXPERIMENTS {
-        let sc = scenario(name)?;
-        let first = sc
-            .description
-            .as_deref()
-            .and_then(|d| d.lines().next())
-            .unwrap_or("");
-        out.push_str(&format!("{name:14} {first}\n"));
-    }
-    Ok(out)
 }

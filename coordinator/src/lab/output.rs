@@ -5,9 +5,9 @@
 //! deterministic figures go into `summary.json`; anything that depends on
 //! the wall clock belongs in a file of its own.
 
-use crate::lab::experiment::RunResults;
+use crate::files::write_atomic;
+use crate::lab::experiment::results::RunResults;
 use anyhow::Context;
-use std::io::Write;
 use std::path::Path;
 
 /// The copy of the scenario file `surveil run --out` writes beside the
@@ -36,20 +36,6 @@ pub fn timing_json(results: &RunResults) -> String {
         .expect("timing serialises");
     s.push('\n');
     s
-}
-
-/// Writes `bytes` to `path` atomically (temporary file, then rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.partial",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("")
-    ));
-    let mut f =
-        std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-    f.write_all(bytes)
-        .with_context(|| format!("cannot write {}", tmp.display()))?;
-    f.sync_all().ok();
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot rename into {}", path.display()))
 }
 
 /// The per-tick curves as CSV: `tick`, then for each variant its

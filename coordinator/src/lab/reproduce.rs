@@ -3,8 +3,10 @@
 //! they use first; and the shipped studies (sweeps, [`crate::lab::sweep::study`])
 //! into `studies/NAME/` of the same folder.
 
-use crate::lab::experiment::{RunOptions, RunResults, run_scenario};
+use crate::lab::experiment::results::RunResults;
+use crate::lab::experiment::{RunOptions, run_scenario};
 use crate::lab::scenario::Scenario;
+use crate::lab::scenario::shipped;
 use crate::lab::sweep::study::{self, Study};
 use crate::lab::sweep::{SweepOptions, SweepResults, run_sweep};
 use crate::lab::tune::{TuneOptions, tune_scenario};
@@ -95,7 +97,7 @@ pub fn reproduce_one(name: &str, opts: &ReproduceOptions) -> anyhow::Result<(Run
     let sc = if opts.retune {
         retune(name, opts.progress)?
     } else {
-        catalog::scenario(name)?
+        shipped::scenario(name)?
     };
     let run = RunOptions {
         trials: opts.trials,
@@ -180,7 +182,7 @@ pub fn retune(name: &str, progress: bool) -> anyhow::Result<Scenario> {
             "# Written by `surveil reproduce {name} --retune`.\n{}",
             toml::to_string(&new)?
         );
-        output::write_atomic(&out, body.as_bytes())?;
+        crate::files::write_atomic(&out, body.as_bytes())?;
         eprintln!("{name}: retuned {} into {}", t.variant, out.display());
     }
     Ok(Scenario::load(&path)?)
@@ -247,7 +249,7 @@ mod tests {
             let Reproducible::Experiment(name) = r else {
                 panic!("{r:?}")
             };
-            let d = catalog::scenario(name).unwrap().description.unwrap();
+            let d = shipped::scenario(name).unwrap().description.unwrap();
             assert!(d.starts_with(lead), "{name}: {d}");
         }
     }

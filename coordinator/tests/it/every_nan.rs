@@ -8,6 +8,7 @@
 
 use std::path::Path;
 use surveil_coordinator::lab::catalog;
+use surveil_coordinator::lab::scenario::shipped;
 use surveil_coordinator::lab::scenario::{Scenario, ScenarioLoadError};
 
 const BASE: &str =
@@ -55,7 +56,7 @@ fn seeds() -> Vec<(String, String)> {
     }
     // Every shipped experiment (point-mass motion, ISIS-tuned weights ...).
     for (name, _) in catalog::EXPERIMENTS {
-        let sc = catalog::scenario(name).expect("a shipped experiment loads");
+        let sc = shipped::scenario(name).expect("a shipped experiment loads");
         // Its weights are already applied; the file names are relative to
         // the experiments folder, which this test does not read.
         let mut v = toml::Value::try_from(&sc).unwrap();

@@ -6,7 +6,8 @@
 
 use std::path::Path;
 use std::sync::OnceLock;
-use surveil_coordinator::lab::experiment::{RunOptions, RunResults, run_scenario};
+use surveil_coordinator::lab::experiment::results::RunResults;
+use surveil_coordinator::lab::experiment::{RunOptions, run_scenario};
 use surveil_coordinator::lab::scenario::Scenario;
 
 /// 10×10 cells of 0.1 (r_sensor 0.05), V 0.06: the Fig. 5 ratio of speed

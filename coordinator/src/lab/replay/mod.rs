@@ -54,7 +54,7 @@ struct Header<'a> {
 /// to `out`.
 pub fn write(dir: &Path, opts: &ReplayOptions, out: &Path) -> anyhow::Result<()> {
     let html = page(dir, opts)?;
-    crate::lab::output::write_atomic(out, html.as_bytes())
+    crate::files::write_atomic(out, html.as_bytes())
 }
 
 /// The replay page of `opts`'s trial of the traced run in `dir`.

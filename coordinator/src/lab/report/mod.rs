@@ -34,7 +34,7 @@ pub enum ReportError {
 /// Writes the report page of the run or sweep in `dir` to `out`.
 pub fn write(dir: &Path, out: &Path) -> anyhow::Result<()> {
     let html = page(dir)?;
-    crate::lab::output::write_atomic(out, html.as_bytes())
+    crate::files::write_atomic(out, html.as_bytes())
 }
 
 /// The report page of the run or sweep in `dir`.

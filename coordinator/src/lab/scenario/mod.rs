@@ -6,14 +6,19 @@
 //!   the rules that span tables and the size limits);
 //! - [`source`]: where the text comes from (a file or a shipped
 //!   experiment), and the one reader of input files;
+//! - [`shipped`]: the shipped experiments, parsed;
 //! - [`build`]: the grid, the variants and the one constructor of a
-//!   trial's setup.
+//!   trial's setup;
+//! - [`trace_spec`]: the `[trace]` table (whose belief maps a trace
+//!   follows).
 
 pub mod build;
 pub mod check;
 pub mod load;
 pub mod schema;
+pub mod shipped;
 pub mod source;
+pub mod trace_spec;
 mod warnings;
 
 pub use build::ResolvedVariant;

@@ -181,7 +181,7 @@ pub struct Scenario {
     /// `[trace]`: `surveil run --out` writes a trace of every trial, as
     /// with `--trace` ([`crate::lab::trace`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub trace: Option<crate::lab::trace::TraceSpec>,
+    pub trace: Option<crate::lab::scenario::trace_spec::TraceSpec>,
 }
 
 fn one() -> f64 {

@@ -1,9 +1,18 @@
 //! How a swept parameter reads on a plot's x axis: as numbers where its
 //! values say one number each, else as short category labels.
 
-use super::output::cell;
 use serde_json::Value;
 use std::collections::BTreeMap;
+
+/// A value as a CSV cell or a label: strings bare, `null` empty, the rest
+/// as compact JSON.
+pub fn cell(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        Value::Null => String::new(),
+        other => other.to_string(),
+    }
+}
 
 /// The x axis of a sweep's plot for its first parameter.
 #[derive(Clone, Debug, PartialEq)]

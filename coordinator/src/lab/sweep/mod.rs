@@ -209,7 +209,7 @@ fn blame(parameters: &[Parameter], values: &[serde_json::Value], e: &ScenarioLoa
         ScenarioLoadError::Invalid { error, .. } => error.field.as_str(),
         ScenarioLoadError::Read { .. } => "",
     };
-    let shown = |v: &serde_json::Value| output::cell(v);
+    let shown = |v: &serde_json::Value| labels::cell(v);
     for (p, v) in parameters.iter().zip(values) {
         if p.path.relates_to(field) {
             return format!("--set {}, value {}", p.arg, shown(v));

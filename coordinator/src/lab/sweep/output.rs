@@ -7,9 +7,10 @@
 //! motion settings, which the swept values already say, plus the point's
 //! lower bound, which moves with the swarm, the speed or the area.
 
+use super::labels::cell;
 use super::{Point, Sweep};
-use crate::lab::experiment::RunResults;
-use crate::lab::output::write_atomic;
+use crate::files::write_atomic;
+use crate::lab::experiment::results::RunResults;
 use crate::lab::plot;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -188,16 +189,6 @@ pub fn sweep_json(r: &SweepResults) -> String {
     let mut s = serde_json::to_string_pretty(r).expect("results serialise");
     s.push('\n');
     s
-}
-
-/// A value as a CSV cell or a label: strings bare, `null` empty, the rest
-/// as compact JSON.
-pub fn cell(v: &Value) -> String {
-    match v {
-        Value::String(s) => s.clone(),
-        Value::Null => String::new(),
-        other => other.to_string(),
-    }
 }
 
 /// The CSV cells of a variant beyond its name: the named figures, every

@@ -22,8 +22,8 @@
 
 use super::output::{ParameterSpec, PointResult, SweepResults, write_all};
 use super::{Point, Sweep, SweepError};
+use crate::files::write_atomic;
 use crate::lab::experiment::{RunOptions, run_scenario_with};
-use crate::lab::output::write_atomic;
 use crate::runtime::{RunMode, TrialOutcome, TrialSetup};
 use anyhow::Context;
 use rayon::prelude::*;

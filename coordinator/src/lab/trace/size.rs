@@ -12,7 +12,7 @@
 //! agent (a cell is raised when it is first reported and again when its
 //! credit lands); `initial` a cell each with random initial ages.
 
-use super::BeliefMaps;
+use crate::lab::scenario::trace_spec::BeliefMaps;
 use crate::lab::scenario::{AgesKind, Scenario};
 use crate::runtime::RunMode;
 
