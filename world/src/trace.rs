@@ -358,7 +358,7 @@ impl Recorder {
             .map(|(c, s)| (c as CellId, s))
             .collect();
         for k in 0..world.uav_count() as UavId {
-            for &c in &world.sweep(k).end {
+            for &c in &world.credits(k).end {
                 self.trace.sightings.push(0, k, c);
             }
         }
@@ -369,11 +369,11 @@ impl Recorder {
     pub fn after_step(&mut self, world: &World) {
         let next = world.now();
         for k in 0..world.uav_count() as UavId {
-            let sweep = world.sweep(k);
-            for &c in &sweep.passed {
+            let credits = world.credits(k);
+            for &c in &credits.passed {
                 self.trace.sightings.push(next - 1, k, c);
             }
-            for &c in &sweep.end {
+            for &c in &credits.end {
                 self.trace.sightings.push(next, k, c);
             }
         }

@@ -14,7 +14,7 @@ use crate::messages::{Command, TickMsg, UavId};
 use crate::metrics::Series;
 use crate::motion::{Motion, MotionSpec};
 use crate::priority::PrioritySpec;
-use crate::sensor::{SensingRule, Sensor, Sweep};
+use crate::sensor::{Credits, SensingRule, Sensor};
 use serde::{Deserialize, Serialize};
 
 /// The physical setting of a run.
@@ -71,7 +71,7 @@ struct Vehicle {
     /// Sensing state (under the dwell rule: of the current visit).
     sensor: Sensor,
     /// Credits of the last integration (sent in the next Tick).
-    sweep: Sweep,
+    credits: Credits,
 }
 
 impl Vehicle {
@@ -83,7 +83,7 @@ impl Vehicle {
     /// It only informs the agents; the true map takes the credit when it
     /// is earned.
     fn seen(&self, grid: &Grid) -> Vec<crate::grid::CellId> {
-        let mut seen = self.sweep.end.clone();
+        let mut seen = self.credits.end.clone();
         if self.alive
             && let Some(c) = self.sensor.committed(grid, self.motion.pose().pos)
             && !seen.contains(&c)
@@ -125,11 +125,11 @@ impl World {
             .map(|(i, &p)| {
                 let (speed, motion) = cfg.vehicle(i);
                 let sensor = Sensor::new(cfg.sensing, &cfg.grid, speed, cfg.r_sensor, p.pos);
-                let sweep = Sweep {
+                let credits = Credits {
                     end: sensor.start_cells(&cfg.grid),
                     passed: vec![],
                 };
-                for &c in &sweep.end {
+                for &c in &credits.end {
                     truth.see(c, 0);
                 }
                 Vehicle {
@@ -137,7 +137,7 @@ impl World {
                     alive: true,
                     target: p.pos,
                     sensor,
-                    sweep,
+                    credits,
                 }
             })
             .collect();
@@ -223,8 +223,8 @@ impl World {
 
     /// The credits of one UAV's last integration, as the true map took
     /// them (`Tick(now)` reports them too, with the certain one ahead).
-    pub fn sweep(&self, uav: UavId) -> &Sweep {
-        &self.vehicles[uav as usize].sweep
+    pub fn credits(&self, uav: UavId) -> &Credits {
+        &self.vehicles[uav as usize].credits
     }
 
     /// `Tick(now)` for one live UAV.
@@ -235,7 +235,7 @@ impl World {
             uav,
             pose: v.motion.pose(),
             seen: v.seen(&self.cfg.grid),
-            passed: v.sweep.passed.clone(),
+            passed: v.credits.passed.clone(),
             last: self.now + 1 >= self.cfg.ticks,
         }
     }
@@ -266,18 +266,19 @@ impl World {
         let next = self.now + 1;
         for (i, v) in self.vehicles.iter_mut().enumerate() {
             if !v.alive {
-                v.sweep.clear();
+                v.credits.clear();
                 continue;
             }
             self.scratch.clear();
             v.motion.advance(v.target, &mut self.scratch);
-            v.sensor.sense(&self.cfg.grid, &self.scratch, &mut v.sweep);
+            v.sensor
+                .sense(&self.cfg.grid, &self.scratch, &mut v.credits);
             if let Some(paths) = &mut self.paths {
                 paths[i].push(v.motion.pose().pos);
             }
         }
         for v in &self.vehicles {
-            for &c in &v.sweep.passed {
+            for &c in &v.credits.passed {
                 self.truth.see(c, self.now);
             }
         }
@@ -291,7 +292,7 @@ impl World {
             self.series.max_weighted_age.push(m);
         }
         for v in &self.vehicles {
-            for &c in &v.sweep.end {
+            for &c in &v.credits.end {
                 self.truth.see(c, next);
             }
         }

@@ -124,7 +124,7 @@ pub(super) fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
                 let (results, secs) = reproduce_study(name, &opts)?;
                 let dir = opts.out.join("studies").join(name);
                 eprintln!("{name}: {secs:.1} s, results in {}", dir.display());
-                print!("{}", sweep::output::table(&results));
+                print!("{}", sweep::results::table(&results));
             }
         }
     }
@@ -195,7 +195,7 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         started.elapsed().as_secs_f64(),
         opts.out.display()
     );
-    print!("{}", sweep::output::table(&results));
+    print!("{}", sweep::results::table(&results));
     Ok(())
 }
 

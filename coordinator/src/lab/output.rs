@@ -6,7 +6,7 @@
 //! the wall clock belongs in a file of its own.
 
 use crate::files::write_atomic;
-use crate::lab::experiment::results::RunResults;
+use crate::lab::experiment::summary::RunResults;
 use anyhow::Context;
 use std::path::Path;
 

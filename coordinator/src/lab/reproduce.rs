@@ -3,7 +3,7 @@
 //! they use first; and the shipped studies (sweeps, [`crate::lab::sweep::study`])
 //! into `studies/NAME/` of the same folder.
 
-use crate::lab::experiment::results::RunResults;
+use crate::lab::experiment::summary::RunResults;
 use crate::lab::experiment::{RunOptions, run_scenario};
 use crate::lab::scenario::Scenario;
 use crate::lab::scenario::shipped;

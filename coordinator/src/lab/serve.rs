@@ -3,7 +3,7 @@
 //! run` would give. It sits beside [`crate::lab::experiment`], above the run
 //! floor: the run modes run trials, this runs a scenario through them.
 
-use crate::lab::experiment::results::RunResults;
+use crate::lab::experiment::summary::RunResults;
 use crate::lab::experiment::{RunOptions, run_scenario_with};
 use crate::lab::scenario::Scenario;
 use crate::runtime::zenoh::{Host, HostOptions, scenario_hash};

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 use std::sync::OnceLock;
-use surveil_coordinator::lab::experiment::results::RunResults;
+use surveil_coordinator::lab::experiment::summary::RunResults;
 use surveil_coordinator::lab::experiment::{RunOptions, run_scenario};
 use surveil_coordinator::lab::scenario::Scenario;
 

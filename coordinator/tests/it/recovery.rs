@@ -12,7 +12,7 @@
 use crate::common::{deterministic, options, test_prefix};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-use surveil_coordinator::lab::experiment::results::{RunResults, VariantSummary};
+use surveil_coordinator::lab::experiment::summary::{RunResults, VariantSummary};
 use surveil_coordinator::lab::experiment::{RunOptions, run_scenario};
 use surveil_coordinator::lab::scenario::Scenario;
 use surveil_coordinator::runtime::{inline, processes, threads};

@@ -14,7 +14,7 @@ pub mod world_to_agent;
 
 pub use agent_to_agent::{Gossip, PeerUpdate, Record, Stale, View, ViewId};
 pub use agent_to_world::{Answer, Command, Report};
-pub use world_to_agent::Tick as TickMsg;
+pub use world_to_agent::TickMsg;
 
 /// Identity of a UAV within a run: `0..uav_count`.
 pub type UavId = u32;

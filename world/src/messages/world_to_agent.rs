@@ -1,18 +1,18 @@
 //! World → agent.
 
 use super::UavId;
-use crate::age_map::Tick as TickNo;
+use crate::age_map::Tick;
 use crate::geometry::Pose;
 use crate::grid::CellId;
 use serde::{Deserialize, Serialize};
 
 /// Tick `t` for one UAV: its true pose after the last integration and the
 /// cells it saw during it (at `t = 0`: the cell under its start
-/// position), split by the tick they count for as [`crate::sensor::Sweep`]
+/// position), split by the tick they count for as [`crate::sensor::Credits`]
 /// credits them. The agent decides its `Command(t)` from this.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Tick {
-    pub t: TickNo,
+pub struct TickMsg {
+    pub t: Tick,
     pub uav: UavId,
     pub pose: Pose,
     /// Seen at `t`: credited on the tick's end, plus (dwell rule) the

@@ -14,10 +14,10 @@
 //! 1 s, the paper's time step), so the scenario's speed per tick is
 //! `V·tick_seconds`.
 
-pub mod check;
 pub mod kinematic;
 pub mod lqr;
 pub mod point_mass;
+pub mod ranges;
 pub mod rk4;
 pub mod side_force;
 

@@ -92,8 +92,8 @@
 //! **When.** Motion models report timed points ([`TimedPoint`]), so dwell
 //! time is the real time within the tick, including hovering on a target
 //! reached mid-tick. A credit at instant `τ = t + f` counts for tick
-//! `⌊τ⌋` (ages rounded up): [`Sweep::passed`] when `f < 1` (seen at `t`),
-//! [`Sweep::end`] when it falls exactly on the tick's end (seen at
+//! `⌊τ⌋` (ages rounded up): [`Credits::passed`] when `f < 1` (seen at `t`),
+//! [`Credits::end`] when it falls exactly on the tick's end (seen at
 //! `t + 1`). The metrics take the max age of tick `t + 1` after the
 //! `passed` credits and before the `end` ones ([`crate::metrics`]): the age,
 //! rounded up, just before instant `t + 1` of everything seen strictly
@@ -104,7 +104,7 @@
 //! initial condition, as before), and the dwell of that first visit starts
 //! from zero at instant 0, as after a credit.
 
-use super::Sweep;
+use super::Credits;
 use crate::geometry::{Point, TimedPoint};
 use crate::grid::{CellId, Grid};
 
@@ -177,7 +177,7 @@ impl DwellSensor {
 
     /// Senses one tick's flight `path` (timed points from `at = 0` to
     /// `at = 1`, see [`crate::motion::Motion::advance`]) into `out`.
-    pub fn sense(&mut self, grid: &Grid, path: &[TimedPoint], out: &mut Sweep) {
+    pub fn sense(&mut self, grid: &Grid, path: &[TimedPoint], out: &mut Credits) {
         out.clear();
         match path {
             [] => {}
@@ -198,7 +198,7 @@ impl DwellSensor {
     }
 
     /// One straight piece of flight at uniform speed.
-    fn segment(&mut self, grid: &Grid, a: TimedPoint, b: TimedPoint, out: &mut Sweep) {
+    fn segment(&mut self, grid: &Grid, a: TimedPoint, b: TimedPoint, out: &mut Credits) {
         let mut breaks = std::mem::take(&mut self.breaks);
         pieces(grid, a, b, &mut breaks, |cell, t0, t1| {
             self.dwell(cell, t0, t1, out)
@@ -207,7 +207,7 @@ impl DwellSensor {
     }
 
     /// The vehicle is in `cell` from `t0` to `t1` (tick fractions).
-    fn dwell(&mut self, cell: Option<CellId>, t0: f64, t1: f64, out: &mut Sweep) {
+    fn dwell(&mut self, cell: Option<CellId>, t0: f64, t1: f64, out: &mut Credits) {
         if cell != self.cell {
             self.cell = cell;
             self.since = t0;

@@ -18,7 +18,7 @@ fn credits(grid: &Grid, v: f64, start: Point, targets: &[Point]) -> Vec<(CellId,
         v,
     );
     let mut sensor = DwellSensor::new(grid, v, start);
-    let (mut path, mut sweep, mut out) = (vec![], Sweep::default(), vec![]);
+    let (mut path, mut sweep, mut out) = (vec![], Credits::default(), vec![]);
     for (t, &target) in targets.iter().enumerate() {
         path.clear();
         m.advance(target, &mut path);
@@ -89,7 +89,7 @@ fn shuttle(step: f64) -> Vec<(CellId, Tick)> {
     let g = Grid::new(2, 1, 1.0);
     let x = |right: bool| Point::new(if right { 1.1 } else { 0.9 }, 0.5);
     let mut s = DwellSensor::new(&g, 2.0, x(false));
-    let (mut sweep, mut out) = (Sweep::default(), vec![]);
+    let (mut sweep, mut out) = (Credits::default(), vec![]);
     let (mut turn, mut right) = (step, false);
     for t in 0..5 {
         let start = t as f64;
@@ -172,7 +172,7 @@ proptest! {
 fn a_reached_centre_is_committed_and_a_clipped_corner_is_not() {
     let g = Grid::new(3, 3, 1.0);
     let mut s = DwellSensor::new(&g, 1.0, g.centre_of(0, 1));
-    let mut sweep = Sweep::default();
+    let mut sweep = Credits::default();
     let path = [
         TimedPoint::new(0.0, g.centre_of(0, 1)),
         TimedPoint::new(1.0, g.centre_of(1, 1)),
@@ -206,7 +206,7 @@ proptest! {
         let start = Point::new(start.0, start.1);
         let mut m = Kinematic::new(Pose { pos: start, heading: 0.0 }, v);
         let mut s = DwellSensor::new(&g, v, start);
-        let (mut path, mut sweep) = (vec![], Sweep::default());
+        let (mut path, mut sweep) = (vec![], Credits::default());
         let mut promised: Option<CellId> = None;
         for &(x, y) in &targets {
             path.clear();

@@ -32,7 +32,7 @@
 //! sees two rows at once.
 //!
 //! **Timing, every rule.** A sighting at instant `τ = t + f` counts for
-//! tick `⌊τ⌋`: [`Sweep::passed`] (seen at `t`) or [`Sweep::end`] (exactly
+//! tick `⌊τ⌋`: [`Credits::passed`] (seen at `t`) or [`Credits::end`] (exactly
 //! at the tick's end, seen at `t + 1`). The metrics take the max age of
 //! tick `t + 1` after the `passed` credits and before the `end` ones
 //! ([`crate::metrics`]), so a perfect cycle of `N` cells at one cell a
@@ -109,7 +109,7 @@ impl SensingSpec {
 
 /// The credits one tick earned, split by the tick they count for.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Sweep {
+pub struct Credits {
     /// Credited exactly at the tick's end: seen at `t + 1`.
     pub end: Vec<CellId>,
     /// Credited during the tick, before its end: seen at `t`. A cell may
@@ -118,7 +118,7 @@ pub struct Sweep {
     pub passed: Vec<CellId>,
 }
 
-impl Sweep {
+impl Credits {
     pub fn clear(&mut self) {
         self.end.clear();
         self.passed.clear();
@@ -165,7 +165,7 @@ impl Sensor {
 
     /// Senses one tick's flight `path` (timed points from `at = 0` to
     /// `at = 1`) into `out`, sorted and without duplicates.
-    pub fn sense(&mut self, grid: &Grid, path: &[TimedPoint], out: &mut Sweep) {
+    pub fn sense(&mut self, grid: &Grid, path: &[TimedPoint], out: &mut Credits) {
         match self {
             Sensor::Tick(s) => s.sense(grid, path, out),
             Sensor::Swept(s) => s.sense(grid, path, out),

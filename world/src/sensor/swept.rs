@@ -6,8 +6,8 @@
 //! points. A centre within [`reach`]`(r)` `= r·(1 + 10⁻⁹) + 10⁻¹²` of it
 //! counts (the rim included, so that a UAV flying along a row of centres
 //! sees exactly that row). Cells within reach of the end position are
-//! credited at `t + 1` ([`super::Sweep::end`]), the others at `t`
-//! ([`super::Sweep::passed`]).
+//! credited at `t + 1` ([`super::Credits::end`]), the others at `t`
+//! ([`super::Credits::passed`]).
 //!
 //! **A path sees more than its swath.** With `r = c/2` the discs of two
 //! neighbouring centres touch: a path along a row boundary is within
@@ -47,7 +47,7 @@
 //! `p` to fit in every `D(q, R)`. So the proven bound is about `0.43 ×
 //! cells · c / ΣV`, not the `0.5 ×` the boundary path reaches.
 
-use super::Sweep;
+use super::Credits;
 use crate::geometry::{Point, TimedPoint, dist_point_segment};
 use crate::grid::{CellId, Grid};
 
@@ -92,7 +92,7 @@ impl SweptSensor {
 
     /// One tick's flight: the cells within reach of its end position at
     /// `t + 1`, every other cell within reach of the path at `t`.
-    pub fn sense(&mut self, grid: &Grid, path: &[TimedPoint], out: &mut Sweep) {
+    pub fn sense(&mut self, grid: &Grid, path: &[TimedPoint], out: &mut Credits) {
         out.clear();
         let pts: Vec<Point> = path.iter().map(|p| p.pos).collect();
         let Some(&last) = pts.last() else { return };
@@ -161,7 +161,7 @@ mod tests {
     fn departure_cell_is_passed_and_arrival_cell_is_seen_at_the_end() {
         let g = Grid::new(10, 10, 1.0);
         let mut s = SweptSensor::new(0.5, g.centre_of(1, 1));
-        let mut sweep = Sweep::default();
+        let mut sweep = Credits::default();
         let path = [
             TimedPoint::new(0.0, g.centre_of(1, 1)),
             TimedPoint::new(1.0, g.centre_of(2, 1)),

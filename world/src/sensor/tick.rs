@@ -4,7 +4,7 @@
 //! **Rule.** After the flight of tick `t → t + 1` the UAV sees the square
 //! its end position lies in ([`crate::grid::Grid::square_at`]: the floor
 //! convention, none outside the area), credited at `t + 1`
-//! ([`super::Sweep::end`]); at tick 0 the square under its start. Nothing
+//! ([`super::Credits::end`]); at tick 0 the square under its start. Nothing
 //! between two ticks counts: a UAV that crosses a cell between two ticks
 //! never sees it, one that stays in a cell for several ticks sees it at
 //! each. With the paper's setting (one cell a tick, centre to centre,
@@ -29,7 +29,7 @@
 //! a row), so the bound is loose there, and above one cell a tick it is
 //! still `N/m` though the UAV skips cells. Nothing says it can be reached.
 
-use super::Sweep;
+use super::Credits;
 use crate::geometry::{Point, TimedPoint};
 use crate::grid::{CellId, Grid};
 
@@ -54,7 +54,7 @@ impl TickSensor {
 
     /// One tick's flight: the square of its end position, at `t + 1`. A
     /// flight that reports no point leaves the vehicle where it was.
-    pub fn sense(&mut self, grid: &Grid, path: &[TimedPoint], out: &mut Sweep) {
+    pub fn sense(&mut self, grid: &Grid, path: &[TimedPoint], out: &mut Credits) {
         out.clear();
         if let Some(p) = path.last() {
             self.cell = grid.square_at(p.pos);
@@ -81,7 +81,7 @@ mod tests {
             v,
         );
         let mut s = TickSensor::new(g, start);
-        let (mut path, mut sweep) = (vec![], Sweep::default());
+        let (mut path, mut sweep) = (vec![], Credits::default());
         targets
             .iter()
             .map(|&t| {
@@ -122,7 +122,7 @@ mod tests {
         assert_eq!(got, vec![Some(g.id(1, 1))]);
         let mut s = TickSensor::new(&g, Point::new(-1.0, 0.5));
         assert_eq!(s.cell(), None);
-        let mut sweep = Sweep::default();
+        let mut sweep = Credits::default();
         let out = [TimedPoint::new(1.0, Point::new(-0.5, 0.5))];
         s.sense(&g, &out, &mut sweep);
         assert!(sweep.end.is_empty() && sweep.passed.is_empty());

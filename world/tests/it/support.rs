@@ -287,7 +287,7 @@ pub fn fly(
             .collect();
         world.step(&commands);
         for u in 0..uavs {
-            for &c in &world.sweep(u).passed {
+            for &c in &world.credits(u).passed {
                 last_seen[c as usize] = last_seen[c as usize].max(t);
             }
         }
@@ -299,7 +299,7 @@ pub fn fly(
             }
         }
         for u in 0..uavs {
-            for &c in &world.sweep(u).end {
+            for &c in &world.credits(u).end {
                 last_seen[c as usize] = last_seen[c as usize].max(t + 1);
             }
         }

@@ -35,7 +35,7 @@ use crate::search::{CellBox, Query, Scratch, SearchMode};
 use serde::{Deserialize, Serialize};
 use surveil_world::motion::Motion;
 use surveil_world::motion::kinematic::Kinematic;
-use surveil_world::sensor::{SensingRule, Sensor, Sweep};
+use surveil_world::sensor::{SensingRule, Sensor, Credits};
 use surveil_world::{CellId, Grid, Point, Pose, Tick};
 
 /// Which estimate the partition optimizer minimises.
@@ -134,7 +134,7 @@ impl Estimator {
         let mut last_seen = vec![0 as Tick; rect.len()];
         let mut sensor = Sensor::new(self.sensing, g, self.speed, self.r_sensor, from.pos);
         let mut motion = Kinematic::new(from, self.speed);
-        let mut sweep = Sweep::default();
+        let mut sweep = Credits::default();
         let mut path = Vec::with_capacity(4);
         let mut worst = 0;
         let see = |cells: &[CellId], at: Tick, last_seen: &mut [Tick]| {

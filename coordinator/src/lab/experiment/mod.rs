@@ -10,9 +10,9 @@ use crate::lab::scenario::Scenario;
 use crate::runtime::{RunMode, TrialOutcome, TrialSetup};
 use rayon::prelude::*;
 
-pub mod results;
+pub mod summary;
 
-use results::{Bounds, RunResults, Summary, mean_curves, mean_weighted, summarise};
+use summary::{Bounds, RunResults, Summary, mean_curves, mean_weighted, summarise};
 
 /// How to run a scenario.
 #[derive(Clone, Debug)]

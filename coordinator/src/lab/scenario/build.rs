@@ -30,7 +30,7 @@ impl Scenario {
     }
 
     /// Cells across and up: the area is a whole number of cells (within
-    /// [`super::check::WHOLE_CELLS_TOL`] of one, which rounding absorbs).
+    /// [`super::validate::WHOLE_CELLS_TOL`] of one, which rounding absorbs).
     pub fn grid_dims(&self) -> (u32, u32) {
         let c = self.cell_side();
         let n = |len: f64| (len / c).round().clamp(1.0, u32::MAX as f64) as u32;

@@ -2,7 +2,7 @@
 //! - [`schema`]: the serde types, as written;
 //! - [`load`]: TOML text to a checked [`Scenario`], errors located by file,
 //!   line and field;
-//! - [`check`]: what every value may be (each spec's own `check()` plus
+//! - [`validate`]: what every value may be (each spec's own `check()` plus
 //!   the rules that span tables and the size limits);
 //! - [`source`]: where the text comes from (a file or a shipped
 //!   experiment), and the one reader of input files;
@@ -13,12 +13,12 @@
 //!   follows).
 
 pub mod build;
-pub mod check;
 pub mod load;
 pub mod schema;
 pub mod shipped;
 pub mod source;
 pub mod trace_spec;
+pub mod validate;
 mod warnings;
 
 pub use build::ResolvedVariant;

@@ -1,5 +1,5 @@
 //! The scenario file as written: serde types only. Every table rejects
-//! unknown fields; what the values may be is [`super::check`]'s business,
+//! unknown fields; what the values may be is [`super::validate`]'s business,
 //! what they turn into is [`super::build`]'s.
 
 use crate::runtime::RuntimeSpec;

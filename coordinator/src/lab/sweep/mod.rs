@@ -3,9 +3,9 @@
 //! - [`set`]: `--set PATH=V1,V2,...` and writing a value into the text;
 //! - this file: every point of the grid resolved and checked up front,
 //!   so a bad path or value stops the sweep before anything is written;
-//! - [`run`]: running the points, each finished point saved as it
+//! - [`points`]: running the points, each finished point saved as it
 //!   completes, `--resume` after an interruption;
-//! - [`output`]: `sweep.json`, `sweep.csv`, the worst-age plot, the table;
+//! - [`results`]: `sweep.json`, `sweep.csv`, the worst-age plot, the table;
 //! - [`study`]: studies, a scenario plus its parameters in a
 //!   `*.sweep.toml` file, and the ones shipped under `experiments/studies`.
 //!
@@ -15,8 +15,8 @@
 //! the point's values alone, whatever the thread count or run mode.
 
 pub mod labels;
-pub mod output;
-pub mod run;
+pub mod points;
+pub mod results;
 pub mod set;
 pub mod study;
 
@@ -25,8 +25,8 @@ use crate::lab::scenario::{Scenario, ScenarioLoadError};
 use set::{Parameter, SetError};
 use std::path::PathBuf;
 
-pub use output::SweepResults;
-pub use run::{SweepOptions, run_sweep};
+pub use points::{SweepOptions, run_sweep};
+pub use results::SweepResults;
 
 /// Most points one sweep may have: beyond this a typo (a parameter given
 /// a hundred values too many) is likelier than a study.

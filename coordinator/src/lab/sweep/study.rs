@@ -177,7 +177,7 @@ fn parse(text: &str, path: &Path) -> Result<StudyFile, SweepError> {
     if file.set.is_empty() {
         return Err(bad("`set` is empty: give at least one \"PATH=V1,V2,...\""));
     }
-    let max = crate::lab::scenario::check::MAX_TRIALS;
+    let max = crate::lab::scenario::validate::MAX_TRIALS;
     if file.trials.is_some_and(|t| t == 0 || t > max) {
         return Err(bad(&format!("`trials` must be from 1 to {max}")));
     }

@@ -10,7 +10,7 @@
 use super::labels::cell;
 use super::{Point, Sweep};
 use crate::files::write_atomic;
-use crate::lab::experiment::results::RunResults;
+use crate::lab::experiment::summary::RunResults;
 use crate::lab::plot;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;

@@ -20,7 +20,7 @@
 //! Points run in parallel and so do the trials inside each (rayon nests
 //! them), so no core idles at the end of a point while others remain.
 
-use super::output::{ParameterSpec, PointResult, SweepResults, write_all};
+use super::results::{ParameterSpec, PointResult, SweepResults, write_all};
 use super::{Point, Sweep, SweepError};
 use crate::files::write_atomic;
 use crate::lab::experiment::{RunOptions, run_scenario_with};
