@@ -102,13 +102,8 @@ pub fn estimate(sc: &Scenario, trials: u32, parallel: usize, mode: RunMode) -> E
     }
 }
 
-/// Environment variable capping the memory a run may plan to use, in
-/// bytes: for machines where `/proc/meminfo` shows more than a process may
-/// take (a container's cgroup limit), and for tests.
-pub const MEMORY_LIMIT_ENV: &str = crate::env::MEMORY_LIMIT;
-
 /// The memory a run may use, in bytes: `MemAvailable` from
-/// `/proc/meminfo`, capped by [`MEMORY_LIMIT_ENV`]; `None` where neither
+/// `/proc/meminfo`, capped by [`crate::env::MEMORY_LIMIT`]; `None` where neither
 /// is known.
 pub fn available_memory() -> Option<u64> {
     let meminfo = std::fs::read_to_string("/proc/meminfo")

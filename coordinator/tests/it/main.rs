@@ -26,6 +26,7 @@ mod sensing_rules;
 #[cfg(feature = "zenoh")]
 mod zenoh;
 
+mod bad_arguments;
 mod bad_input;
 #[cfg(feature = "trace")]
 mod browser;

@@ -65,11 +65,6 @@ const BYE: u8 = b'B';
 /// process the world cannot signal (on another host).
 const KILL: u8 = b'K';
 
-/// The environment variable that shortens the zenoh lease (ms), for tests
-/// that take a link down: the default 10 s makes an outage that outlasts
-/// it slow to provoke.
-pub const LEASE_ENV: &str = crate::env::ZENOH_LEASE_MS;
-
 /// 10 s, zenoh's default: how long a silent link lives before its session
 /// is closed (and the tokens it carried disappear). Long against the
 /// deadline, so a loaded machine never loses a healthy session.
