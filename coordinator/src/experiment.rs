@@ -296,6 +296,27 @@ pub fn run_scenario_with(
         .collect();
     bar.finish_and_clear();
     let outcomes = outcomes.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
+    if let Some(t) = &opts.trace {
+        crate::trace::write_manifest(
+            &t.out,
+            &trace_manifest(sc, name, seed, trials, opts.mode, t),
+        )?;
+    }
+    Ok(assemble(sc, name, seed, trials, outcomes))
+}
+
+/// The results of scenario `sc` (seed `seed`, `trials` trials) from its
+/// trials' outcomes in (variant, trial) order: what a run computes once
+/// its trials are done, and what a sharded sweep's merge computes from
+/// the outcomes its shards saved, so both give the same bytes.
+pub fn assemble(
+    sc: &Scenario,
+    name: &str,
+    seed: u64,
+    trials: u32,
+    outcomes: Vec<TrialOutcome>,
+) -> RunResults {
+    let variants = sc.variants();
     let lower_bound = sc.lower_bound();
     let alive_lower_bound = sc.alive_lower_bound();
     let cyclic_bound = sc.cyclic_bound();
@@ -337,19 +358,13 @@ pub fn run_scenario_with(
         cyclic_bound,
         variants: summaries,
     };
-    if let Some(t) = &opts.trace {
-        crate::trace::write_manifest(
-            &t.out,
-            &trace_manifest(sc, name, seed, trials, opts.mode, t),
-        )?;
-    }
     let timing = (0..variants.len())
         .map(|v| {
             let runs = &outcomes[v * trials as usize..(v + 1) * trials as usize];
             runs.iter().map(|o| o.timing.clone()).collect()
         })
         .collect();
-    Ok(RunResults {
+    RunResults {
         summary,
         curves,
         weighted,
@@ -357,7 +372,7 @@ pub fn run_scenario_with(
         grid: sc.grid(),
         timing,
         events,
-    })
+    }
 }
 
 /// The manifest of the trace `opts` wrote for this run.

@@ -7,7 +7,9 @@
 //!   completes, `--resume` after an interruption;
 //! - [`output`]: `sweep.json`, `sweep.csv`, the worst-age plot, the table;
 //! - [`study`]: studies, a scenario plus its parameters in a
-//!   `*.sweep.toml` file, and the ones shipped under `experiments/studies`.
+//!   `*.sweep.toml` file, and the ones shipped under `experiments/studies`;
+//! - [`shard`], [`merge`], [`slurm`]: a sweep split into slices run
+//!   apart (`--shard K/N`, a SLURM job array) and put back together.
 //!
 //! Points are numbered in grid order, the first parameter varying
 //! slowest; each is a scenario of its own, run and summarised exactly as
@@ -15,9 +17,12 @@
 //! the point's values alone, whatever the thread count or run mode.
 
 pub mod labels;
+pub mod merge;
 pub mod output;
 pub mod run;
 pub mod set;
+pub mod shard;
+pub mod slurm;
 pub mod study;
 
 pub use crate::scenario::Source;
@@ -62,6 +67,12 @@ pub enum SweepError {
     /// `--resume` found results of another sweep in the output folder.
     #[error("--resume: {}: {reason}", dir.display())]
     Resume { dir: PathBuf, reason: String },
+    /// `--shard` or `--slurm` does not fit this sweep.
+    #[error("{0}")]
+    Shard(String),
+    /// `surveil sweep merge` refuses the shards it was given.
+    #[error("sweep merge: {0}")]
+    Merge(String),
     /// A study file is not usable.
     #[error("{}: {reason}", path.display())]
     Study { path: PathBuf, reason: String },

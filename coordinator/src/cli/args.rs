@@ -92,10 +92,14 @@ pub(super) struct ReproduceArgs {
 }
 
 #[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub(super) struct SweepArgs {
+    #[command(subcommand)]
+    pub(super) merge: Option<SweepMerge>,
     /// Scenario TOML file, a shipped experiment's name, or a study file
     /// (`NAME.sweep.toml`, which carries its own --set).
-    pub(super) scenario: String,
+    #[arg(required = true)]
+    pub(super) scenario: Option<String>,
     /// A parameter and its values, PATH=V1,V2,...: PATH is a dotted path
     /// into the scenario file, array entries by index (`uav.count`,
     /// `failures.0.tick`, `comms.loss.rate`); values are TOML values
@@ -110,14 +114,48 @@ pub(super) struct SweepArgs {
     #[arg(long, value_enum, default_value = "inline")]
     pub(super) mode: RunMode,
     /// Folder for the points, sweep.json, sweep.csv and the plot.
-    #[arg(long)]
-    pub(super) out: PathBuf,
+    #[arg(long, required = true)]
+    pub(super) out: Option<PathBuf>,
     /// Continue the interrupted sweep in --out: run only the points it
     /// has not saved (refused if it was another sweep).
     #[arg(long)]
     pub(super) resume: bool,
+    /// Run only slice K of N (0 <= K < N) of the sweep's trials, balanced
+    /// by estimated cost, into --out; `surveil sweep merge` joins them.
+    #[arg(long, value_name = "K/N", value_parser = crate::sweep::shard::ShardSpec::parse, conflicts_with = "slurm")]
+    pub(super) shard: Option<crate::sweep::shard::ShardSpec>,
+    /// Write the scripts that run the sweep as a SLURM job array of N
+    /// shards and merge it into --out (OUT/slurm/submit.sh submits them).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000), conflicts_with = "resume")]
+    pub(super) slurm: Option<u64>,
+    /// SLURM partition of the jobs (default: the cluster's).
+    #[arg(long, requires = "slurm")]
+    pub(super) partition: Option<String>,
+    /// SLURM time limit of each job, as sbatch takes it (e.g. 02:00:00).
+    #[arg(long, requires = "slurm")]
+    pub(super) time: Option<String>,
+    /// CPUs of each shard's task (its --threads).
+    #[arg(long, requires = "slurm", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub(super) cpus_per_task: u32,
+    /// The surveil binary the jobs run, on the cluster's shared file
+    /// system (default: this one).
+    #[arg(long, requires = "slurm")]
+    pub(super) binary: Option<PathBuf>,
     #[command(flatten)]
     pub(super) common: Common,
+}
+
+#[derive(clap::Subcommand)]
+pub(super) enum SweepMerge {
+    /// Merge the shards of one sweep (`--shard K/N` folders) into OUT,
+    /// the files the unsharded sweep writes, byte for byte.
+    Merge {
+        /// Folder for the merged sweep.
+        out: PathBuf,
+        /// Every shard's folder.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+    },
 }
 
 #[derive(clap::Args)]

@@ -160,27 +160,39 @@ pub(super) fn bench(args: BenchArgs) -> anyhow::Result<()> {
 
 pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     args.common.apply()?;
-    let prepared = if study::is_study_file(&args.scenario) {
+    let (Some(scenario), Some(out)) = (&args.scenario, &args.out) else {
+        let Some(SweepMerge::Merge { out, shards }) = args.merge else {
+            unreachable!("clap requires a scenario and --out without merge")
+        };
+        return super::shards::merge(&out, &shards);
+    };
+    let prepared = if study::is_study_file(scenario) {
         if !args.set.is_empty() {
             return Err(SweepError::Study {
-                path: args.scenario.into(),
+                path: scenario.into(),
                 reason: "a study file carries its own parameters; give no --set".into(),
             }
             .into());
         }
-        Study::load(std::path::Path::new(&args.scenario))?.prepare(args.trials)?
+        Study::load(std::path::Path::new(scenario))?.prepare(args.trials)?
     } else {
-        let source = Source::file_or_shipped(&args.scenario)?;
+        let source = Source::file_or_shipped(scenario)?;
         sweep::prepare(&source, &args.set, args.trials)?
     };
-    output::check_out_dir(&args.out)?;
+    output::check_out_dir(out)?;
+    if args.slurm.is_some() {
+        return super::shards::slurm(&args, &prepared);
+    }
     let opts = SweepOptions {
-        out: args.out,
+        out: out.clone(),
         resume: args.resume,
         mode: args.mode,
         progress: !args.common.quiet,
         force: args.common.force,
     };
+    if let Some(shard) = args.shard {
+        return super::shards::shard(&prepared, shard, &opts);
+    }
     let started = std::time::Instant::now();
     let results = sweep::run_sweep(&prepared, &opts)?;
     eprintln!(

@@ -5,6 +5,7 @@
 
 mod args;
 mod flows;
+mod shards;
 #[cfg(feature = "zenoh")]
 mod zenoh;
 

@@ -7,7 +7,7 @@
 //! motion settings, which the swept values already say, plus the point's
 //! lower bound, which moves with the swarm, the speed or the area.
 
-use super::{Point, Sweep};
+use super::Sweep;
 use crate::experiment::RunResults;
 use crate::output::write_atomic;
 use crate::plot;
@@ -126,13 +126,12 @@ const NOT_FIGURES: [&str; 8] = [
 ];
 
 impl PointResult {
-    /// The results of `point` of `sweep`.
-    pub fn of(sweep: &Sweep, point: &Point, results: &RunResults) -> Self {
-        let values = sweep
-            .parameters
+    /// The results of the point with `values` of the parameters at `paths`.
+    pub fn of(paths: &[String], values: &[Value], results: &RunResults) -> Self {
+        let values = paths
             .iter()
-            .zip(&point.values)
-            .map(|(p, v)| (p.path.to_string(), v.clone()))
+            .zip(values)
+            .map(|(p, v)| (p.clone(), v.clone()))
             .collect();
         let bound = results.summary.lower_bound;
         let alive = results.summary.alive_lower_bound;

@@ -46,23 +46,23 @@ pub struct SweepOptions {
 
 /// Version of the folder's layout: a manifest of another version is
 /// refused by `--resume` instead of misread.
-const FORMAT: u32 = 1;
+pub(super) const FORMAT: u32 = 1;
 
 /// What `DIR/manifest.json` holds.
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
-struct Manifest {
-    format: u32,
-    scenario: String,
-    parameters: Vec<ParameterSpec>,
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(super) struct Manifest {
+    pub(super) format: u32,
+    pub(super) scenario: String,
+    pub(super) parameters: Vec<ParameterSpec>,
     /// `--trials`, when given.
-    trials: Option<u32>,
+    pub(super) trials: Option<u32>,
     /// The fingerprint of each point's resolved scenario, in grid order:
     /// an edit of the scenario or of a weights file it uses shows here.
-    points: Vec<String>,
+    pub(super) points: Vec<String>,
 }
 
 impl Manifest {
-    fn of(sweep: &Sweep) -> Self {
+    pub(super) fn of(sweep: &Sweep) -> Self {
         Manifest {
             format: FORMAT,
             scenario: sweep.name.clone(),
@@ -74,6 +74,12 @@ impl Manifest {
 
     /// Why `self` (found in the folder) is not `new`, for the refusal.
     fn difference(&self, new: &Manifest) -> String {
+        let what = self.differs(new);
+        format!("{what}; run without --resume to start again, or choose another --out")
+    }
+
+    /// How the sweep of `self` differs from that of `new`.
+    pub(super) fn differs(&self, new: &Manifest) -> String {
         let sets = |m: &Manifest| {
             m.parameters
                 .iter()
@@ -81,7 +87,7 @@ impl Manifest {
                 .collect::<Vec<_>>()
                 .join(" ")
         };
-        let what = if self.format != new.format {
+        if self.format != new.format {
             "it was written by another version of surveil".to_owned()
         } else if self.scenario != new.scenario {
             format!(
@@ -97,37 +103,22 @@ impl Manifest {
             format!("it ran {}, not {}", t(self.trials), t(new.trials))
         } else {
             "the scenario, or a weights file it uses, changed since".to_owned()
-        };
-        format!("{what}; run without --resume to start again, or choose another --out")
+        }
     }
 }
 
 /// What `DIR/points/NNN.json` holds.
 #[derive(Serialize, Deserialize)]
-struct PointFile {
-    index: usize,
-    fingerprint: String,
-    result: PointResult,
+pub(super) struct PointFile {
+    pub(super) index: usize,
+    pub(super) fingerprint: String,
+    pub(super) result: PointResult,
 }
 
 /// Runs every point of `sweep` not already saved (with `--resume`),
 /// saving each as it finishes, then writes the results into `opts.out`.
 pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> anyhow::Result<SweepResults> {
-    if !opts.force {
-        let available = crate::limits::available_memory();
-        let parallel = rayon::current_num_threads();
-        for p in &sweep.points {
-            let sc = &p.scenario;
-            crate::limits::check_memory(
-                sc,
-                &sweep.origin,
-                sc.trials,
-                parallel,
-                opts.mode,
-                available,
-            )?;
-        }
-    }
+    check_memory(sweep, opts)?;
     let dir = &opts.out;
     let manifest = Manifest::of(sweep);
     let mut done = match opts.resume {
@@ -159,6 +150,11 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> anyhow::Result<SweepResu
     };
     let hold = crate::env::test_sweep_hold().ok().flatten();
     let saved = std::sync::atomic::AtomicU64::new(0);
+    let paths: Vec<String> = sweep
+        .parameters
+        .iter()
+        .map(|p| p.path.to_string())
+        .collect();
     let finished: Vec<anyhow::Result<(usize, PointResult)>> = todo
         .par_iter()
         .map(|p| {
@@ -173,14 +169,14 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> anyhow::Result<SweepResu
             let file = PointFile {
                 index: p.index,
                 fingerprint: p.fingerprint.clone(),
-                result: PointResult::of(sweep, p, &results),
+                result: PointResult::of(&paths, &p.values, &results),
             };
             let mut bytes = serde_json::to_vec_pretty(&file).expect("a point serialises");
             bytes.push(b'\n');
             write_atomic(&point_path(dir, p.index, sweep.points.len()), &bytes)?;
             let n = saved.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
             if hold == Some(n) {
-                hold_for_test(n);
+                hold_for_test(n, "point(s)");
             }
             // The saved form, which a resumed sweep reads back: both build
             // the final files from the same bytes.
@@ -206,13 +202,28 @@ pub fn run_sweep(sweep: &Sweep, opts: &SweepOptions) -> anyhow::Result<SweepResu
     Ok(results)
 }
 
+/// Refuses a sweep one of whose points would need more memory than the
+/// machine has available (unless `--force`).
+pub(super) fn check_memory(sweep: &Sweep, opts: &SweepOptions) -> anyhow::Result<()> {
+    if opts.force {
+        return Ok(());
+    }
+    let available = crate::limits::available_memory();
+    let parallel = rayon::current_num_threads();
+    for p in &sweep.points {
+        let sc = &p.scenario;
+        crate::limits::check_memory(sc, &sweep.origin, sc.trials, parallel, opts.mode, available)?;
+    }
+    Ok(())
+}
+
 /// The test hook [`crate::env::TEST_SWEEP_HOLD`]: after the `n`-th saved
 /// point, says so on stderr and holds until the process is interrupted,
 /// so that a test interrupts a sweep at a point it chose rather than
 /// racing the machine.
-fn hold_for_test(n: u64) -> ! {
+pub(super) fn hold_for_test(n: u64, what: &str) -> ! {
     eprintln!(
-        "surveil: holding after {n} saved point(s) ({})",
+        "surveil: holding after {n} saved {what} ({})",
         crate::env::TEST_SWEEP_HOLD
     );
     loop {
@@ -222,7 +233,7 @@ fn hold_for_test(n: u64) -> ! {
 
 /// A fresh folder: the points of any earlier sweep removed, the manifest
 /// written.
-fn start(dir: &Path, manifest: &Manifest) -> anyhow::Result<()> {
+pub(super) fn start(dir: &Path, manifest: &Manifest) -> anyhow::Result<()> {
     let points = dir.join("points");
     if points.exists() {
         std::fs::remove_dir_all(&points)
@@ -282,7 +293,7 @@ fn resume(
 
 /// `DIR/points/NNN.json`, numbered with as many digits as the largest
 /// index needs (at least three), so the files sort in grid order.
-fn point_path(dir: &Path, index: usize, count: usize) -> PathBuf {
+pub(super) fn point_path(dir: &Path, index: usize, count: usize) -> PathBuf {
     let width = count.saturating_sub(1).to_string().len().max(3);
     dir.join("points").join(format!("{index:0width$}.json"))
 }

@@ -32,7 +32,9 @@ mod browser;
 mod cli;
 mod cli_common;
 mod runtime_cli;
+mod slurm;
 mod sweep;
+mod sweep_shards;
 #[cfg(feature = "trace")]
 mod trace_cli;
 #[cfg(feature = "zenoh")]
