@@ -1,6 +1,6 @@
 //! The arguments of each command.
 
-use crate::run::RunMode;
+use crate::runtime::RunMode;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -122,8 +122,8 @@ pub(super) struct SweepArgs {
     pub(super) resume: bool,
     /// Run only slice K of N (0 <= K < N) of the sweep's trials, balanced
     /// by estimated cost, into --out; `surveil sweep merge` joins them.
-    #[arg(long, value_name = "K/N", value_parser = crate::sweep::shard::ShardSpec::parse, conflicts_with = "slurm")]
-    pub(super) shard: Option<crate::sweep::shard::ShardSpec>,
+    #[arg(long, value_name = "K/N", value_parser = crate::lab::sweep::shard::ShardSpec::parse, conflicts_with = "slurm")]
+    pub(super) shard: Option<crate::lab::sweep::shard::ShardSpec>,
     /// Write the scripts that run the sweep as a SLURM job array of N
     /// shards and merge it into --out (OUT/slurm/submit.sh submits them).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=100_000), conflicts_with = "resume")]
@@ -196,7 +196,7 @@ pub(super) struct BenchArgs {
     #[arg(long)]
     pub(super) numpy: bool,
     /// The numpy script.
-    #[arg(long, default_value = crate::bench::numpy::DEFAULT_SCRIPT)]
+    #[arg(long, default_value = crate::lab::bench::numpy::DEFAULT_SCRIPT)]
     pub(super) numpy_script: PathBuf,
     /// Skip works with more UAVs than this.
     #[arg(long)]

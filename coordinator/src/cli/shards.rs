@@ -2,9 +2,9 @@
 //! and `surveil sweep merge`.
 
 use super::args::SweepArgs;
-use crate::sweep::shard::{Plan, ShardSpec, run_shard};
-use crate::sweep::slurm::SlurmJob;
-use crate::sweep::{Sweep, SweepError, SweepOptions, merge};
+use crate::lab::sweep::shard::{Plan, ShardSpec, run_shard};
+use crate::lab::sweep::slurm::SlurmJob;
+use crate::lab::sweep::{Sweep, SweepError, SweepOptions, merge};
 use clap::ValueEnum;
 use std::path::{Path, PathBuf};
 
@@ -34,7 +34,7 @@ pub(super) fn merge(out: &Path, shards: &[PathBuf]) -> anyhow::Result<()> {
         merged.trials,
         out.display()
     );
-    print!("{}", crate::sweep::output::table(&merged.results));
+    print!("{}", crate::lab::sweep::output::table(&merged.results));
     Ok(())
 }
 
