@@ -6,6 +6,7 @@
 mod args;
 mod exit;
 mod flows;
+mod shards;
 #[cfg(feature = "zenoh")]
 mod zenoh;
 
