@@ -79,6 +79,10 @@ pub struct Agent {
 impl Agent {
     pub fn new(cfg: AgentConfig) -> Self {
         let rng = stream(cfg.seed, cfg.trial, cfg.uav as u64, Purpose::Policy);
+        let speeds = match &cfg.fleet {
+            Some(f) => f.speeds.clone(),
+            None => vec![cfg.speed; cfg.roster],
+        };
         let policy = cfg.policy.build(BuildArgs {
             uav: cfg.uav,
             speed: cfg.speed,
@@ -91,6 +95,7 @@ impl Agent {
                 .as_ref()
                 .filter(|p| !p.is_empty())
                 .map(|p| p.weights(&cfg.grid).into()),
+            scale: crate::scale::SwarmScale::of(&cfg.grid, cfg.sensing, &speeds),
         });
         // The basis of a view is at most `SETTLE + 1 + delay` ticks back.
         let span = SETTLE + 2 * (1 + cfg.comms.delay as Tick);

@@ -102,6 +102,9 @@ pub struct BuildArgs {
     /// Per-cell priority weights by cell id (`surveil_world::priority`);
     /// `None`: every cell weighs 1.
     pub priorities: Option<CellWeights>,
+    /// The scenario's bound and its swarm's spacing, the units of scaled
+    /// weights ([`crate::scale`]).
+    pub scale: crate::scale::SwarmScale,
 }
 
 impl BuildArgs {

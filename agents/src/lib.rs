@@ -19,6 +19,7 @@ pub mod partition;
 pub mod policy;
 pub mod pose_log;
 pub mod radio;
+pub mod scale;
 pub mod search;
 #[cfg(test)]
 pub(crate) mod swarm;

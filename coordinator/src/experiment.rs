@@ -202,6 +202,10 @@ pub struct Summary {
     /// turn radius.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cyclic_bound: Option<f64>,
+    /// The run is shorter than the bound its ratios are of
+    /// (`Scenario::shorter_than_bound`): they are not results.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub ratio_not_a_result: bool,
     pub variants: Vec<VariantSummary>,
 }
 
@@ -335,6 +339,7 @@ pub fn run_scenario_with(
         alive_lower_bound,
         alive_uavs: alive_lower_bound.map(|_| sc.alive_uavs().len() as u32),
         cyclic_bound,
+        ratio_not_a_result: sc.shorter_than_bound(),
         variants: summaries,
     };
     if let Some(t) = &opts.trace {

@@ -23,6 +23,7 @@ pub mod sweep;
 pub mod trace;
 pub mod transport;
 pub mod tune;
+pub mod tune_family;
 pub mod weights;
 
 /// Declares which error types are the user's input (the CLI exits with

@@ -123,6 +123,12 @@ pub fn table(results: &RunResults) -> String {
             ));
         }
     }
+    if s.ratio_not_a_result {
+        out.push_str(&format!(
+            "  ratios not a result: the run's {} ticks are fewer than the bound, which no age can reach in them\n",
+            s.ticks
+        ));
+    }
     out
 }
 

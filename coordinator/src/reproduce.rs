@@ -152,9 +152,9 @@ pub fn retune(name: &str, progress: bool) -> anyhow::Result<Scenario> {
             .context("weights file without a [tuning] record")?;
         let opts = TuneOptions {
             variant: Some(t.variant.clone()),
-            trials: t.trials_per_evaluation,
-            generations: t.generations,
-            population: t.population,
+            trials: Some(t.trials_per_evaluation),
+            generations: Some(t.generations),
+            population: Some(t.population),
             per_uav: t.per_uav,
             seed: t.isis_seed,
             progress,

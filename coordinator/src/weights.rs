@@ -32,6 +32,10 @@ pub struct Tuning {
     pub per_uav: bool,
     /// Objective calls made.
     pub evaluations: usize,
+    /// Trials those calls ran (fewer than `evaluations × trials` where
+    /// candidates stopped early); absent in files written before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trials_run: Option<u64>,
     /// Mean worst age of the tuned weights and of the policy's reference
     /// ones (for MRP and target the analytic `w0 = -1/V`, `w1 = +1/V`) on
     /// the scenario's own trials, which no tuning evaluation used.
@@ -50,6 +54,9 @@ pub struct WeightsFile {
     pub fields: BTreeMap<String, Value>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tuning: Option<Tuning>,
+    /// A family tuning's record (`surveil tune A B … --held-out …`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub family: Option<crate::tune_family::FamilyTuning>,
 }
 
 /// Why a weights file does not fit a variant.
@@ -94,6 +101,7 @@ impl WeightsFile {
             policy: spec.name().to_owned(),
             fields,
             tuning,
+            family: None,
         }
     }
 
@@ -126,6 +134,11 @@ impl WeightsFile {
         let Value::Map(mut table) = spec.to_value() else {
             unreachable!("a policy serialises as a table")
         };
+        // Every tuned field comes from the file, a field it leaves out
+        // taking its default: a file without MRP's `units` (written
+        // before the scaling) reads its weights in ticks per unit
+        // distance whatever the variant says.
+        table.retain(|k, _| !matches!(k, Value::String(k) if tuned.contains(&k.as_str())));
         for (k, v) in &self.fields {
             table.insert(Value::String(k.clone()), v.clone());
         }
@@ -140,7 +153,7 @@ impl WeightsFile {
 /// recording the command that made it, then the TOML.
 pub fn file_text(file: &WeightsFile, command: &str) -> Result<String, toml::ser::Error> {
     Ok(format!(
-        "# Written by `surveil {command}`; weights in ticks per unit distance.\n{}",
+        "# Written by `surveil {command}`.\n{}",
         toml::to_string(file)?
     ))
 }

@@ -91,8 +91,9 @@ pub trait PolicyDef:
     }
 
     /// The spec a tuned result is checked against (the paper's analytic
-    /// weights, say); `None`: the spec as it was before tuning.
-    fn reference(&self) -> Option<Self> {
+    /// weights, say, for the scenario `env` describes); `None`: the spec
+    /// as it was before tuning.
+    fn reference(&self, _env: &TuneEnv) -> Option<Self> {
         None
     }
 
@@ -121,14 +122,17 @@ pub struct TuneEnv {
     /// One set of parameters per UAV where the policy has them
     /// (`surveil tune --per-uav`), else one shared set.
     pub per_uav: bool,
+    /// The scenario's bound and spacing, the units of scaled weights.
+    pub scale: crate::scale::SwarmScale,
 }
 
 impl TuneEnv {
-    pub fn new(speed: f64, uavs: usize, per_uav: bool) -> Self {
+    pub fn new(speed: f64, uavs: usize, per_uav: bool, scale: crate::scale::SwarmScale) -> Self {
         Self {
             speed,
             uavs,
             per_uav,
+            scale,
         }
     }
 }

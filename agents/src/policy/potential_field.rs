@@ -104,7 +104,7 @@ impl PolicyDef for PotentialFieldSpec {
     }
 
     /// The default gains (pure attraction).
-    fn reference(&self) -> Option<Self> {
+    fn reference(&self, _env: &TuneEnv) -> Option<Self> {
         Some(Self::default())
     }
 

@@ -85,8 +85,8 @@ impl PolicySpec {
     }
 
     /// See [`PolicyDef::reference`]; `None`: this spec itself.
-    pub fn reference(&self) -> Option<PolicySpec> {
-        self.0.reference().map(PolicySpec)
+    pub fn reference(&self, env: &TuneEnv) -> Option<PolicySpec> {
+        self.0.reference(env).map(PolicySpec)
     }
 
     /// See [`PolicyDef::tuned_fields`].
@@ -146,7 +146,7 @@ trait Erased: Send + Sync {
     fn build(&self, args: BuildArgs) -> Box<dyn Policy>;
     fn tunable(&self, env: &TuneEnv) -> Option<Tunable>;
     fn tuned(&self, x: &[f64], env: &TuneEnv) -> Box<dyn Erased>;
-    fn reference(&self) -> Option<Box<dyn Erased>>;
+    fn reference(&self, env: &TuneEnv) -> Option<Box<dyn Erased>>;
     fn tuned_fields(&self) -> &'static [&'static str];
     fn clone_box(&self) -> Box<dyn Erased>;
     fn as_any(&self) -> &dyn Any;
@@ -189,8 +189,8 @@ impl<T: PolicyDef> Erased for T {
     fn tuned(&self, x: &[f64], env: &TuneEnv) -> Box<dyn Erased> {
         Box::new(PolicyDef::tuned(self, x, env))
     }
-    fn reference(&self) -> Option<Box<dyn Erased>> {
-        PolicyDef::reference(self).map(|r| Box::new(r) as Box<dyn Erased>)
+    fn reference(&self, env: &TuneEnv) -> Option<Box<dyn Erased>> {
+        PolicyDef::reference(self, env).map(|r| Box::new(r) as Box<dyn Erased>)
     }
     fn tuned_fields(&self) -> &'static [&'static str] {
         T::tuned_fields()

@@ -20,6 +20,10 @@ fn args(priorities: Option<CellWeights>, fleet: Option<Fleet>, speed: f64) -> Bu
         trial: 0,
         fleet,
         priorities,
+        scale: surveil_agents::scale::SwarmScale {
+            bound: 1.0,
+            spacing: 1.0,
+        },
     }
 }
 
@@ -68,6 +72,8 @@ fn specs() -> Vec<PolicySpec> {
         w0: None,
         w1: None,
         per_uav: vec![],
+        units: Default::default(),
+        spread: None,
         distance: Default::default(),
         search: Default::default(),
     });
@@ -105,6 +111,8 @@ fn mrp_measures_the_nearest_peer_in_time() {
         w0: Some(-1.0),
         w1: Some(1.0),
         per_uav: vec![],
+        units: Default::default(),
+        spread: None,
         distance: Default::default(),
         search: Default::default(),
     });

@@ -68,6 +68,10 @@ fn policy_choice(x: f64, v: f64, t1: i64, t2: i64, heading: f64) -> Side {
         trial: 0,
         fleet: None,
         priorities: None,
+        scale: surveil_agents::scale::SwarmScale {
+            bound: 1.0,
+            spacing: 1.0,
+        },
     });
     let ctx = Context {
         grid: &grid,

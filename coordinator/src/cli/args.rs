@@ -122,20 +122,27 @@ pub(super) struct SweepArgs {
 
 #[derive(clap::Args)]
 pub(super) struct TuneArgs {
-    /// Scenario TOML file, or the name of a shipped experiment.
-    pub(super) scenario: String,
+    /// Scenario TOML file, or the name of a shipped experiment; several:
+    /// one shared set tuned over them all (the worst ratio to each one's
+    /// bound).
+    #[arg(required = true, num_args = 1..)]
+    pub(super) scenarios: Vec<String>,
+    /// Scenarios only checked after a family tuning, never tuned on.
+    #[arg(long = "held-out", num_args = 1..)]
+    pub(super) held_out: Vec<String>,
     /// The variant to tune (default: the first).
     #[arg(long)]
     pub(super) variant: Option<String>,
     /// Trials per evaluation (the objective is noisy; candidates of one
-    /// generation share the same trials).
-    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
-    pub(super) trials: u64,
-    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..10_000))]
-    pub(super) generations: u64,
-    /// Candidates per generation.
-    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..10_000))]
-    pub(super) population: u64,
+    /// generation share the same trials); default 16.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub(super) trials: Option<u64>,
+    /// Generations; default 50.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..10_000))]
+    pub(super) generations: Option<u64>,
+    /// Candidates per generation; default twice the parameters (at least 4).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..10_000))]
+    pub(super) population: Option<u64>,
     /// One (w0, w1) pair per UAV instead of one shared pair.
     #[arg(long)]
     pub(super) per_uav: bool,

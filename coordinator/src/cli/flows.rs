@@ -197,26 +197,44 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<()> {
 
 pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
     args.common.apply()?;
-    let (sc, name) = catalog::scenario_or_file(&args.scenario)?;
+    let load = |names: &[String]| -> anyhow::Result<Vec<crate::tune_family::Member>> {
+        names
+            .iter()
+            .map(|n| {
+                let (scenario, name) = catalog::scenario_or_file(n)?;
+                Ok(crate::tune_family::Member { name, scenario })
+            })
+            .collect()
+    };
+    let train = load(&args.scenarios)?;
+    let held_out = load(&args.held_out)?;
     if let Some(out) = &args.out {
         output::check_out_file(out)?;
     }
     let opts = TuneOptions {
         variant: args.variant,
         trials: args.trials,
-        generations: args.generations as usize,
-        population: args.population as usize,
+        generations: args.generations.map(|g| g as usize),
+        population: args.population.map(|p| p as usize),
         per_uav: args.per_uav,
         seed: args.seed,
         progress: !args.common.quiet,
     };
-    let file = tune_scenario(&sc, &name, &opts)?;
+    let file = if train.len() == 1 && held_out.is_empty() {
+        let m = &train[0];
+        tune_scenario(&m.scenario, &m.name, &opts)?
+    } else {
+        crate::tune_family::tune_family(&train, &held_out, &opts)?
+    };
     let command = std::env::args().skip(1).collect::<Vec<_>>().join(" ");
     if let Some(t) = &file.tuning {
         eprintln!(
-            "{name}/{}: tuned {:.1}, analytic {:.1} (mean worst age over the scenario's {} trials)",
-            t.variant, t.tuned_worst_age, t.analytic_worst_age, t.check_trials
+            "{}/{}: tuned {:.1}, analytic {:.1} (mean worst age over the scenario's {} trials)",
+            t.scenario, t.variant, t.tuned_worst_age, t.analytic_worst_age, t.check_trials
         );
+    }
+    if let Some(f) = &file.family {
+        eprint!("{}", crate::tune_family::table(f));
     }
     let text = crate::weights::file_text(&file, &command)?;
     match &args.out {

@@ -120,6 +120,29 @@ impl Scenario {
         ))
     }
 
+    /// The units of scaled weights (`surveil_agents::scale`): the full
+    /// fleet's bound and spacing, as every agent computes them.
+    pub fn swarm_scale(&self) -> surveil_agents::scale::SwarmScale {
+        surveil_agents::scale::SwarmScale::of(&self.grid(), self.sensing(), &self.speeds())
+    }
+
+    /// The bound a summary's `ratio` is taken against: the alive UAVs'
+    /// ([`Scenario::alive_lower_bound`]), else the fleet's.
+    pub fn ratio_bound(&self) -> f64 {
+        self.alive_lower_bound()
+            .unwrap_or_else(|| self.lower_bound())
+    }
+
+    /// Whether the run ends before any age can reach its bound: every
+    /// cell counts as seen at tick 0, so no age exceeds the ticks flown,
+    /// and with fewer ticks than [`Scenario::ratio_bound`] the ratio is
+    /// below 1 whatever the policy does; it is not a result. (A measured
+    /// window shorter than the bound is not itself a problem: the bound
+    /// holds at any measured tick at least a bound after the start.)
+    pub fn shorter_than_bound(&self) -> bool {
+        (self.ticks as f64) < self.ratio_bound()
+    }
+
     /// With `[priorities]`: the lower bound on the maximum weighted age
     /// under the scenario's rule, `max(c · Σ_j w_j / ΣV_i, max_j w_j)` under
     /// dwell (`surveil_world::bound::weighted_lower_bound`).

@@ -22,7 +22,8 @@ fn seeds() -> Vec<(String, String)> {
         "policy = { policy = \"potential-field\" }",
         "policy = { policy = \"planning\", horizon = 2 }",
         "policy = { policy = \"random\" }",
-        "policy = { policy = \"mrp\", w0 = -5.0, w1 = 5.0, per_uav = [{ w0 = -1.0, w1 = 1.0 }] }",
+        "policy = { policy = \"mrp\", per_uav = [{ w0 = -1.0, w1 = 1.0 }] }",
+        "policy = { policy = \"mrp\", units = \"scaled\", w0 = -0.5, w1 = 0.5 }",
         "policy = { policy = \"sd\", w0 = -5.0 }",
         "policy = { policy = \"cyclic\" }",
     ];

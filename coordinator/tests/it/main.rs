@@ -32,6 +32,7 @@ mod browser;
 mod cli;
 mod cli_common;
 mod runtime_cli;
+mod short_run;
 mod sweep;
 #[cfg(feature = "trace")]
 mod trace_cli;

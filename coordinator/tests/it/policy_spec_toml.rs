@@ -29,17 +29,24 @@ fn sd_fields_override_the_defaults() {
 
 #[test]
 fn mrp_weights_per_uav_and_shared() {
-    let s: PolicySpec =
-        toml::from_str("policy = \"mrp\"\nw1 = 5.0\nper_uav = [{ w0 = -1.0, w1 = 2.0 }]\n")
-            .unwrap();
+    let s: PolicySpec = toml::from_str(
+        "policy = \"mrp\"\nper_uav = [{ w0 = -1.0, w1 = 2.0 }, { w0 = -3.0, w1 = 4.0 }]\n",
+    )
+    .unwrap();
     assert_eq!(s.label(), "mrp");
+    let m = s.get::<MrpSpec>().unwrap();
+    assert_eq!(m.weights_of(0, 7.0), MrpWeights { w0: -1.0, w1: 2.0 });
+    // UAV 3 of any swarm flies pair 3 mod 2.
+    assert_eq!(m.weights_of(3, 7.0), MrpWeights { w0: -3.0, w1: 4.0 });
+    let shared: PolicySpec =
+        toml::from_str("policy = \"mrp\"\nunits = \"scaled\"\nw1 = 5.0\n").unwrap();
+    let m = shared.get::<MrpSpec>().unwrap();
     assert_eq!(
-        s.get::<MrpSpec>().unwrap().weights_of(0, 0.04),
-        MrpWeights { w0: -1.0, w1: 2.0 }
-    );
-    assert_eq!(
-        s.get::<MrpSpec>().unwrap().weights_of(3, 0.04),
-        MrpWeights { w0: -25.0, w1: 5.0 }
+        m.weights_of(3, 2.0),
+        MrpWeights {
+            w0: surveil_agents::policy::mrp::spec::DEFAULT.w0 * 2.0,
+            w1: 10.0
+        }
     );
 }
 

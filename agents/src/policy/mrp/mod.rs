@@ -9,9 +9,13 @@
 //! the two-UAV, two-cell case, but its own inequality (Fig. 10) reads
 //! `T_j − d_1j/V + d_2j/V`, i.e. `w0 = −1/V`, `w1 = +1/V`: a cell the
 //! nearest peer is far from is worth more, which is what spreads the UAVs
-//! out. The default follows the inequality; the tests show that with
-//! `w1 = −1/V` even the trivial Fig. 9 case fails (the UAVs leave the cells
-//! they should hold). Both weights are tuned per UAV count offline anyway.
+//! out. The analytic pair follows the inequality; the tests show that
+//! with `w1 = −1/V` even the trivial Fig. 9 case fails (the UAVs leave
+//! the cells they should hold).
+//!
+//! **The default is not the analytic pair** but [`spec::DEFAULT`], a pair
+//! in the scenario's own units ([`crate::scale`]) found over a family of
+//! scenarios, because of what follows.
 //!
 //! **The analytic weights are only a starting point.** On the unit
 //! square they do badly (worse than one UAV): once ages reach hundreds of

@@ -96,6 +96,8 @@ fn fig9_run(w: MrpWeights) -> Vec<(u32, u32)> {
         w0: Some(w.w0),
         w1: Some(w.w1),
         per_uav: vec![],
+        units: Default::default(),
+        spread: None,
         distance: Default::default(),
         search: Default::default(),
     });
@@ -168,6 +170,8 @@ fn targets_with_a_silent_peer(suspect_after: u32) -> Vec<u32> {
         w0: Some(-10.0),
         w1: Some(100.0),
         per_uav: vec![],
+        units: Default::default(),
+        spread: None,
         distance: Default::default(),
         search: Default::default(),
     });
@@ -230,16 +234,93 @@ fn a_declared_peer_leaves_the_peer_term_at_the_tick_it_is_declared() {
     assert!(without[1..].iter().all(|&c| c == 0), "{without:?}");
 }
 
+/// The pairs rule (spec module doc): UAV `i` flies `per_uav[i mod n]`,
+/// for any `n`, so one pair for 2 UAVs and 5 pairs for 2 are both
+/// accepted and mean what the rule says; a shared pair beside the list
+/// is refused.
 #[test]
-fn per_uav_weights_override_the_shared_pair() {
-    let spec = MrpSpec {
-        w0: Some(-3.0),
-        w1: None,
-        per_uav: vec![MrpWeights { w0: -1.0, w1: 2.0 }],
-        distance: Default::default(),
-        search: Default::default(),
+fn uav_i_flies_pair_i_mod_n_for_any_number_of_pairs() {
+    let pair = |k: f64| MrpWeights { w0: -k, w1: k };
+    let spec = |per_uav: Vec<MrpWeights>| MrpSpec {
+        per_uav,
+        ..Default::default()
     };
-    assert_eq!(spec.weights_of(0, 0.5), MrpWeights { w0: -1.0, w1: 2.0 });
-    assert_eq!(spec.weights_of(1, 0.5), MrpWeights { w0: -3.0, w1: 2.0 });
+    let one = spec(vec![pair(1.0)]);
+    let five = spec((1..=5).map(|k| pair(k as f64)).collect());
+    for s in [&one, &five] {
+        assert_eq!(crate::PolicyDef::check(s), Ok(()));
+        assert_eq!(crate::PolicyDef::check_for(s, 2), Ok(()));
+        assert_eq!(crate::PolicyDef::check_tuned(s, 2), Ok(()));
+    }
+    assert_eq!(one.weights_of(1, 1.0), pair(1.0));
+    assert_eq!(five.weights_of(1, 1.0), pair(2.0));
+    // Seven UAVs on five pairs: UAVs 5 and 6 take pairs 0 and 1.
+    assert_eq!(five.weights_of(5, 1.0), pair(1.0));
+    assert_eq!(five.weights_of(6, 1.0), pair(2.0));
+    let both = MrpSpec {
+        w0: Some(-3.0),
+        ..one.clone()
+    };
+    let e = crate::PolicyDef::check(&both).unwrap_err();
+    assert_eq!(e.field, "w0");
 }
 
+/// Scaled weights are multiplied by `B/s`; weights without units are
+/// ticks per unit distance as written; the default is [`spec::DEFAULT`]
+/// in scaled units.
+#[test]
+fn scaled_units_multiply_by_the_bound_over_the_spacing() {
+    let legacy = MrpSpec {
+        w0: Some(-2.0),
+        w1: Some(3.0),
+        ..Default::default()
+    };
+    let scaled = MrpSpec {
+        units: spec::WeightUnits::Scaled,
+        ..legacy.clone()
+    };
+    assert_eq!(legacy.weights_of(0, 50.0), MrpWeights { w0: -2.0, w1: 3.0 });
+    assert_eq!(
+        scaled.weights_of(0, 50.0),
+        MrpWeights {
+            w0: -100.0,
+            w1: 150.0
+        }
+    );
+    let (f0, f1) = spec::DEFAULT_SPREAD.factors(3);
+    assert_eq!(
+        MrpSpec::default().weights_of(3, 10.0),
+        MrpWeights {
+            w0: spec::DEFAULT.w0 * 10.0 * f0,
+            w1: spec::DEFAULT.w1 * 10.0 * f1
+        }
+    );
+}
+
+/// The spread's factors lie in `[1 − σ, 1 + σ]`, differ between UAVs,
+/// spread over the range for any swarm size (every half of it holds
+/// some of 4 UAVs' factors) and depend on the UAV alone.
+#[test]
+fn spread_factors_are_a_rule_of_the_uav_id() {
+    let s = spec::Spread { w0: 0.5, w1: 0.25 };
+    let f: Vec<(f64, f64)> = (0..12).map(|i| s.factors(i)).collect();
+    for &(a, b) in &f {
+        assert!((0.5..=1.5).contains(&a) && (0.75..=1.25).contains(&b), "{f:?}");
+    }
+    for i in 0..12 {
+        for j in 0..i {
+            assert_ne!(f[i], f[j], "UAVs {i} and {j}");
+        }
+    }
+    for m in 4..12 {
+        let below = f[..m].iter().filter(|x| x.0 < 1.0).count();
+        assert!(below > 0 && below < m, "{m}: {f:?}");
+    }
+    // With no spread written and weights written, no spread is flown.
+    let written = MrpSpec {
+        w0: Some(-1.0),
+        ..Default::default()
+    };
+    assert_eq!(written.spread_of(), None);
+    assert_eq!(MrpSpec::default().spread_of(), Some(spec::DEFAULT_SPREAD));
+}

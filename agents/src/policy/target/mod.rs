@@ -80,7 +80,7 @@ impl PolicyDef for TargetSpec {
     }
 
     /// The paper's `w0 = −1/V`.
-    fn reference(&self) -> Option<Self> {
+    fn reference(&self, _env: &TuneEnv) -> Option<Self> {
         Some(TargetSpec {
             w0: None,
             ..self.clone()

@@ -60,7 +60,7 @@ impl PolicyDef for VoronoiSpec {
     }
 
     /// A tuned `k` is checked against the default.
-    fn reference(&self) -> Option<Self> {
+    fn reference(&self, _env: &TuneEnv) -> Option<Self> {
         Some(VoronoiSpec { k: 1.0 })
     }
 
