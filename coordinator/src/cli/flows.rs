@@ -1,14 +1,16 @@
 //! What each command does with its arguments, over the library.
 
 use super::args::*;
-use crate::experiment::{RunOptions, run_scenario};
-use crate::reproduce::{ReproduceOptions, Reproducible, reproduce_one, reproduce_study, select};
-use crate::run::RunMode;
-use crate::scenario::Scenario;
-use crate::sweep::study::{self, Study};
-use crate::sweep::{self, Source, SweepError, SweepOptions};
-use crate::tune::{TuneOptions, tune_scenario};
-use crate::{catalog, output};
+use crate::lab::experiment::{RunOptions, run_scenario};
+use crate::lab::reproduce::{
+    ReproduceOptions, Reproducible, reproduce_one, reproduce_study, select,
+};
+use crate::lab::scenario::Scenario;
+use crate::lab::sweep::study::{self, Study};
+use crate::lab::sweep::{self, Source, SweepError, SweepOptions};
+use crate::lab::tune::{TuneOptions, tune_scenario};
+use crate::lab::{catalog, output};
+use crate::runtime::RunMode;
 
 pub(super) fn run(args: RunArgs) -> anyhow::Result<()> {
     args.common.apply()?;
@@ -67,8 +69,8 @@ fn warn(file: Option<&std::path::Path>, sc: &Scenario) {
 fn trace_options(
     args: &RunArgs,
     sc: &Scenario,
-) -> anyhow::Result<Option<crate::trace::TraceOptions>> {
-    use crate::trace::{BeliefMaps, BeliefWord, TraceOptions, TraceRefused};
+) -> anyhow::Result<Option<crate::lab::trace::TraceOptions>> {
+    use crate::lab::trace::{BeliefMaps, BeliefWord, TraceOptions, TraceRefused};
     let Some(out) = &args.out else {
         return Ok(None);
     };
@@ -128,7 +130,7 @@ pub(super) fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
 }
 
 pub(super) fn bench(args: BenchArgs) -> anyhow::Result<()> {
-    use crate::bench;
+    use crate::lab::bench;
     let opts = bench::BenchOptions {
         quick: args.quick,
         numpy: args.numpy,
@@ -197,12 +199,12 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<()> {
 
 pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
     args.common.apply()?;
-    let load = |names: &[String]| -> anyhow::Result<Vec<crate::tune_family::Member>> {
+    let load = |names: &[String]| -> anyhow::Result<Vec<crate::lab::tune_family::Member>> {
         names
             .iter()
             .map(|n| {
                 let (scenario, name) = catalog::scenario_or_file(n)?;
-                Ok(crate::tune_family::Member { name, scenario })
+                Ok(crate::lab::tune_family::Member { name, scenario })
             })
             .collect()
     };
@@ -224,7 +226,7 @@ pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
         let m = &train[0];
         tune_scenario(&m.scenario, &m.name, &opts)?
     } else {
-        crate::tune_family::tune_family(&train, &held_out, &opts)?
+        crate::lab::tune_family::tune_family(&train, &held_out, &opts)?
     };
     let command = std::env::args().skip(1).collect::<Vec<_>>().join(" ");
     if let Some(t) = &file.tuning {
@@ -234,9 +236,9 @@ pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
         );
     }
     if let Some(f) = &file.family {
-        eprint!("{}", crate::tune_family::table(f));
+        eprint!("{}", crate::lab::tune_family::table(f));
     }
-    let text = crate::weights::file_text(&file, &command)?;
+    let text = crate::lab::weights::file_text(&file, &command)?;
     match &args.out {
         Some(out) => output::write_atomic(out, text.as_bytes())?,
         None => print!("{text}"),
