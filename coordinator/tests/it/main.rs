@@ -16,6 +16,7 @@ mod determinism;
 mod every_nan;
 mod fleet_priorities;
 mod modes;
+mod mrp_default;
 mod policy_ranking;
 mod policy_spec;
 mod policy_spec_toml;
