@@ -34,7 +34,9 @@ mod cli;
 mod cli_common;
 mod runtime_cli;
 mod short_run;
+mod slurm;
 mod sweep;
+mod sweep_shards;
 #[cfg(feature = "trace")]
 mod trace_cli;
 #[cfg(feature = "zenoh")]
