@@ -50,11 +50,14 @@ where
     worst.iter().sum::<i64>() as f64 / n as f64
 }
 
+/// Builds trial `t` of a scenario with parameters `x`.
+pub type Builder<'a> = Box<dyn Fn(&[f64], u64) -> TrialSetup + Sync + 'a>;
+
 /// One scenario of an objective: its trials, and what its mean worst age
 /// is divided by (1 for a single scenario: the objective is in ticks; the
 /// scenario's bound in a family: a ratio).
 pub struct Part<'a> {
-    pub build: Box<dyn Fn(&[f64], u64) -> TrialSetup + Sync + 'a>,
+    pub build: Builder<'a>,
     pub scale: f64,
 }
 
