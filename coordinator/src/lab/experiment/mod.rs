@@ -183,6 +183,7 @@ pub fn assemble(
         alive_lower_bound,
         alive_uavs: alive_lower_bound.map(|_| sc.alive_uavs().len() as u32),
         cyclic_bound,
+        ratio_not_a_result: sc.shorter_than_bound(),
         variants: summaries,
     };
     let timing = (0..variants.len())

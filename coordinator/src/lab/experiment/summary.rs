@@ -160,6 +160,10 @@ pub struct Summary {
     /// turn radius.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cyclic_bound: Option<f64>,
+    /// The run is shorter than the bound its ratios are of
+    /// (`Scenario::shorter_than_bound`): they are not results.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub ratio_not_a_result: bool,
     pub variants: Vec<VariantSummary>,
 }
 
