@@ -8,7 +8,8 @@ must detect), and SIGSTOP/SIGCONT stalls of random agents and of the world
 seconds it samples the open fds and RSS of the coordinator, the world and
 every agent, and the run's shared-memory and iceoryx2 files; at the end it
 prints a summary, says whether each series stayed flat after warm-up, and
-checks that the run left no file behind.
+checks that the run left no file behind. samples.csv is written as the run
+goes, so an interrupted soak keeps what it sampled.
 
 Not part of the test suite (it runs for many minutes):
 
@@ -174,6 +175,9 @@ def main():
           f"coordinator pid {coord.pid}, files {prefix}*", flush=True)
 
     rows, stalls, killed, events = [], [], [], {"stalls": 0, "world_stalls": 0}
+    # Written as it goes, so a run cut short keeps its samples.
+    samples = open(out / "samples.csv", "w", newline="")
+    writer = None
     next_sample = next_kill = start
     next_kill += args.kill_every
     next_stall = start + rng.expovariate(1.0 / args.stall_every)
@@ -216,22 +220,24 @@ def main():
                 shm, iox = run_files(prefix)
                 row["shm_files"], row["iox_files"] = len(shm), len(iox)
                 rows.append(row)
+                if writer is None:
+                    writer = csv.DictWriter(samples, fieldnames=list(row.keys()))
+                    writer.writeheader()
+                writer.writerow(row)
+                samples.flush()
             time.sleep(0.02)
     finally:
         for s in stalls:
             signal_quietly(s.pid, signal.SIGCONT)
         if coord.poll() is None:
             coord.kill()
+        samples.close()
     stdout, stderr = coord.communicate()
     wall = time.monotonic() - start
     time.sleep(1.0)
     shm, iox = run_files(prefix)
     left_dirs = sorted(run_dirs() - dirs_before)
 
-    with open(out / "samples.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
     lines, flat = summary(rows, args, coord.returncode, wall, killed, events, shm, iox, left_dirs, stderr)
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -18,6 +18,7 @@ pub mod link;
 pub mod messages;
 pub mod metrics;
 pub mod motion;
+pub mod paths;
 pub mod priority;
 pub mod pyramid;
 pub mod reports;

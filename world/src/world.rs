@@ -13,6 +13,7 @@ use crate::grid::Grid;
 use crate::messages::{Command, TickMsg, UavId};
 use crate::metrics::Series;
 use crate::motion::{Motion, MotionSpec};
+use crate::paths::{PathTail, Paths};
 use crate::priority::PrioritySpec;
 use crate::sensor::{SensingRule, Sensor, Sweep};
 use serde::{Deserialize, Serialize};
@@ -101,8 +102,8 @@ pub struct World {
     now: Tick,
     vehicles: Vec<Vehicle>,
     series: Series,
-    /// End-of-tick positions per UAV, when recording.
-    paths: Option<Vec<Vec<Point>>>,
+    /// End-of-tick positions per UAV (their last few), when recording.
+    paths: Option<Paths>,
     scratch: Vec<TimedPoint>,
     /// Per-cell weights, with priorities.
     weights: Option<Vec<f64>>,
@@ -154,14 +155,13 @@ impl World {
         }
     }
 
-    /// Keeps every UAV's end-of-tick positions (for path pictures).
-    pub fn record_paths(&mut self) {
-        self.paths = Some(
-            self.vehicles
-                .iter()
-                .map(|v| vec![v.motion.pose().pos])
-                .collect(),
-        );
+    /// Keeps every UAV's end-of-tick positions, the last `keep` of each
+    /// at least (`usize::MAX`: all), for path pictures.
+    pub fn record_paths(&mut self, keep: usize) {
+        self.paths = Some(Paths::new(
+            self.vehicles.iter().map(|v| v.motion.pose().pos),
+            keep,
+        ));
     }
 
     pub fn config(&self) -> &WorldConfig {
@@ -188,8 +188,10 @@ impl World {
         &self.series
     }
 
-    pub fn paths(&self) -> Option<&[Vec<Point>]> {
-        self.paths.as_deref()
+    /// Each UAV's recorded positions: the last `keep` of
+    /// [`Self::record_paths`].
+    pub fn paths(&self) -> Option<Vec<PathTail>> {
+        self.paths.as_ref().map(Paths::tails)
     }
 
     pub fn uav_count(&self) -> usize {
@@ -273,7 +275,7 @@ impl World {
             v.motion.advance(v.target, &mut self.scratch);
             v.sensor.sense(&self.cfg.grid, &self.scratch, &mut v.sweep);
             if let Some(paths) = &mut self.paths {
-                paths[i].push(v.motion.pose().pos);
+                paths.push(i, v.motion.pose().pos);
             }
         }
         for v in &self.vehicles {

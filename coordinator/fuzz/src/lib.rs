@@ -9,7 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use surveil_agents::Agent;
-use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::lab::scenario::Scenario;
 
 /// Cells, UAVs and variants up to which an accepted scenario is also
 /// flown for [`FLOWN_TICKS`] ticks: enough to reach every policy's first

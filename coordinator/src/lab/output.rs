@@ -216,9 +216,6 @@ pub fn write_all(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     write_plots(results, dir)
 }
 
-/// Ticks of path drawn in a picture, shared among its UAVs: enough for a
-/// full sweep of the paper's grids, short enough to stay readable.
-const PATH_TICKS: usize = 2000;
 /// Points per curve in the pictures (the CSV keeps every tick).
 const CURVE_POINTS: usize = 1500;
 
@@ -315,19 +312,16 @@ pub fn write_plots(results: &RunResults, dir: &Path) -> anyhow::Result<()> {
     for (v, paths) in s.variants.iter().zip(&results.paths) {
         let Some(paths) = paths else { continue };
         // The last stretch of the run (the settled pattern), shorter the
-        // more UAVs share the picture.
-        let window = (PATH_TICKS / paths.len().max(1)).max(100);
+        // more UAVs share the picture: what the world kept.
         // A UAV that failed stopped recording: its path is shorter, and
         // one that failed before the window shows where it ended.
-        let len = paths.iter().map(Vec::len).max().unwrap_or(0);
-        let from = len.saturating_sub(window + 1);
+        let len = paths.iter().map(|p| p.end()).max().unwrap_or(0);
+        let from = len.saturating_sub(plot::positions_drawn(paths.len()));
         let cut: Vec<Vec<surveil_world::Point>> = paths
             .iter()
-            .map(|p| {
-                p.get(from..)
-                    .filter(|w| !w.is_empty())
-                    .unwrap_or(&p[p.len().saturating_sub(1)..])
-                    .to_vec()
+            .map(|p| match p.from(from) {
+                [] => p.last().into_iter().collect(),
+                kept => kept.to_vec(),
             })
             .collect();
         let title = format!(

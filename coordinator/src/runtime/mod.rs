@@ -77,8 +77,9 @@ pub struct TrialSetup {
     pub policy: PolicySpec,
     /// Ticks excluded from the worst-age window.
     pub warmup: i64,
-    /// Keep the UAV paths for pictures.
-    pub record_paths: bool,
+    /// Keep the UAV paths for pictures: the last this many positions of
+    /// each UAV (`usize::MAX`: all of them), none when `None`.
+    pub record_paths: Option<usize>,
     /// Record a trace of the trial (`surveil run --trace`); it changes
     /// nothing else of the outcome.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -148,8 +149,8 @@ impl TrialSetup {
     pub fn new_world(&self) -> surveil_world::World {
         let mut world =
             surveil_world::World::new(self.world.clone(), &self.starts, self.initial_map());
-        if self.record_paths {
-            world.record_paths();
+        if let Some(keep) = self.record_paths {
+            world.record_paths(keep);
         }
         world
     }
@@ -212,7 +213,7 @@ impl RuntimeSpec {
 pub struct TrialOutcome {
     pub series: surveil_world::metrics::Series,
     pub metrics: surveil_world::metrics::RunMetrics,
-    pub paths: Option<Vec<Vec<surveil_world::Point>>>,
+    pub paths: Option<Vec<surveil_world::paths::PathTail>>,
     /// Failures, deadline misses and plan agreement.
     pub events: RunEvents,
     /// The trace, when the setup asked for one; never part of
@@ -237,7 +238,7 @@ impl TrialOutcome {
         Self {
             metrics: world.series().summarise(warmup),
             series: world.series().clone(),
-            paths: world.paths().map(|p| p.to_vec()),
+            paths: world.paths(),
             events,
             trace,
             timing,

@@ -43,7 +43,7 @@ pub fn setup(uavs: u32, ticks: i64, failures: Vec<FailureSpec>) -> TrialSetup {
 /// Trial 0 of the first variant of `sc`, paths recorded.
 pub fn built(sc: &Scenario) -> TrialSetup {
     let mut s = sc.trial(&sc.variants()[0], sc.seed, 0);
-    s.record_paths = true;
+    s.record_paths = Some(usize::MAX);
     s
 }
 

@@ -47,7 +47,8 @@ fn scenario_corpus_and_every_crash_found_pass_the_loader_check() {
 fn every_scenario_seed_is_accepted() {
     for p in inputs("corpus") {
         let text = std::fs::read_to_string(&p).unwrap();
-        let parsed = surveil_coordinator::scenario::Scenario::parse(&text, &check::scenario_path());
+        let parsed =
+            surveil_coordinator::lab::scenario::Scenario::parse(&text, &check::scenario_path());
         assert!(parsed.is_ok(), "{}: {}", p.display(), parsed.unwrap_err());
     }
 }

@@ -11,12 +11,13 @@
 //! command line, bad input, sweeps, the runtime's signals and leftovers,
 //! traces and the browser pages, and the zenoh commands.
 
-mod fuzz_regressions;
 mod common;
 mod determinism;
 mod every_nan;
 mod fleet_priorities;
+mod fuzz_regressions;
 mod modes;
+mod path_memory;
 mod policy_ranking;
 mod policy_spec;
 mod policy_spec_toml;

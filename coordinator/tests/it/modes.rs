@@ -63,8 +63,8 @@ fn agent_killed_at_200_of_1000_is_detected_and_nothing_remains() {
     assert!(leftovers.is_empty(), "left behind: {leftovers:?}");
     // The crashed UAV's path stops at the crash; the others fly on.
     let paths = p.paths.as_ref().unwrap();
-    assert_eq!(paths[1].len(), 201);
-    assert_eq!(paths[0].len(), 1001);
+    assert_eq!(paths[1].end(), 201);
+    assert_eq!(paths[0].end(), 1001);
     let reference = deterministic(&inline::run_trial(&s));
     assert_eq!(deterministic(&p), reference);
     assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);
@@ -88,7 +88,7 @@ fn silent_uav_flies_on_is_declared_and_modes_agree() {
     assert_eq!(i.events.failures.len(), 1);
     assert_eq!(i.events.failures[0].detected, 50);
     let paths = i.paths.as_ref().unwrap();
-    assert_eq!(paths[0].len(), 151, "a silent UAV keeps flying");
+    assert_eq!(paths[0].end(), 151, "a silent UAV keeps flying");
     let reference = deterministic(&i);
     assert_eq!(deterministic(&threads::run_trial(&s).unwrap()), reference);
     let prefix = test_prefix("silent");

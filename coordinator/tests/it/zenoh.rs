@@ -65,7 +65,7 @@ fn agent_killed_at_200_of_1000_is_detected_and_modes_agree() {
         (f[0].uav, f[0].kind, f[0].detected),
         (1, Some(FailureKind::Crash), 200)
     );
-    assert_eq!(z.paths.as_ref().unwrap()[1].len(), 201);
+    assert_eq!(z.paths.as_ref().unwrap()[1].end(), 201);
     assert_eq!(deterministic(&z), deterministic(&inline::run_trial(&s)));
 }
 

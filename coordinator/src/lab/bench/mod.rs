@@ -126,7 +126,7 @@ pub fn time_run(sc: &Scenario, search: SearchMode) -> Timed {
     let v = &sc.variants()[0];
     let v = sc.variant_with(&v.name, &v.policy.clone().with_search(search));
     let mut setup = sc.trial(&v, sc.seed, 0);
-    setup.record_paths = true;
+    setup.record_paths = Some(usize::MAX);
     let (start, cpu) = (Instant::now(), thread_cpu_seconds());
     let outcome = inline::try_run_trial(&setup).expect("no failures planned");
     Timed {
@@ -147,7 +147,7 @@ pub fn first_difference(a: &TrialOutcome, b: &TrialOutcome) -> Option<usize> {
         o.paths
             .iter()
             .flatten()
-            .map(|p| p.get(t).map_or((0, 0), |q| (q.x.to_bits(), q.y.to_bits())))
+            .map(|p| p.at(t).map_or((0, 0), |q| (q.x.to_bits(), q.y.to_bits())))
             .collect()
     };
     (0..ticks).find(|&t| {

@@ -62,7 +62,7 @@ pub fn run(
         };
         let sc = work.scenario();
         let mut setup = sc.trial(&sc.variants()[0], sc.seed, 0);
-        setup.record_paths = true;
+        setup.record_paths = Some(usize::MAX);
         let reference = inline::try_run_trial(&setup)?;
         for &mode in MODES {
             let outcome = run_trial(mode, &setup)?;

@@ -215,7 +215,7 @@ pub struct RunResults {
     /// (each empty without priorities).
     pub weighted: Vec<Vec<f64>>,
     /// Per variant, the paths of its first trial, when recorded.
-    pub paths: Vec<Option<Vec<Vec<surveil_world::Point>>>>,
+    pub paths: Vec<Option<Vec<surveil_world::paths::PathTail>>>,
     /// The grid the run used.
     pub grid: surveil_world::Grid,
     /// Wall-clock figures per variant and trial: kept out of the summary,
@@ -269,7 +269,8 @@ pub fn run_scenario_with(
         .par_iter()
         .map(|&(v, t)| {
             let mut setup = sc.trial(&variants[v], seed, t);
-            setup.record_paths = opts.record_paths && t == 0;
+            setup.record_paths = (opts.record_paths && t == 0)
+                .then(|| crate::lab::plot::positions_drawn(setup.uavs()));
             setup.trace = opts.trace.as_ref().map(|o| o.request(sc.uav.count));
             let mut out = runner(&setup);
             if let (Some(o), Ok(outcome)) = (&opts.trace, &mut out) {

@@ -28,7 +28,7 @@ mod per_trial;
 pub use bars::bars;
 pub use curves::{curves, curves_marked};
 pub use errorbars::{Bar, errorbars};
-pub use paths::{PATHS_SIZE, Rect, paths};
+pub use paths::{PATHS_SIZE, Rect, paths, positions_drawn};
 pub use per_trial::per_trial;
 
 use plotters::coord::Shift;

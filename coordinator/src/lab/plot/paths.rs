@@ -34,6 +34,18 @@ const START_PX: i32 = 6;
 /// space decomposition reports its partitions in.
 pub type Rect = (f64, f64, f64, f64);
 
+/// Ticks of path drawn in a picture, shared among its UAVs: enough for a
+/// full sweep of the paper's grids, short enough to stay readable.
+const PATH_TICKS: usize = 2000;
+
+/// End-of-tick positions of each UAV a path picture of `uavs` UAVs draws:
+/// the last stretch of the run, shorter the more UAVs share the picture
+/// (at least 100 ticks), and its start. The world keeps no more than this
+/// of a run it records for pictures.
+pub fn positions_drawn(uavs: usize) -> usize {
+    (PATH_TICKS / uavs.max(1)).max(100) + 1
+}
+
 /// Writes a picture of `paths` over `grid` to `<path_stem>.png` and
 /// `<path_stem>.svg` ([`PATHS_SIZE`] pixels).
 ///

@@ -274,7 +274,7 @@ impl Scenario {
             initial: self.initial_ages(),
             policy: variant.policy.clone(),
             warmup: self.warmup,
-            record_paths: false,
+            record_paths: None,
             trace: None,
             failures: self.failures.clone(),
             comms: self.comms.clone(),

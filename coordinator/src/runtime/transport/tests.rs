@@ -273,26 +273,55 @@ fn peer_updates_precede_the_next_tick<B: Backend>() {
 }
 
 fn receive_returns_none_at_the_deadline<B: Backend>() {
+    // The two ends' deadlines are ordered by the test itself, not by how
+    // soon the machine runs each thread: the agent answers only once the
+    // world's own wait has ended empty, and leaves only once the world
+    // has read the answer.
+    let step = Step::default();
     run::<B>(
         1,
         |_, a| {
             let until = Instant::now() + Duration::from_millis(30);
             assert_eq!(a.recv_tick(until).unwrap(), None);
             assert!(Instant::now() >= until);
+            step.wait_for(1);
             a.send_command(&[1]).unwrap();
             // Never got a tick, so iceoryx2 cannot tell a closed world
-            // from one not started: stay a moment for the command to be
-            // read, then go.
-            std::thread::sleep(Duration::from_millis(200));
+            // from one not started: stay until the command was read.
+            step.wait_for(2);
         },
         |w| {
             let until = Instant::now() + Duration::from_millis(10);
-            // The agent answers only after its own 30 ms wait.
             assert_eq!(w.recv_command(until).unwrap(), None);
             assert!(Instant::now() >= until);
+            step.reach(1);
             assert_eq!(commands(w, 1).len(), 1);
+            step.reach(2);
         },
     );
+}
+
+/// A step counter one end raises and the other waits for (bounded).
+#[derive(Default)]
+struct Step {
+    at: Mutex<u8>,
+    moved: std::sync::Condvar,
+}
+
+impl Step {
+    fn reach(&self, step: u8) {
+        *self.at.lock().unwrap() = step;
+        self.moved.notify_all();
+    }
+
+    fn wait_for(&self, step: u8) {
+        let at = self.at.lock().unwrap();
+        let (at, timeout) = self
+            .moved
+            .wait_timeout_while(at, BOUND, |at| *at < step)
+            .unwrap();
+        assert!(!timeout.timed_out(), "step {step} not reached (at {})", *at);
+    }
 }
 
 fn an_agent_that_leaves_is_gone_and_others_are_not<B: Backend>() {
