@@ -207,7 +207,9 @@ impl Agent {
         });
         due.clear();
         self.due = due;
-        let changes = self.membership.settle(now, self.gossip.fresh());
+        let changes = self
+            .membership
+            .settle(now, self.gossip.fresh(), self.gossip.hops());
         let changed = changes.any();
         let joined = !(changes.rejoined.is_empty() && changes.first_heard.is_empty());
         self.peers.remove(&self.uav);

@@ -73,13 +73,16 @@ pub struct Gossip {
     /// Records are kept, asked for and answered.
     relay: bool,
     fresh: Vec<Tick>,
+    /// `hops[x]`: radio hops the news of `fresh[x]` travelled, the fewest
+    /// among equally fresh news (1: heard from `x` itself).
+    hops: Vec<u8>,
     /// `held[x]`: the records of `x` kept, slot `t mod len` for tick `t`.
     held: Vec<Ring>,
     /// `(origin, tick)` of records asked for by the digests heard now.
     wanted: Vec<(UavId, Tick)>,
     /// Per member, for the digests of one tick of sending: how many heard
-    /// updates listed it, and the best freshness they gave.
-    listed: Vec<(u32, Tick)>,
+    /// updates listed it, and the best news they gave (tick, hops).
+    listed: Vec<(u32, Tick, u8)>,
 }
 
 impl Gossip {
@@ -97,9 +100,10 @@ impl Gossip {
             digests: relay || comms.detector == Detector::Gossip,
             relay,
             fresh: vec![-1 - delay; roster],
+            hops: vec![1; roster],
             held: vec![vec![None; ring]; if relay { roster } else { 0 }],
             wanted: vec![],
-            listed: vec![(0, Tick::MIN); roster],
+            listed: vec![(0, Tick::MIN, u8::MAX); roster],
         }
     }
 
@@ -113,6 +117,24 @@ impl Gossip {
     /// The freshest tick each roster member is known to have sent.
     pub fn fresh(&self) -> &[Tick] {
         &self.fresh
+    }
+
+    /// The hops the news of each member's freshest tick travelled.
+    pub fn hops(&self) -> &[u8] {
+        &self.hops
+    }
+
+    /// News that `x` sent at `t`, over `hops` hops: fresher news wins, and
+    /// of equally fresh news the shorter path.
+    fn news(&mut self, x: usize, t: Tick, hops: u8) {
+        let (Some(f), Some(h)) = (self.fresh.get_mut(x), self.hops.get_mut(x)) else {
+            return;
+        };
+        if t > *f {
+            (*f, *h) = (t, hops);
+        } else if t == *f {
+            *h = (*h).min(hops);
+        }
     }
 
     /// Merges the updates heard at `now` (in `(t, sender)` order, as the
@@ -133,8 +155,13 @@ impl Gossip {
         for u in updates {
             for r in &u.gossip.records {
                 let t = u.t - r.back as Tick;
-                if let Some(f) = self.fresh.get_mut(r.origin as usize) {
-                    *f = (*f).max(t);
+                // The carrier's digest, merged above, vouched at least
+                // this fresh (it holds the record) and over the hops the
+                // news really took; a record is never fresher, and does
+                // not shorten the path (it travelled behind the news).
+                let o = r.origin as usize;
+                if self.fresh.get(o).is_some_and(|&f| t > f) {
+                    self.news(o, t, 2);
                 }
                 self.keep(r.origin, t, r.pose, &r.seen, &r.passed);
                 record(r.origin, t, r);
@@ -149,9 +176,7 @@ impl Gossip {
         let vouched = s - 1 - self.delay;
         let m = self.fresh.len();
         for u in batch {
-            if let Some(f) = self.fresh.get_mut(u.from as usize) {
-                *f = (*f).max(u.t);
-            }
+            self.news(u.from as usize, u.t, 1);
             self.keep(u.from, u.t, u.pose, &u.seen, &u.passed);
             if !self.digests {
                 continue;
@@ -164,8 +189,11 @@ impl Gossip {
                 let Some(l) = self.listed.get_mut(e.uav as usize) else {
                     continue;
                 };
-                let known = vouched - e.age as Tick;
-                *l = (l.0 + 1, l.1.max(known));
+                let known = (vouched - e.age as Tick, e.hops.saturating_add(1));
+                *l = (l.0 + 1, l.1, l.2);
+                if known.0 > l.1 || (known.0 == l.1 && known.1 < l.2) {
+                    (l.1, l.2) = known;
+                }
                 if self.relay && e.uav != u.from {
                     self.ask(e, u.t);
                 }
@@ -175,13 +203,18 @@ impl Gossip {
             return;
         }
         for x in 0..m {
-            let (count, best) = std::mem::replace(&mut self.listed[x], (0, Tick::MIN));
+            let (count, best, hops) =
+                std::mem::replace(&mut self.listed[x], (0, Tick::MIN, u8::MAX));
             if x == self.me as usize {
                 continue;
             }
+            // A voucher heard `x` itself: two hops from here.
             let vouchers = batch.len() as u32 - count;
-            let known = if vouchers > 0 { vouched } else { best };
-            self.fresh[x] = self.fresh[x].max(known);
+            if vouchers > 0 {
+                self.news(x, vouched, 2);
+            } else if best > Tick::MIN {
+                self.news(x, best, hops);
+            }
         }
     }
 
@@ -232,6 +265,9 @@ impl Gossip {
         if let Some(f) = self.fresh.get_mut(self.me as usize) {
             *f = t;
         }
+        if let Some(h) = self.hops.get_mut(self.me as usize) {
+            *h = 0;
+        }
     }
 
     /// The gossip of the update sent at `now` by an agent that believes
@@ -256,6 +292,7 @@ impl Gossip {
                     uav: x as UavId,
                     age: age.min(u32::MAX as Tick) as u32,
                     gaps,
+                    hops: self.hops[x],
                 });
             }
         }

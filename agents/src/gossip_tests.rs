@@ -33,7 +33,12 @@ fn update(t: Tick, from: UavId, stale: Vec<Stale>, records: Vec<Record>) -> Arc<
 }
 
 fn stale(uav: UavId, age: u32, gaps: u64) -> Stale {
-    Stale { uav, age, gaps }
+    Stale {
+        uav,
+        age,
+        gaps,
+        hops: 1,
+    }
 }
 
 /// A sender vouches for every member it does not list at
@@ -109,7 +114,11 @@ fn the_digest_lists_stale_members_and_gaps_and_relayed_records_are_kept() {
     // missing; 2, vouched for by 1 at 4 (age 2), has no record held up to
     // then (ticks 4 to 0: bits 2 to 6).
     let d = a.outgoing_all(7).stale;
-    assert_eq!(d, vec![stale(1, 1, 0b1000), stale(2, 2, 0b111_1100)]);
+    let two = Stale {
+        hops: 2,
+        ..stale(2, 2, 0b111_1100)
+    };
+    assert_eq!(d, vec![stale(1, 1, 0b1000), two]);
     let record = Record {
         origin: 1,
         back: 4,
@@ -122,9 +131,14 @@ fn the_digest_lists_stale_members_and_gaps_and_relayed_records_are_kept() {
         merged.push((o, t, r.seen.clone()))
     });
     assert_eq!(merged, vec![(1, 3, vec![13])]);
-    // At 8 (due 7): 2 vouches for 1 at 6, whose record of 6 was never
-    // heard (bit 1); its record of 3 is no longer missing.
-    assert_eq!(a.outgoing_all(8).stale[0], stale(1, 1, 0b10));
+    // At 8 (due 7): 2 vouches for 1 at 6 (two hops from here), whose
+    // record of 6 was never heard (bit 1); its record of 3 is no longer
+    // missing.
+    let via_two = Stale {
+        hops: 2,
+        ..stale(1, 1, 0b10)
+    };
+    assert_eq!(a.outgoing_all(8).stale[0], via_two);
 }
 
 /// On perfect links nothing is ever missing: no record is kept, and the
@@ -171,4 +185,46 @@ fn in_a_large_swarm_about_relays_peers_relay_a_record_and_every_origin_resends()
         (share - expected).abs() < 0.3 * expected,
         "{share} against {expected}"
     );
+}
+
+/// News of a member travels one hop a tick along a chain, and each agent
+/// knows how many: 0 hears 1, 1 hears 2, 2 hears 3; at 0, member 3 is
+/// fresh three ticks late over three hops, member 2 two ticks late over
+/// two. Of equally fresh news the shorter path counts, and staler news
+/// over a shorter path does not replace fresher news over a longer one.
+#[test]
+fn freshness_knows_the_hops_its_news_travelled() {
+    // What 1 sends at `t`: 2 left out (heard from itself at `t − 1`),
+    // 3 listed one tick older over two hops.
+    let mut g = Gossip::new(0, 4, &lossy());
+    for t in 2..6 {
+        let digest = vec![Stale {
+            hops: 2,
+            ..stale(3, 1, 0)
+        }];
+        g.hear(&[update(t, 1, digest, vec![])], |_, _, _| {});
+    }
+    assert_eq!(&g.fresh()[1..], &[5, 4, 3]);
+    assert_eq!(&g.hops()[1..], &[1, 2, 3]);
+    // 2's own update of 5 (heard directly: a shorter path to news as
+    // fresh as 1 gave of it) and news of 3 at 2 over one hop (staler).
+    let direct = update(5, 2, vec![stale(3, 2, 0)], vec![]);
+    g.hear(&[direct], |_, _, _| {});
+    assert_eq!(&g.fresh()[1..], &[5, 5, 3]);
+    assert_eq!(&g.hops()[1..], &[1, 1, 3]);
+    let mut h = Gossip::new(0, 4, &lossy());
+    h.hear(
+        &[update(
+            4,
+            2,
+            vec![Stale {
+                hops: 2,
+                ..stale(3, 1, 0)
+            }],
+            vec![],
+        )],
+        |_, _, _| {},
+    );
+    h.hear(&[update(4, 1, vec![stale(3, 1, 0)], vec![])], |_, _, _| {});
+    assert_eq!((h.fresh()[3], h.hops()[3]), (2, 2), "as fresh, shorter");
 }

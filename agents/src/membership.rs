@@ -8,25 +8,64 @@
 //! directly at `h` with `now − h ≥ suspect_after`, and takes it back when
 //! it hears it again. A lossy link alone makes a live peer look dead.
 //!
-//! **`gossip`**, the swarm's evidence. The agent reads the freshness of
-//! [`crate::gossip`]: `age(x) = now − 1 − delay − fresh(x)`, ticks since
-//! the latest update of `x` that *any* path it hears has heard, 0 while
-//! `x` is heard every tick. A live peer is declared when
+//! **`gossip`**, the swarm's evidence: heartbeat gossip (van Renesse,
+//! Minsky & Hayden, *A Gossip-Style Failure Detection Service*, 1998; as
+//! in Cassandra and Serf's gossip layer). Every update is a heartbeat, and
+//! its digest says, by omission, which members its sender heard lately;
+//! [`crate::gossip`] merges those by max into a freshness table. The agent
+//! reads `age(x) = now − 1 − delay − fresh(x)`, ticks since the latest
+//! update of `x` that *any* path it hears has heard, 0 while `x` is heard
+//! every tick. A live peer is declared when
 //! - `age(x) ≥ window(x)` and the agent is *in touch*: some other peer it
 //!   believes alive has `age ≤ ⌈suspect_after / 2⌉`, so the silence is
-//!   the connected swarm's, not the agent's own (SWIM's suspicion that
-//!   others can refute: a peer that hears `x` says so in its digest and
-//!   the freshness moves on), or it believes no other peer alive (nobody
-//!   could confirm, as memberlist expects no confirmation then); or
-//! - `age(x) ≥ suspect_max`, in touch or not (Lifeguard's local health:
-//!   an agent that hears nobody waits longer before it declares anyone).
+//!   the connected swarm's, not the agent's own (a peer that still hears
+//!   `x` says so in its digest and the freshness moves on, which is what
+//!   makes a suspicion refutable here); or
+//! - it hears nobody (no peer in touch) and its channel could hardly have
+//!   silenced every live peer that long (below); or
+//! - `age(x) ≥ suspect_max`, in touch or not.
+//!
+//! **Hearing nobody.** An agent whose remaining peers all fell silent at
+//! once cannot tell from its radio whether they crashed or it was cut
+//! off: both look like total silence from one tick on, and no message
+//! can reach it to say which. It weighs what it knows of its channel
+//! ([`Silence`]: the loss model it is configured with, a radio's data
+//! sheet, not what the channel did): the chance that the channel alone
+//! kept every one of its `k` live peers from it for `q` ticks, `q` the
+//! age of the freshest of them. Below [`ISOLATION_CHANCE`] the silence is
+//! theirs and the agent declares as if in touch, so on perfect links a
+//! crash of all its peers is declared at `T + delay + suspect_after`;
+//! under a range limit or scheduled partitions, which can cut one UAV off
+//! for any time, it waits `suspect_max` (Lifeguard's local health: an
+//! agent that hears nobody suspects itself first). The trade-off: on
+//! such a channel a survivor of a mass crash waits `suspect_max` too, and
+//! on a channel whose losses are bounded an agent really cut off (a
+//! hardware fault the scenario's model does not describe) declares
+//! everyone after `suspect_after`, re-plans alone and rejoins when it
+//! hears them again.
+//!
+//! **Not SWIM.** SWIM (Das, Gupta & Motivala 2002) and Lifeguard (Dadgar
+//! et al. 2018, memberlist) probe one member at a time, ask others for
+//! indirect probes, and let a suspected member refute with a higher
+//! incarnation number; Lifeguard scales timeouts by a local health score
+//! raised by unanswered probes and missing nacks, and shortens a
+//! suspicion with each independent confirmation. Here nothing is probed
+//! (every agent broadcasts every tick anyway), there are no incarnation
+//! numbers (a heartbeat's tick orders news of a member, and a crashed
+//! UAV never comes back), a suspicion is refuted by any fresher news of
+//! the member, and the local health is read from the silence itself and
+//! the channel's model instead of from missed acknowledgements.
+//! (Memberlist has the same blind spot: with fewer than `SuspicionMult`
+//! members left it expects no confirmation and declares at the shortest
+//! timeout, and an isolated member of a larger cluster waits the longest.)
 //!
 //! `window(x)` is `suspect_after`, or with `adapt > 0` the larger of it
 //! and `adapt ×` the longest silence of `x` that ended (was refuted) in
 //! the last `ADAPT_MEMORY_FACTOR × suspect_max` ticks, at most
 //! `suspect_max`: a link that went silent for a while and came back is
-//! given that long again (the phi-accrual idea, that a threshold should
-//! follow the observed inter-arrival times, in its simplest form). A
+//! given that long again (the phi-accrual detector's idea, Hayashibara et
+//! al. 2004, that a threshold should follow the inter-arrival times
+//! observed in a recent window, in its simplest form). A
 //! declared peer rejoins once its age is back within the in-touch bound.
 //!
 //! With perfect links a live peer is heard at every tick from `1 + delay`
@@ -41,6 +80,7 @@
 
 use surveil_world::Tick;
 use surveil_world::comms::{CommsSpec, Detector};
+use surveil_world::link::Silence;
 use surveil_world::messages::UavId;
 
 /// The adaptive window remembers a refuted silence for this many times
@@ -48,6 +88,16 @@ use surveil_world::messages::UavId;
 /// recur every few hundred ticks the window stays open between them, and
 /// a partition that healed long ago no longer slows a crash's detection.
 pub const ADAPT_MEMORY_FACTOR: Tick = 8;
+
+/// An agent that hears nobody blames its peers, not its radio, once the
+/// channel's chance of keeping every live peer from it that long
+/// ([`Silence::chance`]) is below this: 10⁻⁶. Under 30 % independent loss
+/// with two peers that is 6 ticks of silence (0.3¹² ≈ 5·10⁻⁷), so such a
+/// survivor declares at `suspect_after` as on perfect links; under the
+/// bursts of `experiments/links/burst.toml` (bad a fifth of the time, 5
+/// ticks a spell) 10 ticks with four peers, about 25 with two; never
+/// under a range limit or partitions.
+pub const ISOLATION_CHANCE: f64 = 1e-6;
 
 /// One agent's belief about its peers.
 #[derive(Clone, Debug)]
@@ -58,6 +108,8 @@ pub struct Membership {
     suspect_max: Tick,
     adapt: f64,
     delay: Tick,
+    /// What the channel can do to the agent's own reception.
+    silence: Silence,
     /// Tick each roster member was last heard directly (0 before ever):
     /// the `timeout` detector's evidence.
     heard_at: Vec<Tick>,
@@ -103,6 +155,7 @@ impl Membership {
             suspect_max: comms.suspect_max() as Tick,
             adapt: comms.adapt,
             delay: comms.delay as Tick,
+            silence: Silence::of(comms),
             heard_at: vec![0; roster],
             alive: vec![true; roster],
             ever_heard,
@@ -141,14 +194,15 @@ impl Membership {
         (self.suspect_after + 1) / 2
     }
 
-    /// Ends hearing at `now`, `fresh` being the gossip's freshness
-    /// ([`crate::gossip::Gossip::fresh`]; the `timeout` detector ignores
-    /// it): declares and takes back peers, and returns what changed
+    /// Ends hearing at `now`, `fresh` and `hops` being the gossip's
+    /// freshness and the hops its news took ([`crate::gossip::Gossip::fresh`],
+    /// [`crate::gossip::Gossip::hops`]; the `timeout` detector ignores
+    /// them): declares and takes back peers, and returns what changed
     /// during this tick.
-    pub fn settle(&mut self, now: Tick, fresh: &[Tick]) -> &Changes {
+    pub fn settle(&mut self, now: Tick, fresh: &[Tick], hops: &[u8]) -> &Changes {
         match self.detector {
             Detector::Timeout => self.settle_timeout(now),
-            Detector::Gossip => self.settle_gossip(now, fresh),
+            Detector::Gossip => self.settle_gossip(now, fresh, hops),
         }
         self.changes.rejoined.sort_unstable();
         self.changes.first_heard.sort_unstable();
@@ -167,16 +221,18 @@ impl Membership {
         }
     }
 
-    fn settle_gossip(&mut self, now: Tick, fresh: &[Tick]) {
+    fn settle_gossip(&mut self, now: Tick, fresh: &[Tick], hops: &[u8]) {
         let me = self.me as usize;
         let due = now - 1 - self.delay;
+        let hop = 1 + self.delay;
         let touch = self.in_touch_age();
         let memory = ADAPT_MEMORY_FACTOR * self.suspect_max;
         for (i, &f) in fresh.iter().enumerate().take(self.alive.len()) {
             if i == me {
                 continue;
             }
-            let age = (due - f).max(0);
+            let far = (hops.get(i).copied().unwrap_or(1).max(1) as Tick - 1) * hop;
+            let age = (due - f - far).max(0);
             let before = std::mem::replace(&mut self.age[i], age);
             let r = &mut self.refuted[i];
             if age < before && before >= touch {
@@ -196,11 +252,21 @@ impl Membership {
         let near = (0..self.alive.len())
             .filter(|&j| live(j) && self.age[j] <= touch)
             .count();
+        // Nobody in touch: the silence of all is theirs only when the
+        // channel could hardly have made it (see the module notes).
+        let lone = near == 0 && alive > 0 && {
+            let quiet = (0..self.alive.len())
+                .filter(|&j| live(j))
+                .map(|j| self.age[j])
+                .min()
+                .unwrap_or(0);
+            self.silence.chance(alive, quiet) < ISOLATION_CHANCE
+        };
         for i in (0..self.alive.len()).filter(|&i| i != me) {
             let age = self.age[i];
             if self.alive[i] {
                 let near_others = near - (age <= touch) as usize;
-                let in_touch = alive == 1 || near_others > 0;
+                let in_touch = near_others > 0 || lone;
                 if (in_touch && age >= self.window(i)) || age >= self.suspect_max {
                     self.alive[i] = false;
                     self.changes.declared.push(i as UavId);

@@ -1,4 +1,8 @@
 use super::*;
+use surveil_world::comms::{LossModel, Partition};
+
+/// Every member's news heard from itself (one hop), in a roster of 3.
+const ONE_HOP: [u8; 3] = [1; 3];
 
 fn comms(detector: Detector) -> CommsSpec {
     CommsSpec {
@@ -23,7 +27,7 @@ fn a_silent_peer_is_declared_exactly_suspect_after_ticks_later_and_rejoins() {
                 m.heard(2, now);
                 fresh[2] = now - 1;
             }
-            let c = m.settle(now, &fresh).clone();
+            let c = m.settle(now, &fresh, &ONE_HOP).clone();
             if now == 1 {
                 assert_eq!(c.first_heard, vec![1, 2], "{detector:?}");
             }
@@ -62,12 +66,19 @@ fn a_never_heard_peer_is_declared_at_suspect_after() {
             m.begin();
             m.heard(2, now);
             fresh[2] = now - 1;
-            assert!(m.settle(now, &fresh).declared.is_empty(), "{detector:?}");
+            assert!(
+                m.settle(now, &fresh, &ONE_HOP).declared.is_empty(),
+                "{detector:?}"
+            );
         }
         m.begin();
         m.heard(2, 4);
         fresh[2] = 3;
-        assert_eq!(m.settle(4, &fresh).declared, vec![0], "{detector:?}");
+        assert_eq!(
+            m.settle(4, &fresh, &ONE_HOP).declared,
+            vec![0],
+            "{detector:?}"
+        );
         assert!(!m.is_alive(0) && m.is_alive(1));
     }
 }
@@ -90,37 +101,105 @@ fn a_peer_heard_by_others_is_not_declared_by_gossip() {
             }
             // Through peer 1's digest: one tick older.
             fresh[2] = now - 2;
-            declared |= !m.settle(now, &fresh).declared.is_empty();
+            declared |= !m.settle(now, &fresh, &ONE_HOP).declared.is_empty();
         }
         assert_eq!(declared, wrongly, "{detector:?}");
     }
 }
 
-/// An agent that hears nobody (in touch with no one) waits
-/// `suspect_max` before it declares anyone; one still in touch with a
-/// peer declares the others at `suspect_after`.
-#[test]
-fn an_agent_that_hears_nobody_waits_suspect_max() {
-    let c = CommsSpec {
+/// Peers 1 and 2 of UAV 0's three are heard until tick 40 and fall
+/// silent together (both crashed at 40), or only peer 2 does; every
+/// `(channel, first declaration)`.
+fn declared_after_silence(c: &CommsSpec, both: bool) -> Option<Tick> {
+    let mut m = Membership::new(0, 3, c);
+    let mut fresh = vec![-1; 3];
+    for now in 1..400 {
+        m.begin();
+        for (p, f) in fresh.iter_mut().enumerate().skip(1) {
+            if now <= 40 || (p == 1 && !both) {
+                *f = now - 1;
+            }
+        }
+        if !m.settle(now, &fresh, &ONE_HOP).declared.is_empty() {
+            return Some(now);
+        }
+    }
+    None
+}
+
+fn channel(loss: LossModel, partitions: Vec<Partition>) -> CommsSpec {
+    CommsSpec {
+        loss,
+        partitions,
         suspect_max: Some(60),
         ..comms(Detector::Gossip)
+    }
+}
+
+/// A survivor whose every peer fell silent at once declares them at
+/// `suspect_after` where its channel could hardly have silenced them
+/// (perfect links, 30 % independent loss: 0.3²⁰ for ten ticks of two
+/// peers), later under bursts (ten ticks of two bursty links are still
+/// likely, 25 are not), as an agent in touch does; where the channel can
+/// cut it off (a range, a partition) it waits `suspect_max`, since it
+/// cannot tell that from its peers' crash.
+#[test]
+fn an_agent_that_hears_nobody_declares_by_what_its_channel_can_do() {
+    let none = LossModel::None {};
+    let iid = LossModel::Iid { rate: 0.3 };
+    let burst = LossModel::Burst {
+        p_enter: 0.05,
+        p_exit: 0.2,
+        rate_bad: 1.0,
+        rate_good: 0.0,
     };
-    for (touch, at) in [(false, 60), (true, 10)] {
+    let range = LossModel::Range { range: 0.3 };
+    let cut = vec![Partition {
+        from: 1000,
+        to: 2000,
+        groups: vec![vec![1, 2]],
+    }];
+    for (loss, cuts, at) in [
+        (none.clone(), vec![], 50),
+        (iid, vec![], 50),
+        (burst, vec![], 40 + 25),
+        (range, vec![], 100),
+        (none, cut, 100),
+    ] {
+        let c = channel(loss.clone(), cuts.clone());
+        let what = format!("{loss:?}, {} partitions", cuts.len());
+        assert_eq!(declared_after_silence(&c, true), Some(at), "{what}");
+        // One peer still heard: in touch, whatever the channel.
+        assert_eq!(declared_after_silence(&c, false), Some(50), "{what}");
+    }
+}
+
+/// An agent cut off alone from tick 1 (it hears nobody, ever) declares
+/// nobody before `suspect_max` where the channel can cut it off; on
+/// perfect links the same silence is its peers' and is declared at 10.
+#[test]
+fn an_agent_cut_off_alone_declares_nobody_before_suspect_max() {
+    let cut = vec![Partition {
+        from: 0,
+        to: 500,
+        groups: vec![vec![0], vec![1, 2]],
+    }];
+    for (c, at) in [
+        (channel(LossModel::None {}, cut), 60),
+        (channel(LossModel::None {}, vec![]), 10),
+    ] {
         let mut m = Membership::new(0, 3, &c);
-        let mut fresh = vec![-1; 3];
+        let fresh = vec![-1; 3];
         let mut first = None;
         for now in 1..100 {
             m.begin();
-            if touch {
-                m.heard(1, now);
-                fresh[1] = now - 1;
-            }
-            let d = &m.settle(now, &fresh).declared;
-            if d.contains(&2) && first.is_none() {
+            let d = &m.settle(now, &fresh, &ONE_HOP).declared;
+            if !d.is_empty() && first.is_none() {
                 first = Some(now);
+                assert_eq!(d, &vec![1, 2]);
             }
         }
-        assert_eq!(first, Some(at), "in touch: {touch}");
+        assert_eq!(first, Some(at), "{:?}", c.partitions);
     }
 }
 
@@ -146,7 +225,7 @@ fn a_refuted_silence_widens_that_peers_window() {
             if now <= 100 || (130..=200).contains(&now) {
                 fresh[2] = now - 1;
             }
-            if m.settle(now, &fresh).declared.contains(&2) {
+            if m.settle(now, &fresh, &ONE_HOP).declared.contains(&2) {
                 declared.push(now);
             }
         }
@@ -178,7 +257,7 @@ fn a_widened_window_is_forgotten_after_its_memory() {
             if now <= 100 || (130..=silent_from).contains(&now) {
                 fresh[2] = now - 1;
             }
-            if m.settle(now, &fresh).declared.contains(&2) {
+            if m.settle(now, &fresh, &ONE_HOP).declared.contains(&2) {
                 declared.push(now);
             }
         }
@@ -200,5 +279,50 @@ fn in_touch_is_half_the_window_rounded_up() {
             ..comms(Detector::Gossip)
         };
         assert_eq!(Membership::new(0, 3, &c).in_touch_age(), touch);
+    }
+}
+
+/// Peer 2 is heard only over a chain of `h` hops, each `1 + delay` ticks
+/// late, so its freshest news is `(h − 1)(1 + delay)` ticks staler than a
+/// neighbour's: with the hops counted it is neither declared nor taken
+/// back, however long the chain; after it crashes at 100 (its last update
+/// of 99) it is declared `suspect_after` ticks after that news could have
+/// arrived. Counted as one hop (the old rule), a chain whose staleness
+/// reaches `suspect_after` is declared while it is alive.
+#[test]
+fn a_peer_heard_over_a_chain_is_neither_declared_nor_flapping() {
+    for delay in [0, 2] {
+        let c = CommsSpec {
+            delay,
+            ..comms(Detector::Gossip)
+        };
+        let hop = 1 + delay as Tick;
+        for h in [1, 2, 5, 12] {
+            for counted in [true, false] {
+                let mut m = Membership::new(0, 3, &c);
+                let mut fresh = vec![-1 - delay as Tick; 3];
+                let hops = [0, 1, if counted { h as u8 } else { 1 }];
+                let mut changes = vec![];
+                for now in 1..400 {
+                    m.begin();
+                    fresh[1] = now - hop;
+                    let sent = now - h * hop;
+                    if sent >= 0 && sent < 100 {
+                        fresh[2] = sent;
+                    }
+                    let ch = m.settle(now, &fresh, &hops);
+                    if ch.declared.contains(&2) || ch.rejoined.contains(&2) {
+                        changes.push(now);
+                    }
+                }
+                let crash = 99 + h * hop + c.suspect_after as Tick;
+                let what = format!("delay {delay}, {h} hops, counted {counted}");
+                if counted || h == 1 {
+                    assert_eq!(changes, vec![crash], "{what}");
+                } else if (h - 1) * hop >= c.suspect_after as Tick {
+                    assert!(changes[0] < 100, "{what}: {changes:?}");
+                }
+            }
+        }
     }
 }

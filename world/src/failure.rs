@@ -198,6 +198,10 @@ pub struct Referee {
     partition_ends: Vec<Tick>,
     /// Ticks a delivered peer update is late (`[comms] delay`).
     delay: Tick,
+    /// Whether a radio path joined two UAVs, when the links are known
+    /// ([`Referee::with_links`]); without, every wrong declaration is
+    /// counted false.
+    reach: Option<crate::reach::Reach>,
     /// Senders of the updates not yet due, with the tick they are due
     /// (oldest first): their copies to a UAV that does not answer then are
     /// counted as addressed to the failed.
@@ -215,6 +219,7 @@ impl Referee {
             declared: vec![None; uav_count],
             partition_ends: vec![],
             delay: 0,
+            reach: None,
             pending: Default::default(),
             tally: Tally::new(uav_count),
             events: RunEvents::default(),
@@ -244,6 +249,15 @@ impl Referee {
     pub fn with_delay(mut self, delay: u32) -> Self {
         self.delay = delay as Tick;
         self
+    }
+
+    /// The links of `[comms]` in trial `trial` of scenario seed `seed`:
+    /// their delay, and whether a radio path joined a declared live peer
+    /// to the agent that declared it (false or unreachable).
+    pub fn with_links(self, spec: &crate::comms::CommsSpec, seed: u64, trial: u64) -> Self {
+        let mut r = self.with_delay(spec.delay);
+        r.reach = Some(crate::reach::Reach::new(spec, seed, trial));
+        r
     }
 
     pub fn plan(&self) -> &FailurePlan {
@@ -334,12 +348,20 @@ impl Referee {
             let out = &mut ev.plan_agreement.recoveries;
             self.tally.open(out, RecoveryKind::PartitionEnd, None, now);
         }
+        if let Some(r) = &mut self.reach {
+            let poses = (0..self.declared.len() as UavId)
+                .map(|u| world.pose(u).pos)
+                .collect();
+            r.record(now, poses, accepted.iter().map(|a| a.command.uav).collect());
+        }
         let declared = &self.declared;
         let failures = &mut ev.failures;
+        let reach = &mut self.reach;
         self.tally.reports(
             &accepted,
             now,
             |of| declared[of as usize].is_some(),
+            |of, by| reach.as_mut().is_none_or(|r| r.path(of, by, now)),
             &mut ev.messages,
             &mut ev.suspicions,
             |of, d| {

@@ -205,6 +205,7 @@ fn declarations_suspicions_rejoins_messages_and_recoveries_are_recorded() {
         e.suspicions,
         Suspicions {
             false_suspicions: 2,
+            unreachable: 0,
             rejoins: 1
         }
     );
@@ -326,5 +327,43 @@ fn every_copy_is_delivered_lost_addressed_to_the_failed_or_in_flight() {
         assert_eq!(m.to_failed, 2 * 47, "delay {delay}");
         assert_eq!((m.updates, m.max_bytes), (2 * 50 + 3, 42));
         assert_eq!(e.deadline_misses, 0, "a planned crash is no miss");
+    }
+}
+
+/// With the links known, a declaration of a live peer is false when a
+/// radio path joined the two at that tick and unreachable when none did:
+/// UAV 2 is cut off from 0 and 1 during ticks 0..4 of sending, so agent
+/// 0's declarations at 3 are of 1 (false: they hear each other) and of 2
+/// (unreachable); at 6, after the heal, of 2 again (false).
+#[test]
+fn a_declaration_is_false_where_a_path_existed_and_unreachable_where_none_did() {
+    let cut = crate::comms::CommsSpec {
+        partitions: vec![crate::comms::Partition {
+            from: 0,
+            to: 4,
+            groups: vec![vec![0, 1], vec![2]],
+        }],
+        ..Default::default()
+    };
+    for (links, expected) in [(true, (2, 1)), (false, (3, 0))] {
+        let mut w = world(3);
+        let r = Referee::new(FailurePlan::default(), 3);
+        let mut r = if links { r.with_links(&cut, 1, 0) } else { r };
+        for t in 0..7 {
+            let declared: &[UavId] = match t {
+                3 => &[1, 2],
+                6 => &[2],
+                _ => &[],
+            };
+            let answers = [said(t, 0, 7, declared, &[]), cmd(t, 1, 7), cmd(t, 2, 7)];
+            r.begin_tick(&mut w);
+            r.end_tick(&mut w, &answers);
+        }
+        let s = r.events().suspicions;
+        assert_eq!(
+            (s.false_suspicions, s.unreachable),
+            expected,
+            "links {links}"
+        );
     }
 }

@@ -20,6 +20,7 @@ pub mod metrics;
 pub mod motion;
 pub mod priority;
 pub mod pyramid;
+pub mod reach;
 pub mod reports;
 pub mod rng;
 pub mod sensor;

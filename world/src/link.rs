@@ -17,6 +17,10 @@
 //!   the receiver (where it is at the tick it hears) are at most `range`
 //!   apart.
 //!
+//! [`Silence`] says how likely each model is to keep a receiver from
+//! hearing anyone for a run of ticks: the evidence an agent that hears
+//! nobody weighs before it blames its peers rather than its radio.
+//!
 //! Draws come from a keyed hash of `(seed, trial, Purpose::Link, what,
 //! from, to, tick)` rather than a `ChaCha8Rng` stream: a link is asked
 //! about arbitrary ticks by whichever side evaluates it, and a hash gives
@@ -182,6 +186,92 @@ impl Links {
         }
         self.chains.insert((from, to), (t, bad));
         bad
+    }
+}
+
+/// How likely the channel alone is to keep a receiver from hearing any
+/// of its live peers for a run of ticks: the evidence an agent that hears
+/// nobody has about its own radio (`surveil_agents::membership`). It is
+/// the agent's knowledge of *what its channel can do*, as a radio's data
+/// sheet gives it (the scenario's loss model), never of what the channel
+/// did: a lossy link is bounded in probability, a cut is not.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Silence {
+    /// Nothing is ever lost: a silence is never the channel's.
+    Never,
+    /// Each message lost independently with this probability.
+    Iid(f64),
+    /// Gilbert–Elliott chains, one per link (`rate_good`, `rate_bad`).
+    Burst {
+        chain: Burst,
+        rate_good: f64,
+        rate_bad: f64,
+    },
+    /// A range limit or scheduled partitions: the channel can cut a
+    /// receiver off from everyone for any length of time.
+    Unbounded,
+}
+
+impl Silence {
+    /// What the channel of `spec` can do. A scenario with partitions is
+    /// [`Silence::Unbounded`] whatever its loss model (the agent knows cuts
+    /// happen, not when or whom they cut).
+    pub fn of(spec: &CommsSpec) -> Self {
+        if !spec.partitions.is_empty() {
+            return Silence::Unbounded;
+        }
+        match spec.loss {
+            LossModel::None {} => Silence::Never,
+            LossModel::Iid { rate } => Silence::Iid(rate),
+            LossModel::Burst {
+                p_enter,
+                p_exit,
+                rate_bad,
+                rate_good,
+            } => Silence::Burst {
+                chain: Burst { p_enter, p_exit },
+                rate_good,
+                rate_bad,
+            },
+            LossModel::Range { .. } => Silence::Unbounded,
+        }
+    }
+
+    /// The chance that every message of `ticks` consecutive ticks is lost
+    /// on each of `links` independent links (1 for no ticks): `rate^(links ·
+    /// ticks)` for independent loss; for bursts, each link's chance from
+    /// its stationary state (the forward recursion of its two-state
+    /// chain), to the power `links`.
+    pub fn chance(&self, links: usize, ticks: Tick) -> f64 {
+        if ticks <= 0 || links == 0 {
+            return 1.0;
+        }
+        let per_link = match *self {
+            Silence::Never => 0.0,
+            Silence::Unbounded => 1.0,
+            Silence::Iid(rate) => rate.powi(ticks.min(i32::MAX as Tick) as i32),
+            Silence::Burst {
+                chain,
+                rate_good,
+                rate_bad,
+            } => {
+                let Burst { p_enter, p_exit } = chain;
+                let sum = p_enter + p_exit;
+                let bad = if sum > 0.0 { p_enter / sum } else { 0.0 };
+                let (mut g, mut b) = ((1.0 - bad) * rate_good, bad * rate_bad);
+                for _ in 1..ticks {
+                    (g, b) = (
+                        (g * (1.0 - p_enter) + b * p_exit) * rate_good,
+                        (g * p_enter + b * (1.0 - p_exit)) * rate_bad,
+                    );
+                    if g + b == 0.0 {
+                        break;
+                    }
+                }
+                g + b
+            }
+        };
+        per_link.powi(links.min(i32::MAX as usize) as i32)
     }
 }
 

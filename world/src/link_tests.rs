@@ -176,3 +176,58 @@ fn partitions_cut_between_groups_during_their_window_only() {
     assert!(!h(4, 0, 15) && !h(2, 4, 15), "in no group: cut off");
     assert!(h(4, 0, 25));
 }
+
+/// The chance of a silence is the link model's own: for independent loss
+/// `rate^(links · ticks)`; for bursts the fraction of ticks from which a
+/// link of [`Links`] loses every message of the next `ticks`, within
+/// statistical bounds; none for perfect links, certain for a range or a
+/// scenario with partitions.
+#[test]
+fn the_chance_of_a_silence_is_the_link_models_own() {
+    let iid = Silence::of(&CommsSpec {
+        loss: LossModel::Iid { rate: 0.3 },
+        ..CommsSpec::default()
+    });
+    assert!((iid.chance(2, 10) - 0.3f64.powi(20)).abs() < 1e-18);
+    assert_eq!(iid.chance(3, 0), 1.0);
+    assert_eq!(Silence::of(&CommsSpec::default()).chance(1, 1), 0.0);
+    let range = LossModel::Range { range: 0.3 };
+    assert_eq!(
+        Silence::of(&CommsSpec {
+            loss: range,
+            ..CommsSpec::default()
+        }),
+        Silence::Unbounded
+    );
+    let cut = CommsSpec {
+        partitions: vec![Partition {
+            from: 5,
+            to: 9,
+            groups: vec![vec![0]],
+        }],
+        ..CommsSpec::default()
+    };
+    assert_eq!(Silence::of(&cut).chance(4, 100), 1.0);
+    let loss = LossModel::Burst {
+        p_enter: 0.05,
+        p_exit: 0.2,
+        rate_bad: 0.9,
+        rate_good: 0.1,
+    };
+    let burst = Silence::of(&CommsSpec {
+        loss: loss.clone(),
+        ..CommsSpec::default()
+    });
+    let mut l = links(loss);
+    let n = 200_000;
+    let lost: Vec<bool> = (0..n).map(|t| !l.heard(0, 1, t, HERE, HERE)).collect();
+    for s in [1, 3, 6] {
+        let runs = lost.windows(s).filter(|w| w.iter().all(|&x| x)).count();
+        let x = runs as f64 / (n as usize - s + 1) as f64;
+        let p = burst.chance(1, s as Tick);
+        // Overlapping windows are correlated: a looser bound than 5 σ of
+        // independent draws, still far tighter than the chance itself.
+        assert!((x - p).abs() < 0.1 * p, "{s} ticks: {x} against {p}");
+        assert!((burst.chance(3, s as Tick) - p.powi(3)).abs() < 1e-15);
+    }
+}

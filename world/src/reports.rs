@@ -67,12 +67,24 @@ impl MessageCounts {
 }
 
 /// Beliefs about live peers that were wrong, and their correction.
+/// A declaration of a peer the world had not declared failed is *false*
+/// when a radio path joined the two at that tick, *unreachable* when none
+/// did ([`crate::reach`]): the detector's error and the topology's.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Suspicions {
-    /// Declarations of a peer the world had not declared failed.
+    /// Declarations of a live peer a path still joined to the agent.
     pub false_suspicions: u64,
+    /// Declarations of a live peer no path joined to the agent (left out
+    /// of the summary when there are none, as on any channel that cannot
+    /// cut a path).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub unreachable: u64,
     /// Declared peers heard again.
     pub rejoins: u64,
+}
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
 }
 
 /// What disturbed the agreement of replicated plans.
@@ -157,13 +169,16 @@ impl Tally {
     }
 
     /// Counts the reports of the accepted answers (sorted by UAV);
-    /// `failed(of)` tells whether the world has declared `of`. Calls
-    /// `detected(of, declaration)` for each declaration of a failed UAV.
+    /// `failed(of)` tells whether the world has declared `of`, `path(of,
+    /// by)` whether a radio path joined them. Calls `detected(of,
+    /// declaration)` for each declaration of a failed UAV.
+    #[allow(clippy::too_many_arguments)]
     pub fn reports(
         &mut self,
         accepted: &[&Answer],
         now: Tick,
         failed: impl Fn(UavId) -> bool,
+        mut path: impl FnMut(UavId, UavId) -> bool,
         messages: &mut MessageCounts,
         suspicions: &mut Suspicions,
         mut detected: impl FnMut(UavId, Declaration),
@@ -177,8 +192,10 @@ impl Tally {
                 self.suspected[by as usize][of as usize] = Some(now);
                 if failed(of) {
                     detected(of, Declaration { by, tick: now });
-                } else {
+                } else if path(of, by) {
                     suspicions.false_suspicions += 1;
+                } else {
+                    suspicions.unreachable += 1;
                 }
             }
             for &of in r.rejoined.iter().filter(|&&o| (o as usize) < n) {

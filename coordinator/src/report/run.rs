@@ -241,6 +241,13 @@ fn failures(variants: &[Value]) -> String {
                 .collect();
             let rest = [
                 cell(&e["suspicions"]["false_suspicions"]),
+                // Left out of a summary when none.
+                cell(
+                    &e["suspicions"]
+                        .get("unreachable")
+                        .cloned()
+                        .unwrap_or(0.into()),
+                ),
                 cell(&e["suspicions"]["rejoins"]),
                 cell(&e["messages"]["lost"]),
                 esc(&agreed.join("; ")),
@@ -286,7 +293,8 @@ fn failures(variants: &[Value]) -> String {
         "planned",
         "detected",
         "declared by",
-        "false suspicions",
+        "false suspicions (a path existed)",
+        "unreachable (none did)",
         "rejoins",
         "lost updates",
         "plans agreed again (event at tick: tick)",

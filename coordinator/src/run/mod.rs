@@ -136,7 +136,7 @@ impl TrialSetup {
         let ends = self.comms.partitions.iter().map(|p| p.to);
         let mut referee = surveil_world::failure::Referee::new(plan.clone(), n)
             .with_partition_ends(ends)
-            .with_delay(self.comms.delay);
+            .with_links(&self.comms, self.seed, self.trial);
         if self.trace.is_some() {
             referee = referee.record_trace(&self.comms.partitions);
         }

@@ -48,7 +48,8 @@ pub struct Gossip {
     pub records: Vec<Record>,
 }
 
-/// One member of the sender's digest.
+/// One member of the sender's digest. A member left out is known alive
+/// at `t - 1 - delay`, heard directly (one hop).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Stale {
     pub uav: UavId,
@@ -58,6 +59,10 @@ pub struct Stale {
     /// Bit `i` set: the sender lacks `uav`'s record of tick
     /// `t - 1 - delay - i`, although `uav` was alive then.
     pub gaps: u64,
+    /// Radio hops the sender's freshest news of `uav` travelled (1: heard
+    /// from `uav` itself), so that a receiver can tell distance from
+    /// silence; saturates at 255.
+    pub hops: u8,
 }
 
 /// The own part of one update, as a peer passes it on: its origin, how

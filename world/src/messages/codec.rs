@@ -74,6 +74,7 @@ mod tests {
                     uav: 1,
                     age: 4,
                     gaps: 0b101,
+                    hops: 2,
                 }],
                 records: vec![Record {
                     origin: 1,
