@@ -74,12 +74,17 @@ pub struct Gossip {
     relay: bool,
     fresh: Vec<Tick>,
     /// `hops[x]`: radio hops the news of `fresh[x]` travelled, the fewest
-    /// among equally fresh news (1: heard from `x` itself).
+    /// among equally fresh news (1: heard from `x` itself). Before any
+    /// news, `roster − 1`: a member not heard yet may be at the far end of
+    /// a chain through every other.
     hops: Vec<u8>,
     /// `held[x]`: the records of `x` kept, slot `t mod len` for tick `t`.
     held: Vec<Ring>,
-    /// `(origin, tick)` of records asked for by the digests heard now.
-    wanted: Vec<(UavId, Tick)>,
+    /// Records asked for by the digests heard now: per origin, bit `k`
+    /// for tick `base + k` (`base`: 64 before the due tick of the first
+    /// digest heard, so one tick's digests fit), and the asks outside
+    /// those ticks (updates heard late), as `(origin, tick)`.
+    wanted: Wanted,
     /// Per member, for the digests of one tick of sending: how many heard
     /// updates listed it, and the best news they gave (tick, hops).
     listed: Vec<(u32, Tick, u8)>,
@@ -87,7 +92,11 @@ pub struct Gossip {
 
 impl Gossip {
     /// UAV `me` in a roster of `roster` with links `comms`. Everyone
-    /// starts as if heard at tick 0 (an update of tick `−1 − delay`).
+    /// starts as if heard at tick 0 (an update of tick `−1 − delay`), as
+    /// far as a member can be (`roster − 1` hops), so that a live member
+    /// at the end of a long chain is not declared before its first news
+    /// can arrive, and one that never sends at all is declared
+    /// `(roster − 2)(1 + delay)` ticks after one heard from the start.
     pub fn new(me: UavId, roster: usize, comms: &CommsSpec) -> Self {
         let relay = comms.relay && !comms.is_lossless();
         let delay = comms.delay as Tick;
@@ -100,9 +109,9 @@ impl Gossip {
             digests: relay || comms.detector == Detector::Gossip,
             relay,
             fresh: vec![-1 - delay; roster],
-            hops: vec![1; roster],
+            hops: vec![roster.saturating_sub(1).clamp(1, u8::MAX as usize) as u8; roster],
             held: vec![vec![None; ring]; if relay { roster } else { 0 }],
-            wanted: vec![],
+            wanted: Wanted::new(if relay { roster } else { 0 }),
             listed: vec![(0, Tick::MIN, u8::MAX); roster],
         }
     }
@@ -125,11 +134,15 @@ impl Gossip {
     }
 
     /// News that `x` sent at `t`, over `hops` hops: fresher news wins, and
-    /// of equally fresh news the shorter path.
+    /// of equally fresh news the shorter path. Nothing is sent before tick
+    /// 0: a digest's vouching for the start (`t < 0`) is no news.
     fn news(&mut self, x: usize, t: Tick, hops: u8) {
         let (Some(f), Some(h)) = (self.fresh.get_mut(x), self.hops.get_mut(x)) else {
             return;
         };
+        if t < 0 {
+            return;
+        }
         if t > *f {
             (*f, *h) = (t, hops);
         } else if t == *f {
@@ -218,19 +231,21 @@ impl Gossip {
         }
     }
 
-    /// The records a digest entry of an update sent at `s` asks for.
+    /// The records a digest entry of an update sent at `s` asks for: the
+    /// ticks its mask says are missing, and those after its freshness up
+    /// to the one after its due tick.
     fn ask(&mut self, e: &Stale, s: Tick) {
         let due = s - 1 - self.delay;
         let known = due - e.age as Tick;
-        for i in 0..self.window.min(64) {
-            if e.gaps >> i & 1 == 1 {
-                self.wanted.push((e.uav, due - i));
-            }
-        }
+        let bits = self.window.min(64) as u32;
+        let gaps = if bits == 64 {
+            e.gaps
+        } else {
+            e.gaps & ((1u64 << bits) - 1)
+        };
         let oldest = (due - self.window + 1).max(0);
-        for t in (known + 1).max(oldest)..=due + 1 {
-            self.wanted.push((e.uav, t));
-        }
+        self.wanted
+            .ask(e.uav, due, gaps, (known + 1).max(oldest), due + 1);
     }
 
     fn slot(ring: &Ring, t: Tick) -> usize {
@@ -296,8 +311,6 @@ impl Gossip {
                 });
             }
         }
-        self.wanted.sort_unstable();
-        self.wanted.dedup();
         // A record sent at `k` shows in the digests heard from
         // `k + 2 + 2·delay` on; asked for before, it is not sent again.
         let round_trip = 1 + 2 * self.delay;
@@ -309,8 +322,8 @@ impl Gossip {
             let draw = (hash_key(0x004E_1A75, &key) >> 11) as f64 / (1u64 << 53) as f64;
             o == me || share >= 1.0 || draw < share
         };
-        for (o, t) in std::mem::take(&mut self.wanted) {
-            if t < oldest || !due_here(o, t) {
+        for (o, t) in self.wanted.asks() {
+            if t < oldest {
                 continue;
             }
             let Some(ring) = self.held.get_mut(o as usize) else {
@@ -320,7 +333,7 @@ impl Gossip {
             let Some(h) = ring[i].as_mut().filter(|h| h.t == t) else {
                 continue;
             };
-            if h.sent != Tick::MIN && now - h.sent <= round_trip {
+            if (h.sent != Tick::MIN && now - h.sent <= round_trip) || !due_here(o, t) {
                 continue;
             }
             h.sent = now;
@@ -332,6 +345,7 @@ impl Gossip {
                 passed: h.passed.clone(),
             });
         }
+        self.wanted.clear();
         out
     }
 
@@ -342,16 +356,104 @@ impl Gossip {
             return 0;
         }
         let mut gaps = 0;
-        for i in 0..self.window.min(64) {
+        // Ticks after `fresh` are not missing (not known to exist).
+        for i in (due - fresh).max(0)..self.window.min(64) {
             let t = due - i;
             if t < 0 {
                 break;
             }
-            if t <= fresh && self.held(x, t).is_none() {
+            if self.held(x, t).is_none() {
                 gaps |= 1 << i;
             }
         }
         gaps
+    }
+}
+
+/// The records asked for at one tick, without duplicates, handed out in
+/// `(origin, tick)` order: a 128-tick bit mask per origin, and a list for
+/// the rare ask outside it.
+#[derive(Clone, Debug)]
+struct Wanted {
+    base: Option<Tick>,
+    masks: Vec<u128>,
+    other: Vec<(UavId, Tick)>,
+}
+
+impl Wanted {
+    fn new(roster: usize) -> Self {
+        Self {
+            base: None,
+            masks: vec![0; roster],
+            other: vec![],
+        }
+    }
+
+    /// `origin`'s records of `due − i` for every bit `i` of `gaps`, and of
+    /// every tick of `from..=to`.
+    fn ask(&mut self, origin: UavId, due: Tick, gaps: u64, from: Tick, to: Tick) {
+        let base = *self.base.get_or_insert(due - 64);
+        let Some(mask) = self.masks.get_mut(origin as usize) else {
+            return;
+        };
+        let fits = |t: Tick| (0..128).contains(&(t - base));
+        if base == due - 64 {
+            // Bit `i` of the gaps is tick `due − i`, bit `64 − i` here.
+            *mask |= (gaps.reverse_bits() as u128) << 1;
+        } else {
+            for i in (0..64).filter(|&i| gaps >> i & 1 == 1) {
+                match due - i {
+                    t if fits(t) => *mask |= 1 << (t - base),
+                    t => self.other.push((origin, t)),
+                }
+            }
+        }
+        if from > to {
+            return;
+        }
+        if fits(from) && fits(to) {
+            let width = (to - from + 1) as u32;
+            let run = if width >= 128 {
+                u128::MAX
+            } else {
+                (1u128 << width) - 1
+            };
+            *mask |= run << (from - base);
+            return;
+        }
+        for t in from..=to {
+            if fits(t) {
+                *mask |= 1 << (t - base);
+            } else {
+                self.other.push((origin, t));
+            }
+        }
+    }
+
+    /// Every ask, once, by origin then tick.
+    fn asks(&self) -> Vec<(UavId, Tick)> {
+        let base = self.base.unwrap_or(0);
+        let mut out: Vec<(UavId, Tick)> = vec![];
+        for (o, &m) in self.masks.iter().enumerate() {
+            let mut bits = m;
+            while bits != 0 {
+                let k = bits.trailing_zeros();
+                bits &= bits - 1;
+                out.push((o as UavId, base + k as Tick));
+            }
+        }
+        if !self.other.is_empty() {
+            out.extend_from_slice(&self.other);
+            out.sort_unstable();
+            out.dedup();
+        }
+        out
+    }
+
+    fn clear(&mut self) {
+        self.base = None;
+        self.masks.iter_mut().for_each(|m| *m = 0);
+        self.other.clear();
     }
 }
 

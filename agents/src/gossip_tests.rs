@@ -228,3 +228,44 @@ fn freshness_knows_the_hops_its_news_travelled() {
     h.hear(&[update(4, 1, vec![stale(3, 1, 0)], vec![])], |_, _, _| {});
     assert_eq!((h.fresh()[3], h.hops()[3]), (2, 2), "as fresh, shorter");
 }
+
+/// The records asked for come out once each, by origin then tick, as a
+/// sorted list of every ask would give them: one tick's asks in the bit
+/// masks, asks about other ticks (updates heard late) in the list beside.
+#[test]
+fn wanted_records_come_out_once_each_in_order() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(27);
+    for case in 0..500 {
+        let mut w = Wanted::new(4);
+        let mut naive = vec![];
+        let due0: Tick = rng.random_range(0..1000);
+        for _ in 0..rng.random_range(1..8) {
+            let origin: UavId = rng.random_range(0..4);
+            let due = if rng.random_bool(0.8) {
+                due0
+            } else {
+                due0 + rng.random_range(-80..80)
+            };
+            let gaps: u64 = if rng.random_bool(0.5) {
+                rng.random()
+            } else {
+                0
+            };
+            let from = due + rng.random_range(-70..4);
+            let to = from + rng.random_range(-2..70);
+            w.ask(origin, due, gaps, from, to);
+            naive.extend(
+                (0..64)
+                    .filter(|i| gaps >> i & 1 == 1)
+                    .map(|i| (origin, due - i)),
+            );
+            naive.extend((from..=to).map(|t| (origin, t)));
+        }
+        naive.sort_unstable();
+        naive.dedup();
+        assert_eq!(w.asks(), naive, "case {case}");
+        w.clear();
+        assert!(w.asks().is_empty());
+    }
+}

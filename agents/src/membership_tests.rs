@@ -52,9 +52,13 @@ fn a_silent_peer_is_declared_exactly_suspect_after_ticks_later_and_rejoins() {
     }
 }
 
+/// A peer never heard is declared after `suspect_after` by the timeout
+/// detector; by gossip one tick later in a roster of three, where the
+/// gossip starts a member not heard yet at two hops (it might be a chain
+/// away, its first news a tick late).
 #[test]
 fn a_never_heard_peer_is_declared_at_suspect_after() {
-    for detector in [Detector::Timeout, Detector::Gossip] {
+    for (detector, at) in [(Detector::Timeout, 4), (Detector::Gossip, 5)] {
         let c = CommsSpec {
             suspect_after: 4,
             ..comms(detector)
@@ -62,23 +66,15 @@ fn a_never_heard_peer_is_declared_at_suspect_after() {
         // UAV 1 of 3 hears 2 every tick, never 0.
         let mut m = Membership::new(1, 3, &c);
         let mut fresh = vec![-1; 3];
-        for now in 1..4 {
+        let hops = [2, 0, 1];
+        for now in 1..=at {
             m.begin();
             m.heard(2, now);
             fresh[2] = now - 1;
-            assert!(
-                m.settle(now, &fresh, &ONE_HOP).declared.is_empty(),
-                "{detector:?}"
-            );
+            let declared = m.settle(now, &fresh, &hops).declared.clone();
+            let expected = if now == at { vec![0] } else { vec![] };
+            assert_eq!(declared, expected, "{detector:?} at {now}");
         }
-        m.begin();
-        m.heard(2, 4);
-        fresh[2] = 3;
-        assert_eq!(
-            m.settle(4, &fresh, &ONE_HOP).declared,
-            vec![0],
-            "{detector:?}"
-        );
         assert!(!m.is_alive(0) && m.is_alive(1));
     }
 }

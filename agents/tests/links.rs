@@ -1,9 +1,13 @@
 //! What the agents make of lossy links, end to end over their own radios
 //! with UAVs held where the test puts them (the range channel then gives
 //! the links a test chooses): a sighting crosses a peer to an agent out
-//! of range of its origin, a lost update is sent again, and a live peer
-//! that only others hear is not declared. Each behaviour is run switched
-//! off too (`relay = false`, `detector = "timeout"`) and must then fail.
+//! of range of its origin, a lost update is sent again, a live peer that
+//! only others hear is not declared, nor one at the far end of a long
+//! chain, and a survivor of a mass crash declares its peers as fast as
+//! one in touch, unless its channel could have cut it off. Each
+//! behaviour is run switched off too (`relay = false`, `detector =
+//! "timeout"`) and must then fail, or (the hops, the isolation rule) has
+//! its switched-off run named in the test's note.
 
 use std::sync::Arc;
 use surveil_agents::{Agent, AgentConfig, PolicySpec};
@@ -11,7 +15,8 @@ use surveil_world::comms::{CommsSpec, Detector, LossModel, Partition};
 use surveil_world::messages::{PeerUpdate, Report, TickMsg, UavId};
 use surveil_world::{AgeMap, Grid, Point, Pose, Tick};
 
-/// A line of cells 0.1 wide; UAVs held at `xs`.
+/// A line of cells 0.1 wide (at least ten, and as many as the UAVs
+/// need); UAVs held at `xs`.
 struct Net {
     agents: Vec<Agent>,
     poses: Vec<Pose>,
@@ -20,7 +25,9 @@ struct Net {
 
 impl Net {
     fn new(xs: &[f64], comms: &CommsSpec) -> Self {
-        let grid = Grid::new(10, 1, 0.1);
+        // Every UAV over a cell of the line.
+        let far = xs.iter().fold(0.0f64, |a, &x| a.max(x));
+        let grid = Grid::new(10.max((far / 0.1) as u32 + 1), 1, 0.1);
         let agents = (0..xs.len() as UavId)
             .map(|uav| {
                 Agent::new(AgentConfig {
@@ -231,5 +238,89 @@ fn a_silent_peer_is_declared_by_every_agent_within_the_window_under_loss() {
     for &(_, d, t) in &declared {
         // Last update sent at 49: declared at 50 + 10 with perfect links.
         assert!(d == 3 && (55..=65).contains(&t), "{declared:?}");
+    }
+}
+
+/// Twelve UAVs on a line 0.25 apart with a range of 0.3: each hears only
+/// its neighbours, so the ends are eleven hops apart and their news is
+/// ten ticks staler than a neighbour's. Nobody is declared in 300 ticks;
+/// when the far end falls silent at 300 (its last update of 299), UAV 0
+/// declares it `suspect_after` ticks after that update could have
+/// crossed the chain, at 299 + 11 + 10, and nobody else is declared.
+/// (With the hops not counted, the ends declare each other as soon as
+/// their news is ten ticks old, at tick 10.)
+#[test]
+fn a_peer_at_the_far_end_of_a_long_chain_is_neither_declared_nor_flapping() {
+    let xs: Vec<f64> = (0..12).map(|i| 0.25 * i as f64).collect();
+    let comms = CommsSpec {
+        loss: LossModel::Range { range: 0.3 },
+        ..CommsSpec::default()
+    };
+    let mut net = Net::new(&xs, &comms);
+    let mut changes = vec![];
+    for t in 0..360 {
+        let reports = net.step(t, &[]);
+        if t >= 300 {
+            net.inbox.retain(|u| u.from != 11);
+        }
+        for (i, r) in reports.iter().enumerate().take(11) {
+            changes.extend(r.declared.iter().map(|&d| (t, i, d, "declared")));
+            changes.extend(r.rejoined.iter().map(|&d| (t, i, d, "rejoined")));
+        }
+    }
+    assert!(
+        changes.iter().all(|c| c.2 == 11 && c.3 == "declared"),
+        "{changes:?}"
+    );
+    let by_0: Vec<_> = changes.iter().filter(|c| c.1 == 0).collect();
+    assert_eq!(by_0, vec![&(299 + 11 + 10, 0, 11, "declared")]);
+    assert_eq!(changes.len(), 11, "{changes:?}");
+}
+
+/// UAVs 1 and 2 of three fall silent at tick 50 (both crash; their last
+/// updates are of 49) on perfect links: UAV 0, hearing nobody, declares
+/// both at 50 + `suspect_after`, as an agent in touch would. Cut off
+/// alone by a partition from 50 (its peers alive), the same silence is
+/// declared only after `suspect_max` (60 here), since its channel can cut
+/// it off; its peers, in touch with each other, declare it at 60. (With
+/// the old rule, waiting `suspect_max` whenever nobody is in touch, the
+/// crash is declared at 110.)
+#[test]
+fn a_survivor_of_a_mass_crash_declares_at_once_and_an_agent_cut_off_waits() {
+    for cut in [false, true] {
+        let comms = CommsSpec {
+            suspect_max: Some(60),
+            partitions: if cut {
+                vec![Partition {
+                    from: 50,
+                    to: 400,
+                    groups: vec![vec![0], vec![1, 2]],
+                }]
+            } else {
+                vec![]
+            },
+            ..CommsSpec::default()
+        };
+        let mut net = Net::new(&[0.0, 0.1, 0.2], &comms);
+        let mut declared = vec![];
+        for t in 0..200 {
+            let reports = net.step(t, &[]);
+            if t >= 50 && !cut {
+                net.inbox.retain(|u| u.from == 0);
+            }
+            // Crashed, 1 and 2 report nothing from 50 on.
+            let live = if cut || t < 50 { 3 } else { 1 };
+            for (i, r) in reports.iter().enumerate().take(live) {
+                declared.extend(r.declared.iter().map(|&d| (t, i as UavId, d)));
+            }
+        }
+        if cut {
+            assert_eq!(
+                declared,
+                vec![(60, 1, 0), (60, 2, 0), (110, 0, 1), (110, 0, 2)]
+            );
+        } else {
+            assert_eq!(declared, vec![(60, 0, 1), (60, 0, 2)], "crash");
+        }
     }
 }

@@ -352,7 +352,8 @@ impl Referee {
             let poses = (0..self.declared.len() as UavId)
                 .map(|u| world.pose(u).pos)
                 .collect();
-            r.record(now, poses, accepted.iter().map(|a| a.command.uav).collect());
+            let senders: Vec<UavId> = accepted.iter().map(|a| a.command.uav).collect();
+            r.record(now, poses, &senders);
         }
         let declared = &self.declared;
         let failures = &mut ev.failures;

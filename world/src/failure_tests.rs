@@ -331,13 +331,16 @@ fn every_copy_is_delivered_lost_addressed_to_the_failed_or_in_flight() {
 }
 
 /// With the links known, a declaration of a live peer is false when a
-/// radio path joined the two at that tick and unreachable when none did:
+/// radio path joined the two over the `suspect_after` (2) ticks of
+/// sending it is judged on, and unreachable when one of them had none:
 /// UAV 2 is cut off from 0 and 1 during ticks 0..4 of sending, so agent
-/// 0's declarations at 3 are of 1 (false: they hear each other) and of 2
-/// (unreachable); at 6, after the heal, of 2 again (false).
+/// 0's declarations at 3 (judged on ticks 1 and 2) are of 1 (false:
+/// they hear each other) and of 2 (unreachable); at 6 (ticks 4 and 5),
+/// after the heal, of 2 again (false).
 #[test]
 fn a_declaration_is_false_where_a_path_existed_and_unreachable_where_none_did() {
     let cut = crate::comms::CommsSpec {
+        suspect_after: 2,
         partitions: vec![crate::comms::Partition {
             from: 0,
             to: 4,

@@ -1,19 +1,30 @@
 //! Whether a radio path existed: the referee's oracle that tells a false
 //! suspicion from an unreachable peer. An agent that declares a live peer
-//! has erred only if news of that peer could have reached it; when no
-//! chain of working links joined them, the declaration is the topology's
-//! doing (a range limit, a partition), not the detector's.
+//! has erred only if news of that peer could have reached it; when the
+//! chain of working links that joined them broke, the declaration is the
+//! topology's doing (a range limit, a partition, every path lost at
+//! once), not the detector's.
 //!
-//! **The rule.** A declaration by `to` of a live `from` at tick `now` is
-//! judged on the updates `to` could have just heard, those sent at
-//! `s = now − 1 − delay`: a path existed when a chain `from → … → to`
-//! of UAVs that sent an update at `s` is joined by links each of which
-//! carries an update of `s` ([`Links::heard`]: partitions, loss draws, and
-//! for the range model the sender's pose at `s` against the receiver's at
-//! `now`). One tick's links stand for every hop of the chain: the snapshot
-//! of the radio graph at the moment the agent decided, which is what "a
-//! path existed" means on a range channel (the UAVs' positions then), and
-//! for random loss a chain of links that worked at that tick.
+//! **A path at one tick.** Updates sent at tick `s` are heard at
+//! `s + 1 + delay`; a path from `from` to `to` at `s` is a chain
+//! `from → … → to` of UAVs that sent an update at `s`, each link of which
+//! carries an update of `s` ([`Links::heard`]: partitions, loss draws,
+//! and for the range model the sender's pose at `s` against the
+//! receiver's where it hears). One tick's links stand for every hop: the
+//! snapshot of the radio graph.
+//!
+//! **A declaration** by `to` of a live `from` at tick `now` is *false*
+//! when a path joined them at every one of the last `suspect_after`
+//! ticks of sending it could have heard (`now − 1 − delay` back to
+//! `now − delay − suspect_after`): the silence that made it declare
+//! (at least `suspect_after` ticks without news) passed while a path was
+//! there all along, so a better detector could have known. Otherwise it
+//! is *unreachable*: at some tick of that time no path joined them. A
+//! path that formed just before the declaration (a range channel's
+//! UAVs flying back into a chain) could not have carried the news the
+//! agent lacked, and is not held against the detector. The limit: a
+//! chain so long that news takes more than `suspect_after` ticks to
+//! cross it counts as a path though news of its far end was older.
 //!
 //! Everything it reads is the world's (poses, who answered) and the link
 //! models' pure functions of `(seed, trial, from, to, tick)`, so the
@@ -27,19 +38,26 @@ use crate::messages::UavId;
 use std::collections::VecDeque;
 
 /// One tick as the oracle keeps it: every UAV's position as its
-/// `Tick(t)` gave it, and the UAVs that sent an update of `t`.
+/// `Tick(t)` gave it, the UAVs that sent an update of `t`, and, once
+/// asked, which links carried those updates.
 #[derive(Clone, Debug)]
 struct Snapshot {
     t: Tick,
     poses: Vec<Point>,
-    senders: Vec<UavId>,
+    /// `sent[u]`: `u`'s update of `t` was sent.
+    sent: Vec<bool>,
+    /// `heard[u * n + v]`: `v` heard `u`'s update of `t`.
+    heard: Option<Vec<bool>>,
 }
 
-/// The referee's record of the radio graph, the last `2 + delay` ticks.
+/// The referee's record of the radio graph over the ticks a declaration
+/// is judged on.
 #[derive(Clone, Debug)]
 pub struct Reach {
     links: Links,
     delay: Tick,
+    /// Ticks of sending a path must have held (`suspect_after`).
+    span: Tick,
     ticks: VecDeque<Snapshot>,
 }
 
@@ -48,63 +66,100 @@ impl Reach {
         Self {
             links: Links::new(spec, seed, trial),
             delay: spec.delay as Tick,
+            span: spec.suspect_after.max(1) as Tick,
             ticks: VecDeque::new(),
         }
     }
 
     /// Tick `now`: every UAV's position in `Tick(now)`, and the UAVs
     /// whose update of `now` was sent (their answers were accepted).
-    pub fn record(&mut self, now: Tick, poses: Vec<Point>, mut senders: Vec<UavId>) {
-        senders.sort_unstable();
+    pub fn record(&mut self, now: Tick, poses: Vec<Point>, senders: &[UavId]) {
+        let mut sent = vec![false; poses.len()];
+        for &u in senders {
+            if let Some(s) = sent.get_mut(u as usize) {
+                *s = true;
+            }
+        }
         self.ticks.push_back(Snapshot {
             t: now,
             poses,
-            senders,
+            sent,
+            heard: None,
         });
-        while self.ticks.len() as Tick > 2 + self.delay {
+        while self.ticks.len() as Tick > self.span + 1 + self.delay {
             self.ticks.pop_front();
         }
     }
 
-    fn at(&self, t: Tick) -> Option<&Snapshot> {
-        self.ticks.iter().find(|s| s.t == t)
+    fn index(&self, t: Tick) -> Option<usize> {
+        let first = self.ticks.front()?.t;
+        let i = usize::try_from(t - first).ok()?;
+        (self.ticks.get(i)?.t == t).then_some(i)
     }
 
-    /// Whether a path of links carried updates sent at `now − 1 − delay`
-    /// from `from` to `to` (see the module notes); both ticks must have
-    /// been recorded, else there was none.
-    pub fn path(&mut self, from: UavId, to: UavId, now: Tick) -> bool {
-        let s = now - 1 - self.delay;
-        let (Some(sent), Some(heard)) = (self.at(s), self.at(now)) else {
+    /// Which links carried the updates of tick `s` (computed once, and
+    /// in increasing order of ticks, so that the burst chains step
+    /// forward: see [`Reach::path`]).
+    fn links_at(&mut self, s: Tick) -> Option<&[bool]> {
+        let i = self.index(s)?;
+        let j = self.index(s + 1 + self.delay)?;
+        if self.ticks[i].heard.is_none() {
+            let n = self.ticks[i].poses.len();
+            let mut heard = vec![false; n * n];
+            for u in (0..n).filter(|&u| self.ticks[i].sent[u]) {
+                for v in (0..n).filter(|&v| v != u) {
+                    let (from, to) = (self.ticks[i].poses[u], self.ticks[j].poses[v]);
+                    heard[u * n + v] = self.links.heard(u as UavId, v as UavId, s, from, to);
+                }
+            }
+            self.ticks[i].heard = Some(heard);
+        }
+        self.ticks[i].heard.as_deref()
+    }
+
+    /// Whether a path joined `from` to `to` at tick `s` of sending.
+    fn path_at(&mut self, from: UavId, to: UavId, s: Tick) -> bool {
+        let Some(i) = self.index(s) else {
             return false;
         };
-        let (sent, heard) = (sent.clone(), heard.poses.clone());
-        if !sent.senders.contains(&from) {
+        let sent = self.ticks[i].sent.clone();
+        let Some(heard) = self.links_at(s) else {
+            return false;
+        };
+        let n = sent.len();
+        let (from, to) = (from as usize, to as usize);
+        if from >= n || to >= n || !sent[from] {
             return false;
         }
-        let pos = |v: &[Point], u: UavId| v.get(u as usize).copied().unwrap_or_default();
-        let mut reached = vec![from];
-        let mut next = 0;
-        while next < reached.len() {
-            let u = reached[next];
-            next += 1;
-            let candidates = sent.senders.iter().copied().chain(std::iter::once(to));
-            for v in candidates {
-                if v == u || reached.contains(&v) {
+        let mut reached = vec![false; n];
+        reached[from] = true;
+        let mut stack = vec![from];
+        while let Some(u) = stack.pop() {
+            for v in 0..n {
+                if reached[v] || !heard[u * n + v] {
                     continue;
                 }
-                let heard = self
-                    .links
-                    .heard(u, v, s, pos(&sent.poses, u), pos(&heard, v));
-                if heard {
-                    if v == to {
-                        return true;
-                    }
-                    reached.push(v);
+                if v == to {
+                    return true;
+                }
+                reached[v] = true;
+                if sent[v] {
+                    stack.push(v);
                 }
             }
         }
         false
+    }
+
+    /// Whether a path joined `from` to `to` at every one of the
+    /// `suspect_after` ticks of sending before a declaration at `now`
+    /// (see the module notes). The ticks are judged oldest first; a tick
+    /// judged once keeps its links, so the links' burst chains are only
+    /// ever asked forward.
+    pub fn path(&mut self, from: UavId, to: UavId, now: Tick) -> bool {
+        let last = now - 1 - self.delay;
+        let first = last - self.span + 1;
+        first >= 0 && (first..=last).all(|s| self.path_at(from, to, s))
     }
 }
 
@@ -117,84 +172,102 @@ mod tests {
         xs.iter().map(|&x| Point::new(x, 0.0)).collect()
     }
 
-    fn range(r: f64, delay: u32) -> CommsSpec {
+    /// A range of 0.3, `suspect_after` 3.
+    fn range(delay: u32) -> CommsSpec {
         CommsSpec {
-            loss: LossModel::Range { range: r },
+            loss: LossModel::Range { range: 0.3 },
             delay,
+            suspect_after: 3,
             ..CommsSpec::default()
         }
     }
 
-    /// UAVs on a line 0.25 apart with a range of 0.3: a path from one end
-    /// to the other over every UAV between; none when the UAV between
-    /// sent nothing, or once a gap opens.
+    /// UAVs on a line 0.25 apart with a range of 0.3, at ticks 0..10 and
+    /// 14..; at 10..14 UAV 2 is away (a gap), and at 20 UAV 1 sends
+    /// nothing. A path joins the ends through the UAVs between while the
+    /// chain holds, over the 3 ticks of sending a declaration is judged
+    /// on; a gap, or a UAV between that did not send, breaks it for the
+    /// declarations whose ticks include it, and a chain back for fewer
+    /// than 3 ticks is no path yet. Neighbours need no relay.
     #[test]
-    fn a_chain_in_range_is_a_path_and_a_gap_or_a_silent_relay_breaks_it() {
+    fn a_path_must_hold_over_the_ticks_a_declaration_is_judged_on() {
         for delay in [0, 2] {
-            let mut r = Reach::new(&range(0.3, delay), 1, 0);
+            let mut r = Reach::new(&range(delay), 1, 0);
             let d = delay as Tick;
             let chain = line(&[0.0, 0.25, 0.5, 0.75]);
-            let gap = line(&[0.0, 0.25, 0.9, 1.15]);
-            let mut paths = vec![];
-            for now in 0..=20 {
-                let s = now - 1 - d;
-                let senders = if now == 5 {
-                    vec![0, 2, 3]
+            let gap = line(&[0.0, 0.25, 1.5, 0.75]);
+            let mut got = vec![];
+            for now in 0..=30 {
+                let senders: &[UavId] = if now == 20 { &[0, 2, 3] } else { &[0, 1, 2, 3] };
+                let poses = if (10..14).contains(&now) {
+                    &gap
                 } else {
-                    vec![0, 1, 2, 3]
+                    &chain
                 };
-                let poses = if now < 10 { &chain } else { &gap };
                 r.record(now, poses.clone(), senders);
-                let ends = (r.path(0, 3, now), r.path(3, 0, now));
-                paths.push((ends, r.path(2, 3, now), now, s));
+                got.push((now, r.path(0, 3, now), r.path(3, 0, now), r.path(0, 1, now)));
             }
-            for (ends, near, now, s) in paths {
-                let what = format!("delay {delay}, sent at {s}, heard at {now}");
-                if s < 10 && now >= 10 {
-                    // Sent from the chain, heard on the gapped line: 3 at
-                    // 0.75 reaches 2 at 0.9, but 2 at 0.5 not 3 at 1.15.
-                    assert_eq!((ends.1, near), (true, false), "{what}");
-                    continue;
-                }
-                let whole = s >= 0 && now < 10 && s != 5;
-                assert_eq!(ends, (whole, whole), "{what}");
-                assert_eq!(near, s >= 0, "{what}");
+            for (now, ends, back, near) in got {
+                let last = now - 1 - d;
+                let ticks = last - 2..=last;
+                // A tick of sending `s` has a chain when UAV 2 is on it
+                // both at `s` (sending) and where it hears.
+                let on =
+                    |s: Tick| s >= 0 && !(10..14).contains(&s) && !(10..14).contains(&(s + 1 + d));
+                let whole = ticks.clone().all(|s| on(s) && s != 20);
+                let what = format!("delay {delay}, at {now}");
+                assert_eq!((ends, back), (whole, whole), "{what}");
+                assert_eq!(near, *ticks.start() >= 0, "{what}");
             }
         }
     }
 
     /// The range model reads the sender where it sent and the receiver
-    /// where it hears: a receiver that came within range at `now` hears
-    /// an update sent from afar at `now − 1`.
+    /// where it hears: a receiver that came within range hears an update
+    /// sent from afar before.
     #[test]
     fn the_receiver_is_where_it_hears() {
-        let mut r = Reach::new(&range(0.3, 0), 1, 0);
-        r.record(0, line(&[0.0, 1.0]), vec![0, 1]);
-        r.record(1, line(&[0.0, 0.2]), vec![0, 1]);
+        let c = CommsSpec {
+            suspect_after: 1,
+            ..range(0)
+        };
+        let mut r = Reach::new(&c, 1, 0);
+        r.record(0, line(&[0.0, 1.0]), &[0, 1]);
+        r.record(1, line(&[0.0, 0.2]), &[0, 1]);
         assert!(r.path(0, 1, 1));
         assert!(!r.path(1, 0, 1), "1 sent from 1.0 at 0");
     }
 
-    /// A partition cuts every path between its groups; perfect links join
-    /// everyone who sent; an unrecorded tick has no path.
+    /// A partition cuts every path between its groups while it lasts;
+    /// perfect links join everyone who sent; a declaration judged on
+    /// ticks not recorded (or before tick 0) has no path.
     #[test]
     fn partitions_cut_paths_and_perfect_links_join_every_sender() {
         let cut = CommsSpec {
+            suspect_after: 3,
             partitions: vec![Partition {
                 from: 0,
-                to: 100,
+                to: 5,
                 groups: vec![vec![0, 1], vec![2]],
             }],
             ..CommsSpec::default()
         };
         let mut r = Reach::new(&cut, 1, 0);
         let far = line(&[0.0, 5.0, 9.0]);
-        r.record(3, far.clone(), vec![0, 1, 2]);
-        r.record(4, far.clone(), vec![0, 1, 2]);
-        assert!(r.path(0, 1, 4) && !r.path(0, 2, 4) && !r.path(2, 1, 4));
+        let mut got = vec![];
+        for now in 0..12 {
+            r.record(now, far.clone(), &[0, 1, 2]);
+            got.push((r.path(0, 1, now), r.path(0, 2, now), r.path(2, 1, now)));
+        }
+        let cross = |now: Tick| now >= 8;
+        for (now, (near, a, b)) in got.into_iter().enumerate() {
+            let now = now as Tick;
+            assert_eq!((near, a, b), (now >= 3, cross(now), cross(now)), "at {now}");
+        }
         let mut p = Reach::new(&CommsSpec::default(), 1, 0);
-        p.record(3, far.clone(), vec![0, 1, 2]);
-        p.record(4, far, vec![0, 1, 2]);
-        assert!(p.path(2, 0, 4) && !p.path(2, 0, 9));
+        for now in 0..=11 {
+            p.record(now, far.clone(), &[0, 1, 2]);
+        }
+        assert!(p.path(2, 0, 11) && !p.path(2, 0, 10) && !p.path(2, 0, 12));
     }
 }

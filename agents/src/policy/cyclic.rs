@@ -87,6 +87,10 @@ pub struct CyclicPolicy {
     plan: Option<Plan>,
     /// The view the plan was made from (inside an agent).
     planned: ViewId,
+    /// Plans made lately, by view content ([`content_key`]): a member set
+    /// spaced before comes back under a new epoch with its old view, and
+    /// its plan is the same.
+    cache: Vec<(u64, Plan)>,
     agreement: Agreement,
     /// Every UAV's speed, in a heterogeneous fleet.
     fleet: Option<crate::decide::Fleet>,
@@ -100,6 +104,7 @@ impl CyclicPolicy {
             prev: None,
             plan: None,
             planned: ViewId::NONE,
+            cache: vec![],
             agreement: Agreement::new(settings.agree, true),
             fleet: None,
         }
@@ -191,10 +196,38 @@ impl CyclicPolicy {
         let Some(v) = self.agreement.current() else {
             return;
         };
-        let speeds = self.speeds(&v.members, ctx.speed);
-        self.plan = Some(plan::plan_fleet(tour, &v.members, &v.poses, v.at, &speeds));
+        let key = content_key(v);
+        let plan = match self.cache.iter().find(|(k, _)| *k == key) {
+            Some((_, p)) => p.clone(),
+            None => {
+                let speeds = self.speeds(&v.members, ctx.speed);
+                let p = plan::plan_fleet(tour, &v.members, &v.poses, v.at, &speeds);
+                if self.cache.len() >= crate::policy::agree::HISTORY {
+                    self.cache.remove(0);
+                }
+                self.cache.push((key, p.clone()));
+                p
+            }
+        };
+        self.plan = Some(plan);
         self.planned = id;
     }
+}
+
+/// What a cyclic plan is made from, hashed: the view's members, poses and
+/// tick (not its epoch).
+fn content_key(v: &View) -> u64 {
+    let mut key = Vec::with_capacity(1 + 4 * v.members.len());
+    key.push(v.at as u64);
+    for (&u, p) in v.members.iter().zip(&v.poses) {
+        key.extend([
+            u as u64,
+            p.pos.x.to_bits(),
+            p.pos.y.to_bits(),
+            p.heading.to_bits(),
+        ]);
+    }
+    surveil_world::rng::hash_key(0xC1C1_1C, &key)
 }
 
 impl Policy for CyclicPolicy {
