@@ -16,7 +16,10 @@
 //! **Digest.** An update lists only the exceptions: members whose
 //! freshness is older than `t − 1 − delay` or whose records of the last
 //! `window` ticks (up to their freshness) the sender lacks, with a bit
-//! mask of those. On perfect links it is empty but for failed members.
+//! mask of those, and the hops their news took. On perfect links it is
+//! empty but for failed members, and those leave it `2 · suspect_max +
+//! (roster − 1)(1 + delay)` ticks after their last update (never where
+//! the channel can cut the swarm apart: see [`Forget`]).
 //!
 //! **Relaying.** A peer that hears a digest sends, in its next update,
 //! the records it holds that the digest says are missing: the masked
@@ -37,6 +40,7 @@
 //! links can lose something and relaying is on.
 
 use surveil_world::comms::{CommsSpec, Detector};
+use surveil_world::link::Silence;
 use surveil_world::grid::CellId;
 use surveil_world::messages::{Gossip as GossipMsg, PeerUpdate, Record, Stale, UavId};
 use surveil_world::rng::hash_key;
@@ -72,6 +76,10 @@ pub struct Gossip {
     digests: bool,
     /// Records are kept, asked for and answered.
     relay: bool,
+    /// Where the channel cannot cut the swarm apart, the ages past which
+    /// a member left out of a digest is no longer taken as vouched for,
+    /// and past which the agent leaves it out of its own ([`Forget`]).
+    forget: Option<Forget>,
     fresh: Vec<Tick>,
     /// `hops[x]`: radio hops the news of `fresh[x]` travelled, the fewest
     /// among equally fresh news (1: heard from `x` itself). Before any
@@ -108,6 +116,7 @@ impl Gossip {
             window,
             digests: relay || comms.detector == Detector::Gossip,
             relay,
+            forget: Forget::of(comms, roster),
             fresh: vec![-1 - delay; roster],
             hops: vec![roster.saturating_sub(1).clamp(1, u8::MAX as usize) as u8; roster],
             held: vec![vec![None; ring]; if relay { roster } else { 0 }],
@@ -221,9 +230,11 @@ impl Gossip {
             if x == self.me as usize {
                 continue;
             }
-            // A voucher heard `x` itself: two hops from here.
+            // A voucher heard `x` itself: two hops from here; a member
+            // long forgotten here is left out for that reason too.
             let vouchers = batch.len() as u32 - count;
-            if vouchers > 0 {
+            let trusted = self.forget.is_none_or(|f| vouched - self.fresh[x] <= f.trust);
+            if vouchers > 0 && trusted {
                 self.news(x, vouched, 2);
             } else if best > Tick::MIN {
                 self.news(x, best, hops);
@@ -301,6 +312,9 @@ impl Gossip {
                 continue;
             }
             let age = (due - f).max(0);
+            if self.forget.is_some_and(|g| age > g.leave) {
+                continue;
+            }
             let gaps = self.gaps(x, due, f);
             if age > 0 || gaps != 0 {
                 out.stale.push(Stale {
@@ -367,6 +381,44 @@ impl Gossip {
             }
         }
         gaps
+    }
+}
+
+/// When a long-silent member leaves the digests (crashed peers would
+/// otherwise be listed for ever, their bytes growing with the failures
+/// seen, as van Renesse et al.'s member lists drop a failed member after
+/// `T_cleanup`). A digest vouches by omission, so a receiver must not read
+/// a forgotten member's absence as news of it: receivers stop trusting
+/// absences at `trust` (`suspect_max`: the member is declared by then,
+/// in touch or not), senders leave it out only at `leave`, `trust` plus
+/// the longest chain's latency `(roster − 1)(1 + delay)` later. A
+/// receiver that still trusts an absence then has news of the member
+/// fresher than the sender's by more than that, news the sender would
+/// have had from it unless every path from it was silent that long: never
+/// on perfect links, with the chance [`Silence::chance`] of hundreds of
+/// ticks under independent or bursty loss. That needs the agents to keep
+/// hearing each other's news, which a
+/// channel that can cut the swarm apart for any time (a range, a
+/// partition) does not promise: after a long cut a sender that forgot a
+/// member could meet a receiver that still heard of it lately, and its
+/// omission would read as a vouch. There nobody is forgotten.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Forget {
+    trust: Tick,
+    leave: Tick,
+}
+
+impl Forget {
+    fn of(comms: &CommsSpec, roster: usize) -> Option<Self> {
+        if Silence::of(comms) == Silence::Unbounded {
+            return None;
+        }
+        let trust = comms.suspect_max() as Tick;
+        let chain = roster.saturating_sub(1) as Tick * (1 + comms.delay as Tick);
+        Some(Self {
+            trust,
+            leave: 2 * trust + chain,
+        })
     }
 }
 

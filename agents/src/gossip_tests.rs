@@ -269,3 +269,43 @@ fn wanted_records_come_out_once_each_in_order() {
         assert!(w.asks().is_empty());
     }
 }
+
+/// On perfect links a member silent since its update of 9 (crashed) is
+/// listed with its age until that age passes `2 · suspect_max + (roster −
+/// 1)` = 602, then left out, and an absence no longer vouches for it
+/// once its age here passes `suspect_max` = 300; where the channel can
+/// cut the swarm apart (a range) it stays listed.
+#[test]
+fn a_long_silent_member_leaves_the_digest_where_the_channel_cannot_cut() {
+    let range = CommsSpec {
+        loss: surveil_world::comms::LossModel::Range { range: 0.3 },
+        relay: false,
+        ..CommsSpec::default()
+    };
+    for (comms, leaves) in [(CommsSpec::default(), true), (range, false)] {
+        let mut g = Gossip::new(0, 3, &comms);
+        let mut listed = vec![];
+        for t in 0..700 {
+            // 1 is heard every tick; 2 until its update of 9, and 1
+            // lists it from then on, but for one absence at 400.
+            let digest = if t > 10 && t != 400 {
+                vec![stale(2, (t - 10) as u32, 0)]
+            } else {
+                vec![]
+            };
+            let mut heard = vec![update(t, 1, digest, vec![])];
+            if t <= 9 {
+                heard.push(update(t, 2, vec![], vec![]));
+            }
+            g.hear(&heard, |_, _, _| {});
+            let out = g.outgoing_all(t + 1);
+            listed.push(out.stale.iter().any(|e| e.uav == 2));
+            g.keep_own(t + 1, Pose::default(), &[], &[]);
+        }
+        assert_eq!(g.fresh()[2] == 9, leaves, "the absence at 400 vouched");
+        // Outgoing at `t + 1`: age `t − 9`.
+        let last = listed.iter().rposition(|&l| l).unwrap();
+        let expected = if leaves { 602 + 9 } else { 699 };
+        assert_eq!(last, expected, "leaves {leaves}");
+    }
+}
