@@ -9,7 +9,7 @@
 //! [comms]
 //! detector = "gossip"                     # or "timeout": one agent's own silence
 //! suspect_after = 10                      # ticks nobody heard a peer before it is declared failed
-//! suspect_max = 300                       # ... when the agent itself hears nobody (and the cap below)
+//! suspect_max = 300                       # ... when the agent hears nobody on a channel that can cut it off (and the cap below)
 //! adapt = 2.0                             # per-peer window: this times the longest silence refuted lately
 //! relay = true                            # relay and re-send sightings a peer lacks
 //! window = 16                             # ticks of records kept for it
@@ -49,12 +49,15 @@ fn default_suspect_after() -> u32 {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Detector {
-    /// Gossip-style (heartbeat counters as in Cassandra or Serf, with
-    /// SWIM/Lifeguard's refutable suspicion): every peer update carries
-    /// what its sender lacks, so each agent knows the freshest tick *any*
-    /// path has heard each peer; a peer is declared only when that tick is
-    /// `suspect_after` old and the agent is in touch with the rest of the
-    /// swarm (else after `suspect_max`). The default: under the burst
+    /// Heartbeat gossip (van Renesse, Minsky & Hayden 1998, as in
+    /// Cassandra; not SWIM: nothing is probed, there are no incarnation
+    /// numbers): every peer update carries what its sender heard late, so
+    /// each agent knows the freshest tick *any* path has heard each peer,
+    /// and over how many hops; a peer is declared only when that news is
+    /// `suspect_after` older than its path explains and the agent is in
+    /// touch with the rest of the swarm, or hears nobody on a channel
+    /// that could hardly have silenced them all; else after `suspect_max`
+    /// (see `surveil_agents::membership`). The default: under the burst
     /// channel of `experiments/studies/detectors` it makes no false
     /// suspicion where `timeout` makes hundreds a trial, and it detects a
     /// crash as fast (see `experiments/README.md`).
@@ -68,7 +71,7 @@ pub enum Detector {
 
 /// [`CommsSpec::suspect_max`] when not given: 30 × `suspect_after` (300
 /// ticks by default). It bounds the adaptive window and an agent's wait
-/// when it hears nobody. Memberlist's `SuspicionMaxTimeoutMult` is 6, but
+/// when it hears nobody on a channel that can cut it off. Memberlist's `SuspicionMaxTimeoutMult` is 6, but
 /// a UAV swarm on a range channel goes out of touch for far longer than
 /// a LAN: on `experiments/links/range.toml` (range 0.3, 10 trials) SD
 /// reaches 160.7 and cyclic 126.0 with a cap of 300 ticks, 904.4 and
@@ -119,9 +122,10 @@ pub struct CommsSpec {
     #[serde(default = "default_suspect_after")]
     pub suspect_after: u32,
     /// With the gossip detector: the window when the agent is in touch
-    /// with no peer (Lifeguard's local health: an agent that hears nobody
-    /// suspects itself first). `None`: [`SUSPECT_MAX_FACTOR`] ×
-    /// `suspect_after`.
+    /// with no peer and its channel could have cut it off (a range limit,
+    /// partitions: an agent that hears nobody there suspects itself
+    /// first, Lifeguard's local health), and the widest adaptive window.
+    /// `None`: [`SUSPECT_MAX_FACTOR`] × `suspect_after`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub suspect_max: Option<u32>,
     /// With the gossip detector: each peer's window is `adapt` times the

@@ -12,6 +12,7 @@
 //! traces and the browser pages, and the zenoh commands.
 
 mod common;
+mod detection;
 mod determinism;
 mod every_nan;
 mod fleet_priorities;
