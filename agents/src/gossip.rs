@@ -39,12 +39,16 @@
 //! they are missing within the window). Records are kept only when the
 //! links can lose something and relaying is on.
 
+mod forget;
+mod wanted;
+
+use forget::Forget;
 use surveil_world::comms::{CommsSpec, Detector};
-use surveil_world::link::Silence;
 use surveil_world::grid::CellId;
 use surveil_world::messages::{Gossip as GossipMsg, PeerUpdate, Record, Stale, UavId};
 use surveil_world::rng::hash_key;
 use surveil_world::{Pose, Tick};
+use wanted::Wanted;
 
 /// About how many peers relay one missing record at a tick: 4, every
 /// peer in a swarm of up to five (where every copy counts), a fraction
@@ -233,7 +237,9 @@ impl Gossip {
             // A voucher heard `x` itself: two hops from here; a member
             // long forgotten here is left out for that reason too.
             let vouchers = batch.len() as u32 - count;
-            let trusted = self.forget.is_none_or(|f| vouched - self.fresh[x] <= f.trust);
+            let trusted = self
+                .forget
+                .is_none_or(|f| vouched - self.fresh[x] <= f.trust);
             if vouchers > 0 && trusted {
                 self.news(x, vouched, 2);
             } else if best > Tick::MIN {
@@ -381,131 +387,6 @@ impl Gossip {
             }
         }
         gaps
-    }
-}
-
-/// When a long-silent member leaves the digests (crashed peers would
-/// otherwise be listed for ever, their bytes growing with the failures
-/// seen, as van Renesse et al.'s member lists drop a failed member after
-/// `T_cleanup`). A digest vouches by omission, so a receiver must not read
-/// a forgotten member's absence as news of it: receivers stop trusting
-/// absences at `trust` (`suspect_max`: the member is declared by then,
-/// in touch or not), senders leave it out only at `leave`, `trust` plus
-/// the longest chain's latency `(roster − 1)(1 + delay)` later. A
-/// receiver that still trusts an absence then has news of the member
-/// fresher than the sender's by more than that, news the sender would
-/// have had from it unless every path from it was silent that long: never
-/// on perfect links, with the chance [`Silence::chance`] of hundreds of
-/// ticks under independent or bursty loss. That needs the agents to keep
-/// hearing each other's news, which a
-/// channel that can cut the swarm apart for any time (a range, a
-/// partition) does not promise: after a long cut a sender that forgot a
-/// member could meet a receiver that still heard of it lately, and its
-/// omission would read as a vouch. There nobody is forgotten.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Forget {
-    trust: Tick,
-    leave: Tick,
-}
-
-impl Forget {
-    fn of(comms: &CommsSpec, roster: usize) -> Option<Self> {
-        if Silence::of(comms) == Silence::Unbounded {
-            return None;
-        }
-        let trust = comms.suspect_max() as Tick;
-        let chain = roster.saturating_sub(1) as Tick * (1 + comms.delay as Tick);
-        Some(Self {
-            trust,
-            leave: 2 * trust + chain,
-        })
-    }
-}
-
-/// The records asked for at one tick, without duplicates, handed out in
-/// `(origin, tick)` order: a 128-tick bit mask per origin, and a list for
-/// the rare ask outside it.
-#[derive(Clone, Debug)]
-struct Wanted {
-    base: Option<Tick>,
-    masks: Vec<u128>,
-    other: Vec<(UavId, Tick)>,
-}
-
-impl Wanted {
-    fn new(roster: usize) -> Self {
-        Self {
-            base: None,
-            masks: vec![0; roster],
-            other: vec![],
-        }
-    }
-
-    /// `origin`'s records of `due − i` for every bit `i` of `gaps`, and of
-    /// every tick of `from..=to`.
-    fn ask(&mut self, origin: UavId, due: Tick, gaps: u64, from: Tick, to: Tick) {
-        let base = *self.base.get_or_insert(due - 64);
-        let Some(mask) = self.masks.get_mut(origin as usize) else {
-            return;
-        };
-        let fits = |t: Tick| (0..128).contains(&(t - base));
-        if base == due - 64 {
-            // Bit `i` of the gaps is tick `due − i`, bit `64 − i` here.
-            *mask |= (gaps.reverse_bits() as u128) << 1;
-        } else {
-            for i in (0..64).filter(|&i| gaps >> i & 1 == 1) {
-                match due - i {
-                    t if fits(t) => *mask |= 1 << (t - base),
-                    t => self.other.push((origin, t)),
-                }
-            }
-        }
-        if from > to {
-            return;
-        }
-        if fits(from) && fits(to) {
-            let width = (to - from + 1) as u32;
-            let run = if width >= 128 {
-                u128::MAX
-            } else {
-                (1u128 << width) - 1
-            };
-            *mask |= run << (from - base);
-            return;
-        }
-        for t in from..=to {
-            if fits(t) {
-                *mask |= 1 << (t - base);
-            } else {
-                self.other.push((origin, t));
-            }
-        }
-    }
-
-    /// Every ask, once, by origin then tick.
-    fn asks(&self) -> Vec<(UavId, Tick)> {
-        let base = self.base.unwrap_or(0);
-        let mut out: Vec<(UavId, Tick)> = vec![];
-        for (o, &m) in self.masks.iter().enumerate() {
-            let mut bits = m;
-            while bits != 0 {
-                let k = bits.trailing_zeros();
-                bits &= bits - 1;
-                out.push((o as UavId, base + k as Tick));
-            }
-        }
-        if !self.other.is_empty() {
-            out.extend_from_slice(&self.other);
-            out.sort_unstable();
-            out.dedup();
-        }
-        out
-    }
-
-    fn clear(&mut self) {
-        self.base = None;
-        self.masks.iter_mut().for_each(|m| *m = 0);
-        self.other.clear();
     }
 }
 

@@ -12,10 +12,17 @@
 //! Minsky & Hayden, *A Gossip-Style Failure Detection Service*, 1998; as
 //! in Cassandra and Serf's gossip layer). Every update is a heartbeat, and
 //! its digest says, by omission, which members its sender heard lately;
-//! [`crate::gossip`] merges those by max into a freshness table. The agent
-//! reads `age(x) = now − 1 − delay − fresh(x)`, ticks since the latest
-//! update of `x` that *any* path it hears has heard, 0 while `x` is heard
-//! every tick. A live peer is declared when
+//! [`crate::gossip`] merges those by max into a freshness table, with the
+//! radio hops `hops(x)` the freshest news took. The agent reads
+//! `age(x) = now − 1 − delay − fresh(x) − (hops(x) − 1)(1 + delay)`: the
+//! ticks since the latest update of `x` that *any* path it hears has
+//! heard, less the latency of that path (news over `h` hops is at best
+//! `(h − 1)(1 + delay)` ticks staler than a neighbour's), so 0 while `x`
+//! is heard every tick, however far down a chain. Distance is not
+//! silence: a peer at the end of a long chain is neither declared nor
+//! flapping, and one that crashed there is declared `suspect_after`
+//! ticks after its last news could have crossed the chain. A live peer
+//! is declared when
 //! - `age(x) ≥ window(x)` and the agent is *in touch*: some other peer it
 //!   believes alive has `age ≤ ⌈suspect_after / 2⌉`, so the silence is
 //!   the connected swarm's, not the agent's own (a peer that still hears
@@ -71,9 +78,11 @@
 //! With perfect links a live peer is heard at every tick from `1 + delay`
 //! on, and a UAV whose last update was sent at `T − 1` (a crash at `T`)
 //! is declared by every agent at exactly `T + delay + suspect_after`
-//! under both detectors; `delay < suspect_after` (checked with the spec)
-//! keeps a live peer from being declared before its first update can
-//! arrive.
+//! under both detectors, by a survivor of a mass crash too;
+//! `delay < suspect_after` (checked with the spec) keeps a live peer from
+//! being declared before its first update can arrive (the gossip starts
+//! a member not heard yet `roster − 1` hops away, for one at the end of a
+//! chain).
 //!
 //! The belief is a pure function of what the agent heard, so it is the
 //! same in every run mode; the world's ground truth stays separate.

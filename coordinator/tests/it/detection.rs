@@ -11,7 +11,9 @@ use surveil_world::comms::{LossModel, Partition};
 use surveil_world::reports::Suspicions;
 
 fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../experiments")
+        .join(name)
 }
 
 /// A shipped scenario with `trials` trials and only the variants named
