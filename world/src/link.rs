@@ -170,6 +170,22 @@ impl Links {
         }
     }
 
+    /// Whether the topology lets `from` reach `to` with the message sent
+    /// at `t` (positions as in [`Links::heard`]): no partition cuts it and,
+    /// under a range limit, the two are within range. The iid and burst
+    /// models' draws are left aside: they are noise on a link that exists,
+    /// which a detector is there to ride out, not a missing link (the
+    /// referee's notion of a radio path, [`crate::reach`]).
+    pub fn joins(&self, from: UavId, to: UavId, t: Tick, sender: Point, receiver: Point) -> bool {
+        if cut(&self.spec.partitions, from, to, t) {
+            return false;
+        }
+        match self.spec.loss {
+            LossModel::Range { range } => sender.dist(receiver) <= range,
+            _ => true,
+        }
+    }
+
     /// [`burst_bad`] with the chain advanced from its cached tick (from
     /// tick 0 again if asked about an earlier tick), so that the answer
     /// never depends on what was asked before.

@@ -8,10 +8,19 @@
 //! **A path at one tick.** Updates sent at tick `s` are heard at
 //! `s + 1 + delay`; a path from `from` to `to` at `s` is a chain
 //! `from → … → to` of UAVs that sent an update at `s`, each link of which
-//! carries an update of `s` ([`Links::heard`]: partitions, loss draws,
-//! and for the range model the sender's pose at `s` against the
-//! receiver's where it hears). One tick's links stand for every hop: the
-//! snapshot of the radio graph.
+//! the topology lets carry an update of `s` ([`Links::joins`]: no
+//! partition cuts it, and for the range model the sender's pose at `s`
+//! against the receiver's where it hears). One tick's links stand for
+//! every hop: the snapshot of the radio graph.
+//!
+//! **Loss is not a missing link.** The iid and burst models' draws do not
+//! break a path: a link that exists but dropped a run of messages is the
+//! noise a detector is built to ride out (and what relayed digests route
+//! around), so a declaration it caused is the detector's error, *false*.
+//! Counting the draws would call nearly every error on a lossy channel
+//! unreachable (ten ticks of silence from one peer are ten ticks at which
+//! its direct link, and most relays, dropped the update), and the false
+//! suspicions the loss and burst studies measure would lose their meaning.
 //!
 //! **A declaration** by `to` of a live `from` at tick `now` is *false*
 //! when a path joined them at every one of the last `suspect_after`
@@ -97,9 +106,7 @@ impl Reach {
         (self.ticks.get(i)?.t == t).then_some(i)
     }
 
-    /// Which links carried the updates of tick `s` (computed once, and
-    /// in increasing order of ticks, so that the burst chains step
-    /// forward: see [`Reach::path`]).
+    /// Which links could carry the updates of tick `s` (computed once).
     fn links_at(&mut self, s: Tick) -> Option<&[bool]> {
         let i = self.index(s)?;
         let j = self.index(s + 1 + self.delay)?;
@@ -109,7 +116,7 @@ impl Reach {
             for u in (0..n).filter(|&u| self.ticks[i].sent[u]) {
                 for v in (0..n).filter(|&v| v != u) {
                     let (from, to) = (self.ticks[i].poses[u], self.ticks[j].poses[v]);
-                    heard[u * n + v] = self.links.heard(u as UavId, v as UavId, s, from, to);
+                    heard[u * n + v] = self.links.joins(u as UavId, v as UavId, s, from, to);
                 }
             }
             self.ticks[i].heard = Some(heard);
@@ -153,9 +160,7 @@ impl Reach {
 
     /// Whether a path joined `from` to `to` at every one of the
     /// `suspect_after` ticks of sending before a declaration at `now`
-    /// (see the module notes). The ticks are judged oldest first; a tick
-    /// judged once keeps its links, so the links' burst chains are only
-    /// ever asked forward.
+    /// (see the module notes).
     pub fn path(&mut self, from: UavId, to: UavId, now: Tick) -> bool {
         let last = now - 1 - self.delay;
         let first = last - self.span + 1;
@@ -269,5 +274,31 @@ mod tests {
             p.record(now, far.clone(), &[0, 1, 2]);
         }
         assert!(p.path(2, 0, 11) && !p.path(2, 0, 10) && !p.path(2, 0, 12));
+    }
+
+    /// Loss draws do not break a path: under iid loss of 0.99 (nearly
+    /// every update of the ten ticks lost on every link) the two are
+    /// still joined at every tick, as on perfect links, while a range of
+    /// 0.3 at 5 apart is no path.
+    #[test]
+    fn loss_is_noise_on_a_path_not_a_missing_link() {
+        let far = line(&[0.0, 5.0]);
+        let lossy = CommsSpec {
+            loss: LossModel::Iid { rate: 0.99 },
+            ..CommsSpec::default()
+        };
+        let mut r = Reach::new(&lossy, 1, 0);
+        let mut out = Reach::new(&range(0), 1, 0);
+        for now in 0..=20 {
+            r.record(now, far.clone(), &[0, 1]);
+            out.record(now, far.clone(), &[0, 1]);
+        }
+        let mut links = Links::new(&lossy, 1, 0);
+        let heard = (0..10)
+            .filter(|&t| links.heard(0, 1, t, far[0], far[1]))
+            .count();
+        assert!(heard <= 1, "{heard} of 10 heard");
+        assert!(r.path(0, 1, 20) && r.path(1, 0, 20));
+        assert!(!out.path(0, 1, 5));
     }
 }
