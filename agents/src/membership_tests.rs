@@ -303,7 +303,7 @@ fn a_peer_heard_over_a_chain_is_neither_declared_nor_flapping() {
                     m.begin();
                     fresh[1] = now - hop;
                     let sent = now - h * hop;
-                    if sent >= 0 && sent < 100 {
+                    if (0..100).contains(&sent) {
                         fresh[2] = sent;
                     }
                     let ch = m.settle(now, &fresh, &hops);

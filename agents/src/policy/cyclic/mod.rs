@@ -242,7 +242,7 @@ fn content_key(v: &View) -> u64 {
             p.heading.to_bits(),
         ]);
     }
-    surveil_world::rng::hash_key(0xC1C1_1C, &key)
+    surveil_world::rng::hash_key(0x00C1_C11C, &key)
 }
 
 impl Policy for CyclicPolicy {
