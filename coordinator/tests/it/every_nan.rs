@@ -7,8 +7,8 @@
 //! model, fleet group and priority area has one here).
 
 use std::path::Path;
-use surveil_coordinator::catalog;
-use surveil_coordinator::scenario::{Scenario, ScenarioLoadError};
+use surveil_coordinator::lab::catalog;
+use surveil_coordinator::lab::scenario::{Scenario, ScenarioLoadError};
 
 const BASE: &str =
     "seed = 1\nticks = 100\nwarmup = 10\n[area]\nr_sensor = 0.1\n[uav]\ncount = 2\nspeed = 0.2\n";
@@ -22,7 +22,8 @@ fn seeds() -> Vec<(String, String)> {
         "policy = { policy = \"potential-field\" }",
         "policy = { policy = \"planning\", horizon = 2 }",
         "policy = { policy = \"random\" }",
-        "policy = { policy = \"mrp\", w0 = -5.0, w1 = 5.0, per_uav = [{ w0 = -1.0, w1 = 1.0 }] }",
+        "policy = { policy = \"mrp\", per_uav = [{ w0 = -1.0, w1 = 1.0 }] }",
+        "policy = { policy = \"mrp\", units = \"scaled\", w0 = -0.5, w1 = 0.5 }",
         "policy = { policy = \"sd\", w0 = -5.0 }",
         "policy = { policy = \"cyclic\" }",
     ];

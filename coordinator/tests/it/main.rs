@@ -17,6 +17,7 @@ mod determinism;
 mod every_nan;
 mod fleet_priorities;
 mod modes;
+mod mrp_default;
 mod policy_ranking;
 mod policy_spec;
 mod policy_spec_toml;
@@ -33,7 +34,10 @@ mod browser;
 mod cli;
 mod cli_common;
 mod runtime_cli;
+mod short_run;
+mod slurm;
 mod sweep;
+mod sweep_shards;
 #[cfg(feature = "trace")]
 mod trace_cli;
 #[cfg(feature = "zenoh")]
