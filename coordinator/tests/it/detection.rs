@@ -5,8 +5,8 @@
 //! are heard over chains of hops (`experiments/links/strip-range.toml`).
 
 use std::path::{Path, PathBuf};
-use surveil_coordinator::experiment::{RunOptions, RunResults, VariantSummary, run_scenario};
-use surveil_coordinator::scenario::Scenario;
+use surveil_coordinator::lab::experiment::{RunOptions, RunResults, VariantSummary, run_scenario};
+use surveil_coordinator::lab::scenario::Scenario;
 use surveil_world::comms::{LossModel, Partition};
 use surveil_world::reports::Suspicions;
 
