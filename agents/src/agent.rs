@@ -7,6 +7,7 @@
 //! passes on, and its [`Membership`] whom it believes alive.
 
 use crate::decide::{BuildArgs, Context, Heard, Policy};
+use crate::endurance::{Endurance, EnduranceConfig};
 use crate::gossip::Gossip;
 use crate::membership::Membership;
 use crate::policy::agree::SETTLE;
@@ -49,6 +50,9 @@ pub struct AgentConfig {
     /// The scenario's weighted areas, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub priorities: Option<surveil_world::priority::PrioritySpec>,
+    /// Tanks, bases and the swarm's airborne size, with an energy model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub endurance: Option<EnduranceConfig>,
 }
 
 pub struct Agent {
@@ -74,6 +78,8 @@ pub struct Agent {
     peer_buf: Vec<(UavId, Pose)>,
     alive_buf: Vec<UavId>,
     due: Vec<Arc<PeerUpdate>>,
+    /// When to leave for a base and when to launch.
+    endurance: Option<Endurance>,
 }
 
 impl Agent {
@@ -95,6 +101,11 @@ impl Agent {
         // The basis of a view is at most `SETTLE + 1 + delay` ticks back.
         let span = SETTLE + 2 * (1 + cfg.comms.delay as Tick);
         let poses = policy.replicated().then(|| PoseLog::new(cfg.roster, span));
+        let endurance = cfg.endurance.map(|e| Endurance::new(e, cfg.uav));
+        let mut membership = Membership::new(cfg.uav, cfg.roster, &cfg.comms);
+        if let Some(e) = &endurance {
+            membership.start_down(e.spares());
+        }
         Self {
             uav: cfg.uav,
             roster: cfg.roster,
@@ -106,7 +117,7 @@ impl Agent {
             peers: BTreeMap::new(),
             radio: Radio::new(cfg.uav, &cfg.comms, cfg.seed, cfg.trial),
             gossip: Gossip::new(cfg.uav, cfg.roster, &cfg.comms),
-            membership: Membership::new(cfg.uav, cfg.roster, &cfg.comms),
+            membership,
             poses,
             suspect_after: cfg.comms.suspect_after as Tick,
             sent: VecDeque::new(),
@@ -114,6 +125,7 @@ impl Agent {
             peer_buf: vec![],
             alive_buf: vec![],
             due: vec![],
+            endurance,
         }
     }
 
@@ -171,8 +183,9 @@ impl Agent {
 
     /// Handles `Tick(t)`: merges the own sightings and the peer updates
     /// due now, updates who is believed alive, decides, and returns what
-    /// to tell the peers and the world, in that order of sending.
-    pub fn on_tick(&mut self, tick: &TickMsg) -> (PeerUpdate, Answer) {
+    /// to tell the peers (nothing while leaving or on the ground, see
+    /// [`crate::endurance`]) and the world, in that order of sending.
+    pub fn on_tick(&mut self, tick: &TickMsg) -> (Option<PeerUpdate>, Answer) {
         let now = tick.t;
         for &c in &tick.passed {
             self.map.see(c, now - 1);
@@ -210,6 +223,17 @@ impl Agent {
         let changes = self.membership.settle(now, self.gossip.fresh());
         let changed = changes.any();
         let joined = !(changes.rejoined.is_empty() && changes.first_heard.is_empty());
+        if let Some(e) = &mut self.endurance {
+            // A member heard again launched from a base: its silence was
+            // its stay on the ground, no sign of a bad link.
+            let sent = now - 1 - self.radio.delay() as Tick;
+            changes.declared.iter().for_each(|&u| e.gone(u));
+            let rejoined = changes.rejoined.clone();
+            for u in rejoined {
+                e.launched(u, sent);
+                self.membership.excuse(u);
+            }
+        }
         self.peers.remove(&self.uav);
         self.peer_buf.clear();
         let m = &self.membership;
@@ -253,7 +277,21 @@ impl Agent {
             pose_as_heard,
             heard: heard.as_ref(),
         };
-        let target = self.policy.decide(&ctx);
+        let mut target = self.policy.decide(&ctx);
+        let (mut speak, mut land) = (true, false);
+        if let (Some(e), Some(obs)) = (&mut self.endurance, &tick.energy) {
+            let m = &self.membership;
+            let speaking: Vec<(UavId, Pose)> = self
+                .peers
+                .iter()
+                .filter(|&(&id, &(t, _))| m.is_alive(id) && t == latest)
+                .map(|(&id, &(_, pose))| (id, pose))
+                .collect();
+            let d = e.decide(now, obs, tick.pose, &speaking);
+            target = d.land_at.or(d.fly_to).unwrap_or(target);
+            land = d.land_at.is_some();
+            speak = d.speak;
+        }
         let plan_hash = self.policy.plan_hash();
         let (view, full_view) = self.policy.gossip();
         self.sent.push_back((now, tick.pose));
@@ -271,8 +309,10 @@ impl Agent {
             full_view,
             gossip: self.gossip.outgoing(now, self.alive_buf.len() - 1),
         };
-        self.gossip
-            .keep_own(now, tick.pose, &tick.seen, &tick.passed);
+        if speak {
+            self.gossip
+                .keep_own(now, tick.pose, &tick.seen, &tick.passed);
+        }
         let changes = self.membership.changes();
         let answer = Answer {
             command: Command {
@@ -280,16 +320,17 @@ impl Agent {
                 uav: self.uav,
                 target,
                 plan_hash,
+                land,
             },
             report: Report {
-                sent: self.roster.saturating_sub(1) as u32,
+                sent: if speak { self.roster.saturating_sub(1) as u32 } else { 0 },
                 delivered: judged.delivered,
                 lost: judged.lost,
                 declared: changes.declared.clone(),
                 rejoined: changes.rejoined.clone(),
-                bytes: encoded_len(&update) as u32,
+                bytes: if speak { encoded_len(&update) as u32 } else { 0 },
             },
         };
-        (update, answer)
+        (speak.then_some(update), answer)
     }
 }

@@ -12,6 +12,7 @@ pub mod agent;
 pub mod assign;
 pub mod decide;
 pub mod distance;
+pub mod endurance;
 pub mod gossip;
 pub mod membership;
 pub mod optimize;

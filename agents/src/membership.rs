@@ -112,6 +112,27 @@ impl Membership {
         }
     }
 
+    /// Believes `uavs` down from the start (spares on the ground, which
+    /// say nothing until they launch): each joins, as a rejoining member,
+    /// when it is first heard.
+    pub fn start_down(&mut self, uavs: impl IntoIterator<Item = UavId>) {
+        for u in uavs {
+            if u != self.me
+                && let Some(a) = self.alive.get_mut(u as usize)
+            {
+                *a = false;
+            }
+        }
+    }
+
+    /// Takes `uav`'s ended silences as no evidence about its link (it was
+    /// on the ground, [`crate::endurance`]): they widen no window.
+    pub fn excuse(&mut self, uav: UavId) {
+        if let Some(r) = self.refuted.get_mut(uav as usize) {
+            r.clear();
+        }
+    }
+
     /// Starts handling tick `now`: forgets the last tick's changes.
     pub fn begin(&mut self) {
         self.changes.declared.clear();
@@ -205,7 +226,9 @@ impl Membership {
                     self.alive[i] = false;
                     self.changes.declared.push(i as UavId);
                 }
-            } else if age <= touch {
+            } else if age <= touch && self.ever_heard[i] {
+                // (A peer declared after it was heard, or believed down
+                // from the start and heard now: never on no news at all.)
                 self.alive[i] = true;
                 self.changes.rejoined.push(i as UavId);
             }

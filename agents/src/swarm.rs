@@ -42,6 +42,7 @@ impl Swarm {
             ticks,
             fleet: vec![],
             priorities: None,
+            energy: None,
         };
         let world = World::new(cfg, starts, AgeMap::for_grid(&grid));
         let agents = (0..starts.len() as UavId)
@@ -60,6 +61,7 @@ impl Swarm {
                     comms: comms.clone(),
                     fleet: None,
                     priorities: None,
+                    endurance: None,
                 })
             })
             .collect();
@@ -87,7 +89,7 @@ impl Swarm {
                 a.receive(u.clone());
             }
             let (u, c) = a.on_tick(&tick);
-            out.push(u);
+            out.extend(u);
             answers.push(c);
         }
         let commands: Vec<_> = answers.iter().map(|a| a.command.clone()).collect();

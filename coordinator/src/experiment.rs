@@ -104,6 +104,10 @@ pub struct VariantSummary {
     /// ([`crate::recovery`]); left out when the scenario plans none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub recovery: Vec<crate::recovery::EventRecovery>,
+    /// With an energy model, per trial: ticks airborne and landings per
+    /// UAV, and the energy-outs.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub endurance: Vec<surveil_world::energy::EnduranceRecord>,
 }
 
 /// The size of peer updates on the wire.
@@ -202,6 +206,10 @@ pub struct Summary {
     /// turn radius.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cyclic_bound: Option<f64>,
+    /// With an energy model: the long-run bound with recharging
+    /// (`Scenario::recharge_bound`), beside the usual one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recharge_bound: Option<f64>,
     pub variants: Vec<VariantSummary>,
 }
 
@@ -335,6 +343,7 @@ pub fn run_scenario_with(
         alive_lower_bound,
         alive_uavs: alive_lower_bound.map(|_| sc.alive_uavs().len() as u32),
         cyclic_bound,
+        recharge_bound: sc.recharge_bound(),
         variants: summaries,
     };
     if let Some(t) = &opts.trace {
@@ -455,6 +464,7 @@ fn summarise(
                 .map(|r| &r.series.max_age[..])
                 .collect::<Vec<_>>(),
         ),
+        endurance: runs.iter().filter_map(|r| r.endurance.clone()).collect(),
     }
 }
 

@@ -85,6 +85,7 @@ impl Event {
                 let what = match kind {
                     FailureKind::Crash => "crash",
                     FailureKind::Silent => "goes silent",
+                    FailureKind::EnergyOut => "runs out of energy",
                 };
                 format!("{} {what}", crate::plot::uav_label(uav))
             }

@@ -44,6 +44,9 @@ pub enum FailureKind {
     /// The radio is dead: the vehicle flies on toward its last target,
     /// the agent sends nothing.
     Silent,
+    /// The tank ran dry in the air ([`crate::energy`]): a crash the world
+    /// causes, recorded with the tick it ran dry; never planned.
+    EnergyOut,
 }
 
 /// One planned failure, as a scenario's `[[failures]]` entry names it.
@@ -69,6 +72,9 @@ pub enum FailurePlanError {
     /// at tick 1 or later.
     #[error("failure of uav {uav} at tick {tick}: failures start at tick 1")]
     TooEarly { uav: UavId, tick: Tick },
+    /// An energy-out is what the world records, not a plan.
+    #[error("failure of uav {uav}: kind energy-out cannot be planned (the world records it)")]
+    Unplannable { uav: UavId },
 }
 
 /// A validated failure plan: at most one failure per UAV, sorted by
@@ -94,6 +100,9 @@ impl FailurePlan {
                     uav: s.uav,
                     tick: s.tick,
                 });
+            }
+            if s.kind == FailureKind::EnergyOut {
+                return Err(FailurePlanError::Unplannable { uav: s.uav });
             }
             if sorted[..i].iter().any(|o| o.uav == s.uav) {
                 return Err(FailurePlanError::Twice { uav: s.uav });
@@ -206,6 +215,8 @@ pub struct Referee {
     events: RunEvents,
     /// What happened each tick, when asked ([`Referee::record_trace`]).
     recorder: Option<Box<Recorder>>,
+    /// `(uav, tick)` of the energy-outs the world reported, as crashes.
+    energy_outs: Vec<(UavId, Tick)>,
 }
 
 impl Referee {
@@ -219,6 +230,7 @@ impl Referee {
             tally: Tally::new(uav_count),
             events: RunEvents::default(),
             recorder: None,
+            energy_outs: vec![],
         }
     }
 
@@ -252,17 +264,25 @@ impl Referee {
 
     /// Injects the crashes planned for the world's current tick into the
     /// world and returns them, so the runtime stops those agents before
-    /// publishing the tick.
+    /// publishing the tick; the energy-outs of the last step are crashes
+    /// too (the world has already taken them out), returned with them.
     pub fn begin_tick(&mut self, world: &mut World) -> Vec<UavId> {
         let now = world.now();
-        let crashes: Vec<UavId> = self.plan.crashes_at(now).collect();
+        let mut crashes: Vec<UavId> = self.plan.crashes_at(now).collect();
         for &u in &crashes {
             world.fail(u);
         }
+        for u in world.take_energy_outs() {
+            self.energy_outs.push((u, now));
+            if !crashes.contains(&u) {
+                crashes.push(u);
+            }
+        }
+        crashes.sort_unstable();
         if let Some(r) = &mut self.recorder {
             for s in self.plan.specs().iter().filter(|s| s.tick == now) {
                 let kind = match s.kind {
-                    FailureKind::Crash => EventKind::Crash,
+                    FailureKind::Crash | FailureKind::EnergyOut => EventKind::Crash,
                     FailureKind::Silent => EventKind::Silent,
                 };
                 r.event(now, kind, Some(s.uav), None);
@@ -313,7 +333,14 @@ impl Referee {
         let ev = &mut self.events;
         for &u in &missing {
             self.declared[u as usize] = Some(now);
-            let planned = self.plan.of(u).filter(|s| s.tick <= now);
+            let out = self.energy_outs.iter().find(|o| o.0 == u);
+            let planned = self.plan.of(u).filter(|s| s.tick <= now).or(out.map(|&(uav, tick)| {
+                FailureSpec {
+                    uav,
+                    tick,
+                    kind: FailureKind::EnergyOut,
+                }
+            }));
             ev.failures.push(FailureRecord {
                 uav: u,
                 kind: planned.map(|s| s.kind),
@@ -387,7 +414,13 @@ impl Referee {
         if due >= ticks {
             counts.in_flight += accepted.iter().map(|a| a.report.sent as u64).sum::<u64>();
         } else {
-            let senders = accepted.iter().map(|a| a.command.uav).collect();
+            // (A UAV asking to land, on the ground or on its way, sends
+            // nothing: `crate::energy`.)
+            let senders = accepted
+                .iter()
+                .filter(|a| !a.command.land)
+                .map(|a| a.command.uav)
+                .collect();
             self.pending.push_back((due, senders));
         }
     }

@@ -20,6 +20,7 @@ fn world(uavs: u32) -> World {
         ticks: 50,
         fleet: vec![],
         priorities: None,
+        energy: None,
     };
     let starts: Vec<Pose> = (0..uavs)
         .map(|i| Pose {
@@ -37,6 +38,7 @@ fn cmd(t: Tick, uav: UavId, hash: u64) -> Answer {
             uav,
             target: Point::new(3.5, 3.5),
             plan_hash: hash,
+            land: false,
         },
         report: Report::default(),
     }

@@ -10,6 +10,7 @@ pub mod bound;
 pub mod check;
 pub mod comms;
 pub mod dubins;
+pub mod energy;
 pub mod failure;
 pub mod geometry;
 pub mod grid;

@@ -26,6 +26,7 @@ fn run(kind: FailureKind, fail: Tick) -> (World, Trace) {
         fleet: vec![],
         priorities: None,
         sensing: crate::sensor::SensingRule::Dwell,
+        energy: None,
     };
     let starts = [
         Pose {
@@ -68,6 +69,7 @@ fn run(kind: FailureKind, fail: Tick) -> (World, Trace) {
                     uav: u,
                     target: corners[((t / 13) as usize + 2 * u as usize) % 4],
                     plan_hash: 7,
+                    land: false,
                 },
                 report: Report {
                     lost: (t % 5 == 0) as u32,
@@ -234,6 +236,7 @@ fn a_traced_run_is_the_untraced_run() {
                     uav: u,
                     target: corners[((t / 13) as usize + 2 * u as usize) % 4],
                     plan_hash: 7,
+                    land: false,
                 },
                 report: Report::default(),
             })

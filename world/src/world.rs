@@ -8,6 +8,7 @@
 //! true map, records the metrics and advances. The world never reads a clock and does no I/O.
 
 use crate::age_map::{AgeMap, Tick};
+use crate::energy::{EnduranceRecord, EnergyConfig, Power};
 use crate::geometry::{Point, Pose, TimedPoint};
 use crate::grid::Grid;
 use crate::messages::{Command, TickMsg, UavId};
@@ -42,6 +43,10 @@ pub struct WorldConfig {
     /// the max weighted age.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub priorities: Option<PrioritySpec>,
+    /// Tanks, bases and spares ([`crate::energy`]); `None`: every UAV
+    /// flies for ever, as in the paper.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy: Option<EnergyConfig>,
 }
 
 /// One UAV's own vehicle in a heterogeneous fleet.
@@ -72,6 +77,8 @@ struct Vehicle {
     sensor: Sensor,
     /// Credits of the last integration (sent in the next Tick).
     sweep: Sweep,
+    /// The last accepted command asked to land at its target.
+    land: bool,
 }
 
 impl Vehicle {
@@ -106,12 +113,15 @@ pub struct World {
     scratch: Vec<TimedPoint>,
     /// Per-cell weights, with priorities.
     weights: Option<Vec<f64>>,
+    /// Tanks and bases, with an energy model.
+    power: Option<Power>,
 }
 
 impl World {
     /// A world at tick 0 with the UAVs at `starts`; the cells each start
     /// position sees are seen at tick 0, and the dwell of that first visit
-    /// starts from zero (see [`crate::sensor`]).
+    /// starts from zero (see [`crate::sensor`]). With an energy model the
+    /// spares start landed at their bases instead, seeing nothing.
     pub fn new(cfg: WorldConfig, starts: &[Pose], initial: AgeMap) -> Self {
         assert_eq!(
             initial.len(),
@@ -119,14 +129,26 @@ impl World {
             "initial map does not fit the grid"
         );
         let mut truth = initial;
+        let power = cfg.energy.as_ref().map(Power::new);
         let vehicles = starts
             .iter()
             .enumerate()
             .map(|(i, &p)| {
                 let (speed, motion) = cfg.vehicle(i);
+                let base = power.as_ref().and_then(|w| w.landed(i as UavId));
+                let p = match (&power, base) {
+                    (Some(w), Some(b)) => Pose {
+                        pos: w.base_pos(b),
+                        heading: p.heading,
+                    },
+                    _ => p,
+                };
                 let sensor = Sensor::new(cfg.sensing, &cfg.grid, speed, cfg.r_sensor, p.pos);
                 let sweep = Sweep {
-                    end: sensor.start_cells(&cfg.grid),
+                    end: match base {
+                        Some(_) => vec![],
+                        None => sensor.start_cells(&cfg.grid),
+                    },
                     passed: vec![],
                 };
                 for &c in &sweep.end {
@@ -138,6 +160,7 @@ impl World {
                     target: p.pos,
                     sensor,
                     sweep,
+                    land: base.is_some(),
                 }
             })
             .collect();
@@ -151,7 +174,28 @@ impl World {
             series: Series::default(),
             paths: None,
             scratch: vec![],
+            power,
         }
+    }
+
+    /// Tanks and bases, with an energy model.
+    pub fn power(&self) -> Option<&Power> {
+        self.power.as_ref()
+    }
+
+    /// The UAVs whose tank ran dry since the last call, by id: the world
+    /// has already taken them out (see [`crate::energy`]); the referee
+    /// records them and the runtime stops their agents.
+    pub fn take_energy_outs(&mut self) -> Vec<UavId> {
+        self.power
+            .as_mut()
+            .map(Power::take_energy_outs)
+            .unwrap_or_default()
+    }
+
+    /// What endurance recorded, with an energy model.
+    pub fn endurance(&self) -> Option<EnduranceRecord> {
+        self.power.as_ref().map(Power::record)
     }
 
     /// Keeps every UAV's end-of-tick positions (for path pictures).
@@ -237,6 +281,7 @@ impl World {
             seen: v.seen(&self.cfg.grid),
             passed: v.sweep.passed.clone(),
             last: self.now + 1 >= self.cfg.ticks,
+            energy: self.power.as_ref().map(|p| p.observe(uav)),
         }
     }
 
@@ -261,6 +306,7 @@ impl World {
                 && v.alive
             {
                 v.target = self.cfg.grid.clamp(c.target);
+                v.land = c.land;
             }
         }
         let next = self.now + 1;
@@ -269,9 +315,43 @@ impl World {
                 v.sweep.clear();
                 continue;
             }
+            let (speed, motion) = self.cfg.vehicle(i);
+            if let Some(w) = &mut self.power
+                && let Some(b) = w.landed(i as UavId)
+            {
+                if v.land {
+                    w.charge(i as UavId);
+                    v.sweep.clear();
+                    if let Some(paths) = &mut self.paths {
+                        paths[i].push(v.motion.pose().pos);
+                    }
+                    continue;
+                }
+                // Take-off: from the base, a new visit for the sensor.
+                w.take_off(i as UavId);
+                let pos = w.base_pos(b);
+                let heading = v.motion.pose().heading;
+                v.motion = motion.build(Pose { pos, heading }, speed);
+                v.sensor = Sensor::new(self.cfg.sensing, &self.cfg.grid, speed, self.cfg.r_sensor, pos);
+            }
             self.scratch.clear();
             v.motion.advance(v.target, &mut self.scratch);
             v.sensor.sense(&self.cfg.grid, &self.scratch, &mut v.sweep);
+            if let Some(w) = &mut self.power {
+                let land_at = v.land.then_some(v.target);
+                let reach = self.cfg.r_sensor;
+                match w.fly(i as UavId, &self.scratch, land_at, reach, next) {
+                    Err(()) => v.alive = false,
+                    Ok(Some(b)) => {
+                        let pose = Pose {
+                            pos: w.base_pos(b),
+                            heading: v.motion.pose().heading,
+                        };
+                        v.motion = motion.build(pose, speed);
+                    }
+                    Ok(None) => {}
+                }
+            }
             if let Some(paths) = &mut self.paths {
                 paths[i].push(v.motion.pose().pos);
             }
@@ -300,140 +380,5 @@ impl World {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn world(n: u32) -> World {
-        world_on(Grid::new(n, 1, 1.0), 1.0, 100)
-    }
-
-    fn world_on(grid: Grid, speed: f64, ticks: Tick) -> World {
-        world_by(SensingRule::Dwell, grid, speed, ticks)
-    }
-
-    fn world_by(sensing: SensingRule, grid: Grid, speed: f64, ticks: Tick) -> World {
-        let cfg = WorldConfig {
-            grid,
-            r_sensor: 0.5,
-            speed,
-            sensing,
-            motion: MotionSpec::Kinematic,
-            ticks,
-            fleet: vec![],
-            priorities: None,
-        };
-        let start = Pose {
-            pos: grid.centre(0),
-            heading: 0.0,
-        };
-        World::new(cfg, &[start], AgeMap::for_grid(&grid))
-    }
-
-    /// The cells of a 4×4 grid in a closed tour (a Hamiltonian cycle from
-    /// cell 0): along row 0, serpentine over columns 1–3 of rows 1–3, and
-    /// back down column 0.
-    fn cycle_4x4() -> Vec<(u32, u32)> {
-        let mut c = vec![];
-        for ix in 0..4 {
-            c.push((ix, 0));
-        }
-        for iy in 1..4 {
-            let row: Vec<u32> = if iy % 2 == 1 {
-                (1..4).rev().collect()
-            } else {
-                (1..4).collect()
-            };
-            c.extend(row.into_iter().map(|ix| (ix, iy)));
-        }
-        for iy in (1..4).rev() {
-            c.push((0, iy));
-        }
-        c
-    }
-
-    /// Flies the 4×4 tour centre to centre at `speed` (cells per tick),
-    /// commanding each centre until it is reached; returns the worst age
-    /// after a warm-up of two tours.
-    fn cycle_worst_age(rule: SensingRule, speed: f64) -> Tick {
-        let grid = Grid::new(4, 4, 1.0);
-        let tour = cycle_4x4();
-        let mut w = world_by(rule, grid, speed, 400);
-        let mut k = 1;
-        while !w.finished() {
-            let (ix, iy) = tour[k % tour.len()];
-            let target = grid.centre_of(ix, iy);
-            if w.pose(0).pos == target {
-                k += 1;
-            }
-            let (ix, iy) = tour[k % tour.len()];
-            w.step(&[Command {
-                t: w.now(),
-                uav: 0,
-                target: grid.centre_of(ix, iy),
-                plan_hash: 0,
-            }]);
-        }
-        w.series().summarise(100).worst_age
-    }
-
-    /// A perfect cycle of N = 16 cells at one cell per tick peaks at
-    /// exactly N (the bound) under every rule, and at half a cell per
-    /// tick at 2N under the dwell rule: each cell is credited the instant
-    /// the UAV leaves it, one tour apart, and the max age is read just
-    /// before the instant that credits it. Under the tick rule the half
-    /// speed tour sees most cells at two ticks in a row, and a cell seen
-    /// only at its centre waits a whole tour, 2N.
-    #[test]
-    fn perfect_cycle_peaks_at_exactly_the_bound() {
-        assert_eq!(cycle_4x4().len(), 16);
-        for rule in SensingRule::ALL {
-            assert_eq!(cycle_worst_age(rule, 1.0), 16, "{rule}");
-        }
-        assert_eq!(cycle_worst_age(SensingRule::Dwell, 0.5), 32);
-        assert_eq!(cycle_worst_age(SensingRule::Tick, 0.5), 32);
-    }
-
-    /// Sweeping a row of N cells back and forth: the far cells wait
-    /// 2(N-1) ticks between sightings, and that is what is recorded.
-    #[test]
-    fn back_and_forth_on_a_row_peaks_at_twice_the_length() {
-        let n = 5;
-        let mut w = world(n);
-        let mut go_right = true;
-        while !w.finished() {
-            let x = w.pose(0).pos.x;
-            if x >= n as f64 - 0.5 {
-                go_right = false;
-            } else if x <= 0.5 {
-                go_right = true;
-            }
-            let target = w.grid().centre(if go_right { n - 1 } else { 0 });
-            w.step(&[Command {
-                t: w.now(),
-                uav: 0,
-                target,
-                plan_hash: 0,
-            }]);
-        }
-        let m = w.series().summarise(20);
-        assert_eq!(m.worst_age, 2 * (n as Tick - 1));
-    }
-
-    #[test]
-    fn missing_command_holds_previous_target() {
-        let mut w = world(5);
-        let target = w.grid().centre(4);
-        w.step(&[Command {
-            t: 0,
-            uav: 0,
-            target,
-            plan_hash: 0,
-        }]);
-        w.step(&[]);
-        assert_eq!(w.pose(0).pos, w.grid().centre(2));
-        // Cell 1 was left at 1.5 after a full crossing; cell 2, entered at
-        // 1.5 and reached at its centre, is certain to be credited.
-        assert_eq!(w.tick_message(0).seen, vec![2]);
-        assert_eq!(w.tick_message(0).passed, vec![1]);
-    }
-}
+#[path = "world_tests.rs"]
+mod tests;

@@ -40,6 +40,7 @@ impl Net {
                     comms: comms.clone(),
                     fleet: None,
                     priorities: None,
+                    endurance: None,
                     sensing: Default::default(),
                 })
             })
@@ -77,9 +78,10 @@ impl Net {
                     .collect(),
                 passed: vec![],
                 last: false,
+                energy: None,
             };
             let (update, answer) = a.on_tick(&tick);
-            out.push(Arc::new(update));
+            out.extend(update.map(Arc::new));
             reports.push(answer.report);
         }
         self.inbox = out;

@@ -116,7 +116,7 @@ impl Lockstep {
                 b.agent(tick.t, tick.uav, agent.map(), &self.learned);
                 self.learned.clear();
             }
-            self.outbox.push(Arc::new(update));
+            self.outbox.extend(update.map(Arc::new));
             self.answers.push(answer);
         }
         self.referee.end_tick(&mut self.world, &self.answers);

@@ -193,8 +193,10 @@ pub fn drive_agent<L: AgentLink>(
                 op,
                 source,
             };
-            link.broadcast(&encode(&update))
-                .map_err(|e| failed("broadcasting its peer update", e))?;
+            if let Some(update) = update {
+                link.broadcast(&encode(&update))
+                    .map_err(|e| failed("broadcasting its peer update", e))?;
+            }
             match link.send_command(&encode(&answer)) {
                 Ok(()) => {}
                 // The world is gone: it stopped waiting for this answer at

@@ -123,7 +123,30 @@ impl TrialSetup {
             seed: self.seed,
             trial: self.trial,
             comms: self.comms.clone(),
+            endurance: self.endurance(),
         }
+    }
+
+    /// What every agent is told of endurance, with an energy model.
+    fn endurance(&self) -> Option<surveil_agents::endurance::EnduranceConfig> {
+        let e = self.world.energy.as_ref()?;
+        let grid = &self.world.grid;
+        let corners = [(0.0, 0.0), (grid.width(), 0.0), (0.0, grid.height()), (grid.width(), grid.height())];
+        let far = e
+            .bases
+            .iter()
+            .flat_map(|b| corners.map(|(x, y)| b.pos().dist(surveil_world::Point::new(x, y))))
+            .fold(0.0, f64::max);
+        let slowest = (0..self.uavs()).map(|i| self.world.vehicle(i).0).fold(f64::INFINITY, f64::min);
+        Some(surveil_agents::endurance::EnduranceConfig {
+            transit: (far / slowest).ceil(),
+            hush: (self.comms.suspect_after as surveil_world::Tick - 1).max(0),
+            delay: self.comms.delay as surveil_world::Tick,
+            tanks: e.uavs.clone(),
+            speeds: (0..self.uavs()).map(|i| self.world.vehicle(i).0).collect(),
+            bases: e.bases.iter().map(|b| b.pos()).collect(),
+            airborne: self.uavs() - e.spares as usize,
+        })
     }
 
     /// The failure plan and the referee of this trial (watching the ends
@@ -214,6 +237,9 @@ pub struct TrialOutcome {
     pub paths: Option<Vec<Vec<surveil_world::Point>>>,
     /// Failures, deadline misses and plan agreement.
     pub events: RunEvents,
+    /// With an energy model: airborne ticks, landings, energy-outs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub endurance: Option<surveil_world::energy::EnduranceRecord>,
     /// The trace, when the setup asked for one; never part of
     /// `summary.json`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -238,6 +264,7 @@ impl TrialOutcome {
             series: world.series().clone(),
             paths: world.paths().map(|p| p.to_vec()),
             events,
+            endurance: world.endurance(),
             trace,
             timing,
         }

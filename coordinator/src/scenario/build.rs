@@ -269,6 +269,7 @@ impl Scenario {
                 ticks: self.ticks,
                 fleet,
                 priorities: self.priorities.clone().filter(|p| !p.is_empty()),
+                energy: self.energy(),
             },
             starts: self.starts(seed, trial),
             initial: self.initial_ages(),

@@ -52,7 +52,8 @@ impl Scenario {
         self.comms
             .check(self.uav.count as usize, self.ticks)
             .map_err(|e| e.within("comms"))?;
-        self.check_failures()
+        self.check_failures()?;
+        self.check_energy()
     }
 
     fn check_sizes(&self) -> Checked {

@@ -3,7 +3,8 @@
 //! - [`load`]: TOML text to a checked [`Scenario`], errors located by file,
 //!   line and field;
 //! - [`check`]: what every value may be (each spec's own `check()` plus
-//!   the rules that span tables and the size limits);
+//!   the rules that span tables and the size limits); `energy` the same
+//!   for tanks, bases and spares, and their world config;
 //! - [`source`]: where the text comes from (a file or a shipped
 //!   experiment), and the one reader of input files;
 //! - [`build`]: the grid, the variants and the one constructor of a
@@ -11,6 +12,7 @@
 
 pub mod build;
 pub mod check;
+mod energy;
 pub mod load;
 pub mod schema;
 pub mod source;

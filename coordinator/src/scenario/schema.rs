@@ -6,6 +6,7 @@ use crate::run::RuntimeSpec;
 use serde::{Deserialize, Serialize};
 use surveil_agents::PolicySpec;
 use surveil_world::comms::CommsSpec;
+use surveil_world::energy::{BaseSpec, EnergySpec};
 use surveil_world::failure::FailureSpec;
 use surveil_world::motion::MotionSpec;
 use surveil_world::priority::PrioritySpec;
@@ -77,6 +78,14 @@ pub struct Uav {
     /// Empty: every UAV flies `speed` with the scenario's motion model.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub fleet: Vec<FleetGroup>,
+    /// `[uav.energy]`: every UAV's tank (a fleet group's own `energy`
+    /// replaces it for its UAVs); none: UAVs fly for ever.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy: Option<EnergySpec>,
+    /// UAVs that start on the ground at the bases (the last ids), with an
+    /// energy model.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub spares: u32,
 }
 
 /// `[[uav.fleet]]`: `count` UAVs sharing one airframe. Each field left
@@ -98,6 +107,9 @@ pub struct FleetGroup {
     /// scenario's for these UAVs (in every variant).
     #[serde(default)]
     pub motion: Option<MotionSpec>,
+    /// This group's tank, in place of `[uav.energy]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy: Option<EnergySpec>,
 }
 
 /// `[ages]`: the cells' ages at tick 0.
@@ -182,6 +194,9 @@ pub struct Scenario {
     /// with `--trace` ([`crate::trace`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trace: Option<crate::trace::TraceSpec>,
+    /// `[[bases]]`: where UAVs with an energy model land and recharge.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bases: Vec<BaseSpec>,
 }
 
 fn one() -> f64 {
@@ -192,4 +207,7 @@ fn one_u64() -> u64 {
 }
 fn one_u32() -> u32 {
     1
+}
+fn is_zero(n: &u32) -> bool {
+    *n == 0
 }

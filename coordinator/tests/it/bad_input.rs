@@ -95,6 +95,9 @@ fn cases() -> Vec<(&'static str, String, Vec<&'static str>)> {
         ("unknown detector", format!("{GOOD}[comms]\ndetector = \"phi\"\n"), vec!["comms.detector", "phi"]),
         ("partition of no such uav", format!("{GOOD}[[comms.partitions]]\nfrom = 10\nto = 20\ngroups = [[0], [5]]\n"), vec!["comms.partitions[0].groups[1][0]", "5"]),
     ]
+    .into_iter()
+    .chain(crate::endurance_input::cases(GOOD))
+    .collect()
 }
 
 #[test]

@@ -31,6 +31,7 @@ pub fn setup(uavs: u32, ticks: i64, failures: Vec<FailureSpec>) -> TrialSetup {
         let kind = match f.kind {
             FailureKind::Crash => "crash",
             FailureKind::Silent => "silent",
+            FailureKind::EnergyOut => "energy-out",
         };
         extra.push_str(&format!(
             "[[failures]]\nuav = {}\ntick = {}\nkind = \"{kind}\"\n",

@@ -13,6 +13,8 @@
 
 mod common;
 mod determinism;
+mod endurance;
+mod endurance_input;
 mod every_nan;
 mod fleet_priorities;
 mod modes;

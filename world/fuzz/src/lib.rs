@@ -93,6 +93,7 @@ pub fn referee_answers(data: &[u8]) {
         ticks: TICKS,
         fleet: vec![],
         priorities: None,
+        energy: None,
     };
     let starts: Vec<Pose> = (0..UAVS)
         .map(|i| Pose {
@@ -163,6 +164,7 @@ pub fn decode_seeds() -> Vec<(String, Vec<u8>)> {
         seen: vec![3, 4],
         passed: vec![2],
         last: false,
+        energy: None,
     };
     let answer = Answer {
         command: Command {
@@ -170,6 +172,7 @@ pub fn decode_seeds() -> Vec<(String, Vec<u8>)> {
             uav: 2,
             target: Point::new(0.35, 0.45),
             plan_hash: 0xFEED,
+            land: false,
         },
         report: Report {
             sent: 4,
@@ -234,6 +237,7 @@ pub fn referee_seed() -> Vec<u8> {
                     uav,
                     target: Point::new(0.55, 0.55),
                     plan_hash: 0,
+                    land: false,
                 },
                 report: Report::default(),
             };

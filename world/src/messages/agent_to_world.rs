@@ -23,6 +23,10 @@ pub struct Command {
     /// Hash of the agent's current plan (0 for planless policies), so the
     /// world can record whether replicated planners agree.
     pub plan_hash: u64,
+    /// Land at the base at `target` when it is reached (with an energy
+    /// model, [`crate::energy`]); a landed UAV stays landed while it asks
+    /// for this and takes off when it does not.
+    pub land: bool,
 }
 
 /// What the agent saw of its links and its peers while handling `Tick(t)`:

@@ -23,4 +23,7 @@ pub struct Tick {
     pub passed: Vec<CellId>,
     /// Last tick of the run; the agent may exit after answering it.
     pub last: bool,
+    /// Its own tank, landing state and the bases' free slots, with an
+    /// energy model ([`crate::energy`]).
+    pub energy: Option<crate::energy::EnergyObs>,
 }

@@ -264,6 +264,7 @@ pub fn fly(
         ticks,
         fleet: vec![],
         priorities: None,
+        energy: None,
     };
     let mut world = World::new(cfg, &starts, AgeMap::for_grid(&g));
     let mut twin = Kinematic::new(starts[0], v);
@@ -283,6 +284,7 @@ pub fn fly(
                 uav,
                 target: g.clamp(p.target(t, world.pose(uav).pos, v)),
                 plan_hash: 0,
+                land: false,
             })
             .collect();
         world.step(&commands);

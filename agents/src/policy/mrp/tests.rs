@@ -88,6 +88,7 @@ fn fig9_run(w: MrpWeights) -> Vec<(u32, u32)> {
         ticks: 80,
         fleet: vec![],
         priorities: None,
+        energy: None,
     };
     // UAV 0 nearer cell 0, UAV 1 nearer cell 1.
     let starts = [pose(0.8), pose(1.3)];
@@ -107,6 +108,7 @@ fn fig9_run(w: MrpWeights) -> Vec<(u32, u32)> {
                 comms: Default::default(),
                 fleet: None,
                 priorities: None,
+                endurance: None,
                 grid,
                 r_sensor: 0.5,
                 sensing: Default::default(),
@@ -129,7 +131,7 @@ fn fig9_run(w: MrpWeights) -> Vec<(u32, u32)> {
                 a.receive(PeerUpdate::clone(u));
             }
             let (u, c) = a.on_tick(&tick);
-            out.push(u);
+            out.extend(u);
             cmds.push(c.command);
         }
         world.step(&cmds);
@@ -188,6 +190,7 @@ fn targets_with_a_silent_peer(suspect_after: u32) -> Vec<u32> {
         trial: 0,
         fleet: None,
         priorities: None,
+        endurance: None,
     });
     (0..40)
         .map(|t| {
@@ -211,6 +214,7 @@ fn targets_with_a_silent_peer(suspect_after: u32) -> Vec<u32> {
                 seen: vec![0],
                 passed: vec![],
                 last: false,
+                energy: None,
             };
             grid.cell_at(a.on_tick(&tick).1.command.target)
         })

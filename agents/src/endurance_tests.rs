@@ -1,0 +1,100 @@
+use super::*;
+
+fn tank() -> EnergySpec {
+    EnergySpec {
+        capacity: 100.0,
+        per_tick: 1.0,
+        reserve: 5.0,
+    }
+}
+
+/// Three UAVs at speed 1, the last a spare, one base at the origin.
+fn cfg() -> EnduranceConfig {
+    EnduranceConfig {
+        tanks: vec![tank(); 3],
+        speeds: vec![1.0; 3],
+        bases: vec![Point::new(0.0, 0.0)],
+        airborne: 2,
+        transit: 20.0,
+        hush: 0,
+        delay: 0,
+    }
+}
+
+fn obs(energy: f64, landed: Option<u32>, ground: Vec<(UavId, f64)>) -> EnergyObs {
+    EnergyObs {
+        energy,
+        landed,
+        free: vec![1],
+        ground,
+    }
+}
+
+fn at(x: f64) -> Pose {
+    Pose {
+        pos: Point::new(x, 0.0),
+        heading: 0.0,
+    }
+}
+
+/// 10 away, 100 − 1 − 11 = 88 ≥ 5 keeps flying at 17; at 16 it leaves:
+/// after one more step it could not fly the 11 ticks home and keep 5.
+#[test]
+fn a_uav_leaves_when_one_more_step_would_eat_into_the_reserve() {
+    assert!(!must_leave(&tank(), 17.0, 10.0, 1.0));
+    assert!(must_leave(&tank(), 16.9, 10.0, 1.0));
+    let mut e = Endurance::new(cfg(), 0);
+    let d = e.decide(50, &obs(17.0, None, vec![]), at(10.0), &[]);
+    assert_eq!((d.land_at, d.speak), (None, true));
+    let d = e.decide(51, &obs(16.0, None, vec![]), at(10.0), &[]);
+    assert_eq!((d.land_at, d.speak), (Some(Point::new(0.0, 0.0)), false));
+    assert_eq!(e.phase(), Phase::Leaving(0));
+}
+
+/// The spare launches when a peer will have to leave before the spare
+/// could reach it, not before; only full, and the lower id first.
+#[test]
+fn a_spare_launches_ahead_of_the_uav_it_relieves() {
+    let mut e = Endurance::new(cfg(), 2);
+    assert_eq!(e.spares().collect::<Vec<_>>(), vec![2]);
+    let peers = [(0, at(20.0)), (1, at(5.0))];
+    // UAV 0 relaunched at 50 stays long; UAV 1 launched at 0: at 60 it
+    // has 40, must leave at 5 away when 40 − k − 1 − 6 < 5: in 28 ticks;
+    // the spare needs 5 to reach it.
+    e.launched(0, 50);
+    let ground = vec![(2, 100.0)];
+    let d = e.decide(60, &obs(100.0, Some(0), ground.clone()), at(0.0), &peers);
+    assert!(!d.speak);
+    let d = e.decide(84, &obs(100.0, Some(0), ground.clone()), at(0.0), &peers);
+    assert!(d.speak && d.land_at.is_none(), "{d:?}");
+    // Not full: it waits.
+    let mut e = Endurance::new(cfg(), 2);
+    e.launched(0, 50);
+    let d = e.decide(84, &obs(99.0, Some(0), vec![(2, 99.0)]), at(0.0), &peers);
+    assert!(!d.speak);
+    // A lower id full on the ground takes the one launch needed.
+    let mut c = cfg();
+    c.tanks.push(tank());
+    c.speeds.push(1.0);
+    let mut e = Endurance::new(c, 3);
+    e.launched(0, 50);
+    let ground = vec![(2, 100.0), (3, 100.0)];
+    let d = e.decide(84, &obs(100.0, Some(0), ground), at(0.0), &peers);
+    assert!(!d.speak);
+}
+
+/// A landed UAV relaunched at `t0` is known to peers by its launch tick:
+/// forgotten when declared, so it counts as staying until heard again.
+#[test]
+fn a_peer_heard_again_is_known_by_its_launch() {
+    let mut e = Endurance::new(cfg(), 2);
+    let peers = [(0, at(20.0)), (1, at(5.0))];
+    e.launched(0, 50);
+    e.launched(1, 80);
+    let ground = vec![(2, 100.0)];
+    let d = e.decide(84, &obs(100.0, Some(0), ground.clone()), at(0.0), &peers);
+    assert!(!d.speak, "1 launched at 80 is nearly full");
+    e.gone(1);
+    let d = e.decide(84, &obs(100.0, Some(0), ground), at(0.0), &peers[..1]);
+    assert!(d.speak, "one of two airborne is missing");
+}

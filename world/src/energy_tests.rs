@@ -1,0 +1,179 @@
+use super::*;
+use crate::age_map::AgeMap;
+use crate::geometry::Pose;
+use crate::messages::Command;
+use crate::motion::MotionSpec;
+use crate::sensor::SensingRule;
+use crate::world::{World, WorldConfig};
+
+fn tank(capacity: f64) -> EnergySpec {
+    EnergySpec {
+        capacity,
+        per_tick: 1.0,
+        reserve: 0.0,
+    }
+}
+
+fn base(x: f64, slots: u32, recharge: Tick) -> BaseSpec {
+    BaseSpec {
+        at: vec![x, 0.5],
+        slots,
+        recharge,
+    }
+}
+
+/// A 10 × 1 row of unit cells, one cell per tick, UAVs starting at the
+/// cells `at`, the last `spares` on the ground.
+fn world(at: &[u32], capacity: f64, bases: Vec<BaseSpec>, spares: u32) -> World {
+    let grid = Grid::new(10, 1, 1.0);
+    let cfg = WorldConfig {
+        grid,
+        r_sensor: 0.5,
+        speed: 1.0,
+        sensing: SensingRule::Tick,
+        motion: MotionSpec::Kinematic,
+        ticks: 1000,
+        fleet: vec![],
+        priorities: None,
+        energy: Some(EnergyConfig {
+            uavs: vec![tank(capacity); at.len()],
+            bases,
+            spares,
+        }),
+    };
+    let starts: Vec<Pose> = at
+        .iter()
+        .map(|&c| Pose {
+            pos: grid.centre(c),
+            heading: 0.0,
+        })
+        .collect();
+    World::new(cfg, &starts, AgeMap::for_grid(&grid))
+}
+
+fn go(w: &mut World, uav: u32, x: f64, land: bool) -> Command {
+    Command {
+        t: w.now(),
+        uav,
+        target: Point::new(x, 0.5),
+        plan_hash: 0,
+        land,
+    }
+}
+
+/// Hovering uses a tick's energy each tick: a 5-tick tank runs dry on
+/// the fifth, the UAV is out of the run and the energy-out is recorded
+/// once, with the tick it ran dry.
+#[test]
+fn a_uav_that_runs_dry_in_the_air_is_an_energy_out() {
+    let mut w = world(&[3], 5.0, vec![base(0.5, 1, 10)], 0);
+    for k in 0..4 {
+        let c = go(&mut w, 0, 3.5, false);
+        w.step(&[c]);
+        assert_eq!(w.power().unwrap().energy(0), 4.0 - k as f64);
+        assert!(w.is_alive(0));
+    }
+    let c = go(&mut w, 0, 3.5, false);
+    w.step(&[c]);
+    assert!(!w.is_alive(0));
+    assert_eq!(w.take_energy_outs(), vec![0]);
+    assert_eq!(w.take_energy_outs(), Vec::<u32>::new());
+    assert_eq!(w.endurance().unwrap().energy_outs, vec![(0, 5)]);
+}
+
+/// A UAV that commands a base with `land` lands when it reaches it,
+/// charges `capacity / recharge` a tick seeing nothing, and takes off
+/// from the base when it commands anything else.
+#[test]
+fn landing_charges_and_take_off_leaves_from_the_base() {
+    let mut w = world(&[3], 10.0, vec![base(0.5, 1, 20)], 0);
+    for _ in 0..3 {
+        let c = go(&mut w, 0, 0.5, true);
+        w.step(&[c]);
+    }
+    let p = w.power().unwrap();
+    assert_eq!(p.landed(0), Some(0));
+    assert_eq!(p.energy(0), 7.0);
+    assert_eq!(p.observe(0).free, vec![0]);
+    for _ in 0..4 {
+        let c = go(&mut w, 0, 0.5, true);
+        w.step(&[c]);
+        assert!(w.tick_message(0).seen.is_empty());
+    }
+    // 4 ticks at 10 / 20 a tick.
+    assert_eq!(w.power().unwrap().energy(0), 9.0);
+    let c = go(&mut w, 0, 9.5, false);
+    w.step(&[c]);
+    let p = w.power().unwrap();
+    assert_eq!(p.landed(0), None);
+    assert_eq!(p.energy(0), 8.0);
+    assert_eq!(w.pose(0).pos, Point::new(1.5, 0.5));
+    let rec = w.endurance().unwrap();
+    assert_eq!(rec.landings, vec![1]);
+    assert_eq!(rec.airborne, vec![4]);
+}
+
+/// A base holds `slots` UAVs: a second one asking to land at a full base
+/// keeps flying (and using energy) until a slot is free.
+#[test]
+fn a_full_base_leaves_the_next_uav_in_the_air() {
+    let mut w = world(&[0, 1], 50.0, vec![base(0.5, 1, 10)], 0);
+    for _ in 0..2 {
+        let a = go(&mut w, 0, 0.5, true);
+        let b = go(&mut w, 1, 0.5, true);
+        w.step(&[a, b]);
+    }
+    let p = w.power().unwrap();
+    assert_eq!((p.landed(0), p.landed(1)), (Some(0), None));
+    let e = p.energy(1);
+    let a = go(&mut w, 0, 5.5, false);
+    let b = go(&mut w, 1, 0.5, true);
+    w.step(&[a, b]);
+    let p = w.power().unwrap();
+    assert_eq!((p.landed(0), p.landed(1)), (None, Some(0)));
+    assert_eq!(p.energy(1), e - 1.0);
+}
+
+/// Spares start on the ground at the bases (slots filled in base order),
+/// full, and their start cells are not seen at tick 0.
+#[test]
+fn spares_start_landed_and_see_nothing() {
+    let w = world(&[2, 5, 7], 10.0, vec![base(0.5, 1, 10), base(9.5, 2, 10)], 2);
+    let p = w.power().unwrap();
+    assert_eq!((p.landed(0), p.landed(1), p.landed(2)), (None, Some(0), Some(1)));
+    assert_eq!(w.pose(1).pos, Point::new(0.5, 0.5));
+    assert_eq!(w.pose(2).pos, Point::new(9.5, 0.5));
+    assert!(w.tick_message(1).seen.is_empty());
+    assert_eq!(w.tick_message(0).seen, vec![2]);
+    assert_eq!(w.truth().last_seen(5), w.truth().last_seen(4));
+    assert_eq!(p.observe(0).free, vec![0, 1]);
+}
+
+#[test]
+fn every_field_is_checked() {
+    let bad = |s: EnergySpec| s.check().unwrap_err().field;
+    assert_eq!(bad(tank(-1.0)), "capacity");
+    assert_eq!(bad(EnergySpec { per_tick: 0.0, ..tank(5.0) }), "per_tick");
+    assert_eq!(bad(EnergySpec { per_tick: 6.0, ..tank(5.0) }), "per_tick");
+    assert_eq!(bad(EnergySpec { reserve: 5.0, ..tank(5.0) }), "reserve");
+    assert_eq!(bad(EnergySpec { reserve: -0.1, ..tank(5.0) }), "reserve");
+    assert!(tank(5.0).check().is_ok());
+    let grid = Grid::new(10, 1, 1.0);
+    let e = base(10.5, 1, 5).check(&grid).unwrap_err();
+    assert_eq!((e.field.as_str(), e.value.as_str()), ("at", "10.5"));
+    assert_eq!(base(1.0, 0, 5).check(&grid).unwrap_err().field, "slots");
+    assert_eq!(base(1.0, 1, 0).check(&grid).unwrap_err().field, "recharge");
+    let three = BaseSpec { at: vec![1.0, 0.5, 2.0], ..base(1.0, 1, 5) };
+    assert_eq!(three.check(&grid).unwrap_err().field, "at");
+    assert!(base(10.0, 1, 5).check(&grid).is_ok());
+    let cfg = |bases: Vec<BaseSpec>, spares| EnergyConfig {
+        uavs: vec![tank(5.0); 4],
+        bases,
+        spares,
+    };
+    assert_eq!(cfg(vec![], 0).check().unwrap_err().field, "bases");
+    assert_eq!(cfg(vec![base(1.0, 3, 5)], 4).check().unwrap_err().field, "uav.spares");
+    let e = cfg(vec![base(1.0, 1, 5)], 2).check().unwrap_err();
+    assert!(e.allowed.contains("1 slots"), "{e}");
+    assert!(cfg(vec![base(1.0, 3, 5)], 3).check().is_ok());
+}
