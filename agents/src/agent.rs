@@ -323,12 +323,20 @@ impl Agent {
                 land,
             },
             report: Report {
-                sent: if speak { self.roster.saturating_sub(1) as u32 } else { 0 },
+                sent: if speak {
+                    self.roster.saturating_sub(1) as u32
+                } else {
+                    0
+                },
                 delivered: judged.delivered,
                 lost: judged.lost,
                 declared: changes.declared.clone(),
                 rejoined: changes.rejoined.clone(),
-                bytes: if speak { encoded_len(&update) as u32 } else { 0 },
+                bytes: if speak {
+                    encoded_len(&update) as u32
+                } else {
+                    0
+                },
             },
         };
         (speak.then_some(update), answer)

@@ -140,7 +140,10 @@ impl Endurance {
         } else {
             Phase::Landed
         };
-        let tank = cfg.tanks.iter().map(|t| (t.capacity - t.reserve) / t.per_tick);
+        let tank = cfg
+            .tanks
+            .iter()
+            .map(|t| (t.capacity - t.reserve) / t.per_tick);
         let tank = tank.fold(f64::INFINITY, f64::min);
         let spacing = ((tank - cfg.transit).max(1.0) / cfg.airborne.max(1) as f64).floor() as Tick;
         Self {
@@ -213,7 +216,13 @@ impl Endurance {
     /// Decides tick `now` from the own tank `obs` and pose, and the peers
     /// that spoke at the latest tick it can have heard, with their poses
     /// then (`speaking`, sorted).
-    pub fn decide(&mut self, now: Tick, obs: &EnergyObs, pose: Pose, speaking: &[(UavId, Pose)]) -> Decision {
+    pub fn decide(
+        &mut self,
+        now: Tick,
+        obs: &EnergyObs,
+        pose: Pose,
+        speaking: &[(UavId, Pose)],
+    ) -> Decision {
         let me = self.me as usize;
         let tank = self.cfg.tanks[me];
         let speed = self.cfg.speeds[me];
@@ -236,7 +245,8 @@ impl Endurance {
         if let Some(b) = obs.landed {
             self.phase = Phase::Landed;
             let go = obs.energy >= tank.capacity
-                && ((rotating && relief == Some(self.me)) || self.fills_hole(now, b, obs, speaking));
+                && ((rotating && relief == Some(self.me))
+                    || self.fills_hole(now, b, obs, speaking));
             if go {
                 self.phase = Phase::Patrol;
                 self.launched[me] = Some(now);
@@ -244,7 +254,10 @@ impl Endurance {
                 self.quiet_until = now + self.cfg.hush;
                 // Toward the UAV it relieves: the one that leaves now.
                 self.relieving = self.lowest(now, speaking, false).map(|u| {
-                    speaking.iter().find(|p| p.0 == u).map_or(pose.pos, |p| p.1.pos)
+                    speaking
+                        .iter()
+                        .find(|p| p.0 == u)
+                        .map_or(pose.pos, |p| p.1.pos)
                 });
                 return self.flying();
             }
@@ -335,7 +348,11 @@ impl Endurance {
         if now < 1 + self.cfg.delay {
             return false;
         }
-        let rising = self.rising.iter().filter(|r| !peers.iter().any(|p| p.0 == r.0)).count();
+        let rising = self
+            .rising
+            .iter()
+            .filter(|r| !peers.iter().any(|p| p.0 == r.0))
+            .count();
         let needed = self.cfg.airborne.saturating_sub(staying + rising);
         let rank = obs
             .ground

@@ -340,7 +340,9 @@ impl Power {
         let base = land_at.and_then(|p| {
             (0..self.bases.len()).find(|&b| {
                 let at = self.bases[b].pos();
-                at.dist(p) <= 1e-9 && passes(path, at, reach) && self.occupied[b] < self.bases[b].slots
+                at.dist(p) <= 1e-9
+                    && passes(path, at, reach)
+                    && self.occupied[b] < self.bases[b].slots
             })
         });
         if let Some(b) = base {

@@ -138,9 +138,17 @@ fn a_full_base_leaves_the_next_uav_in_the_air() {
 /// full, and their start cells are not seen at tick 0.
 #[test]
 fn spares_start_landed_and_see_nothing() {
-    let w = world(&[2, 5, 7], 10.0, vec![base(0.5, 1, 10), base(9.5, 2, 10)], 2);
+    let w = world(
+        &[2, 5, 7],
+        10.0,
+        vec![base(0.5, 1, 10), base(9.5, 2, 10)],
+        2,
+    );
     let p = w.power().unwrap();
-    assert_eq!((p.landed(0), p.landed(1), p.landed(2)), (None, Some(0), Some(1)));
+    assert_eq!(
+        (p.landed(0), p.landed(1), p.landed(2)),
+        (None, Some(0), Some(1))
+    );
     assert_eq!(w.pose(1).pos, Point::new(0.5, 0.5));
     assert_eq!(w.pose(2).pos, Point::new(9.5, 0.5));
     assert!(w.tick_message(1).seen.is_empty());
@@ -153,17 +161,44 @@ fn spares_start_landed_and_see_nothing() {
 fn every_field_is_checked() {
     let bad = |s: EnergySpec| s.check().unwrap_err().field;
     assert_eq!(bad(tank(-1.0)), "capacity");
-    assert_eq!(bad(EnergySpec { per_tick: 0.0, ..tank(5.0) }), "per_tick");
-    assert_eq!(bad(EnergySpec { per_tick: 6.0, ..tank(5.0) }), "per_tick");
-    assert_eq!(bad(EnergySpec { reserve: 5.0, ..tank(5.0) }), "reserve");
-    assert_eq!(bad(EnergySpec { reserve: -0.1, ..tank(5.0) }), "reserve");
+    assert_eq!(
+        bad(EnergySpec {
+            per_tick: 0.0,
+            ..tank(5.0)
+        }),
+        "per_tick"
+    );
+    assert_eq!(
+        bad(EnergySpec {
+            per_tick: 6.0,
+            ..tank(5.0)
+        }),
+        "per_tick"
+    );
+    assert_eq!(
+        bad(EnergySpec {
+            reserve: 5.0,
+            ..tank(5.0)
+        }),
+        "reserve"
+    );
+    assert_eq!(
+        bad(EnergySpec {
+            reserve: -0.1,
+            ..tank(5.0)
+        }),
+        "reserve"
+    );
     assert!(tank(5.0).check().is_ok());
     let grid = Grid::new(10, 1, 1.0);
     let e = base(10.5, 1, 5).check(&grid).unwrap_err();
     assert_eq!((e.field.as_str(), e.value.as_str()), ("at", "10.5"));
     assert_eq!(base(1.0, 0, 5).check(&grid).unwrap_err().field, "slots");
     assert_eq!(base(1.0, 1, 0).check(&grid).unwrap_err().field, "recharge");
-    let three = BaseSpec { at: vec![1.0, 0.5, 2.0], ..base(1.0, 1, 5) };
+    let three = BaseSpec {
+        at: vec![1.0, 0.5, 2.0],
+        ..base(1.0, 1, 5)
+    };
     assert_eq!(three.check(&grid).unwrap_err().field, "at");
     assert!(base(10.0, 1, 5).check(&grid).is_ok());
     let cfg = |bases: Vec<BaseSpec>, spares| EnergyConfig {
@@ -172,7 +207,10 @@ fn every_field_is_checked() {
         spares,
     };
     assert_eq!(cfg(vec![], 0).check().unwrap_err().field, "bases");
-    assert_eq!(cfg(vec![base(1.0, 3, 5)], 4).check().unwrap_err().field, "uav.spares");
+    assert_eq!(
+        cfg(vec![base(1.0, 3, 5)], 4).check().unwrap_err().field,
+        "uav.spares"
+    );
     let e = cfg(vec![base(1.0, 1, 5)], 2).check().unwrap_err();
     assert!(e.allowed.contains("1 slots"), "{e}");
     assert!(cfg(vec![base(1.0, 3, 5)], 3).check().is_ok());

@@ -334,13 +334,15 @@ impl Referee {
         for &u in &missing {
             self.declared[u as usize] = Some(now);
             let out = self.energy_outs.iter().find(|o| o.0 == u);
-            let planned = self.plan.of(u).filter(|s| s.tick <= now).or(out.map(|&(uav, tick)| {
-                FailureSpec {
+            let planned = self
+                .plan
+                .of(u)
+                .filter(|s| s.tick <= now)
+                .or(out.map(|&(uav, tick)| FailureSpec {
                     uav,
                     tick,
                     kind: FailureKind::EnergyOut,
-                }
-            }));
+                }));
             ev.failures.push(FailureRecord {
                 uav: u,
                 kind: planned.map(|s| s.kind),

@@ -332,7 +332,13 @@ impl World {
                 let pos = w.base_pos(b);
                 let heading = v.motion.pose().heading;
                 v.motion = motion.build(Pose { pos, heading }, speed);
-                v.sensor = Sensor::new(self.cfg.sensing, &self.cfg.grid, speed, self.cfg.r_sensor, pos);
+                v.sensor = Sensor::new(
+                    self.cfg.sensing,
+                    &self.cfg.grid,
+                    speed,
+                    self.cfg.r_sensor,
+                    pos,
+                );
             }
             self.scratch.clear();
             v.motion.advance(v.target, &mut self.scratch);

@@ -132,13 +132,20 @@ impl TrialSetup {
     fn endurance(&self) -> Option<surveil_agents::endurance::EnduranceConfig> {
         let e = self.world.energy.as_ref()?;
         let grid = &self.world.grid;
-        let corners = [(0.0, 0.0), (grid.width(), 0.0), (0.0, grid.height()), (grid.width(), grid.height())];
+        let corners = [
+            (0.0, 0.0),
+            (grid.width(), 0.0),
+            (0.0, grid.height()),
+            (grid.width(), grid.height()),
+        ];
         let far = e
             .bases
             .iter()
             .flat_map(|b| corners.map(|(x, y)| b.pos().dist(surveil_world::Point::new(x, y))))
             .fold(0.0, f64::max);
-        let slowest = (0..self.uavs()).map(|i| self.world.vehicle(i).0).fold(f64::INFINITY, f64::min);
+        let slowest = (0..self.uavs())
+            .map(|i| self.world.vehicle(i).0)
+            .fold(f64::INFINITY, f64::min);
         Some(surveil_agents::endurance::EnduranceConfig {
             transit: (far / slowest).ceil(),
             hush: (self.comms.suspect_after as surveil_world::Tick - 1).max(0),

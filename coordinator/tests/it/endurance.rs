@@ -4,11 +4,11 @@
 //! the same outcome (summary included).
 
 use crate::common::*;
-use surveil_coordinator::run::{RunMode, inline, run_trial};
+use surveil_coordinator::runtime::{RunMode, inline, run_trial};
 
 /// 12 × 12 cells, 4 UAVs (one a spare) whose tanks last 150 ticks and
 /// fill in 40 at one base in the middle with 2 slots; `policy` TOML.
-fn endurance(policy: &str, ticks: i64) -> surveil_coordinator::run::TrialSetup {
+fn endurance(policy: &str, ticks: i64) -> surveil_coordinator::runtime::TrialSetup {
     let extra = format!(
         "spares = 1\n[uav.energy]\ncapacity = 150.0\nper_tick = 1.0\nreserve = 4.0\n[[bases]]\nat = [0.5, 0.5]\nslots = 2\nrecharge = 40\n[policy]\n{policy}\n"
     );
@@ -21,9 +21,16 @@ fn endurance(policy: &str, ticks: i64) -> surveil_coordinator::run::TrialSetup {
 /// 150.)
 #[test]
 fn no_uav_runs_out_of_energy_and_every_one_recharges() {
-    for policy in ["policy = \"sd\"", "policy = \"cyclic\"", "policy = \"target\""] {
+    for policy in [
+        "policy = \"sd\"",
+        "policy = \"cyclic\"",
+        "policy = \"target\"",
+    ] {
         let o = inline::run_trial(&endurance(policy, 1500));
-        let e = o.endurance.as_ref().expect("an energy model records endurance");
+        let e = o
+            .endurance
+            .as_ref()
+            .expect("an energy model records endurance");
         assert_eq!(e.energy_outs, vec![], "{policy}: energy-outs");
         for (u, &l) in e.landings.iter().enumerate() {
             assert!(l >= 2, "{policy}: uav {u} landed {l} times: {e:?}");
@@ -32,7 +39,10 @@ fn no_uav_runs_out_of_energy_and_every_one_recharges() {
         assert_eq!(kinds, vec![], "{policy}");
         // Airborne at most the tank's share of a cycle, and the spare flew.
         for (u, &a) in e.airborne.iter().enumerate() {
-            assert!(a > 0 && a <= 1500 * 150 / (150 + 40) + 150, "{policy}: uav {u} {a}");
+            assert!(
+                a > 0 && a <= 1500 * 150 / (150 + 40) + 150,
+                "{policy}: uav {u} {a}"
+            );
         }
     }
 }
@@ -44,13 +54,19 @@ fn endurance_is_identical_in_every_mode() {
     let s = endurance("policy = \"sd\"", 400);
     let a = inline::run_trial(&s);
     assert!(a.endurance.as_ref().unwrap().landings.iter().sum::<u32>() > 0);
-    let key = |o: &surveil_coordinator::run::TrialOutcome| {
-        format!("{}{}", deterministic(o), serde_json::to_string(&o.endurance).unwrap())
+    let key = |o: &surveil_coordinator::runtime::TrialOutcome| {
+        format!(
+            "{}{}",
+            deterministic(o),
+            serde_json::to_string(&o.endurance).unwrap()
+        )
     };
     let b = run_trial(RunMode::Threads, &s).unwrap();
     assert_eq!(key(&a), key(&b), "threads");
     let mut p = s.clone();
     p.deadline_ms = 5000;
-    let c = surveil_coordinator::run::processes::run_trial(&p, &options(&test_prefix("endure"))).unwrap();
+    let c =
+        surveil_coordinator::runtime::processes::run_trial(&p, &options(&test_prefix("endure")))
+            .unwrap();
     assert_eq!(key(&a), key(&c), "processes");
 }
