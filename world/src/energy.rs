@@ -231,6 +231,17 @@ pub struct EnduranceRecord {
     pub energy_outs: Vec<(UavId, Tick)>,
 }
 
+/// How one airborne tick ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flight {
+    /// Still in the air.
+    Flying,
+    /// Landed at this base.
+    Landed(u32),
+    /// The tank ran dry in the air.
+    EnergyOut,
+}
+
 /// The tanks and bases of a run.
 #[derive(Clone, Debug)]
 pub struct Power {
@@ -324,8 +335,7 @@ impl Power {
     /// One airborne tick of `uav` along `path` (tick `next` begins): uses
     /// its energy, and lands it when `land_at` (the commanded target, with
     /// `land` set) is a base with a free slot that the path passes within
-    /// `reach` of. Returns the landing base, or `Err(())` for an
-    /// energy-out (the tank ran dry in the air).
+    /// `reach` of.
     pub fn fly(
         &mut self,
         uav: UavId,
@@ -333,7 +343,7 @@ impl Power {
         land_at: Option<Point>,
         reach: f64,
         next: Tick,
-    ) -> Result<Option<u32>, ()> {
+    ) -> Flight {
         let t = &mut self.tanks[uav as usize];
         t.energy -= t.spec.per_tick;
         t.airborne += 1;
@@ -351,15 +361,15 @@ impl Power {
             t.landed = Some(b as u32);
             t.landings += 1;
             self.occupied[b] += 1;
-            return Ok(Some(b as u32));
+            return Flight::Landed(b as u32);
         }
         if t.energy <= 0.0 {
             t.energy = 0.0;
             self.energy_outs.push((uav, next));
             self.fresh_outs.push(uav);
-            return Err(());
+            return Flight::EnergyOut;
         }
-        Ok(None)
+        Flight::Flying
     }
 
     /// The energy-outs since the last call, by id.

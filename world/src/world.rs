@@ -8,7 +8,7 @@
 //! true map, records the metrics and advances. The world never reads a clock and does no I/O.
 
 use crate::age_map::{AgeMap, Tick};
-use crate::energy::{EnduranceRecord, EnergyConfig, Power};
+use crate::energy::{EnduranceRecord, EnergyConfig, Flight, Power};
 use crate::geometry::{Point, Pose, TimedPoint};
 use crate::grid::Grid;
 use crate::messages::{Command, TickMsg, UavId};
@@ -347,15 +347,15 @@ impl World {
                 let land_at = v.land.then_some(v.target);
                 let reach = self.cfg.r_sensor;
                 match w.fly(i as UavId, &self.scratch, land_at, reach, next) {
-                    Err(()) => v.alive = false,
-                    Ok(Some(b)) => {
+                    Flight::EnergyOut => v.alive = false,
+                    Flight::Landed(b) => {
                         let pose = Pose {
                             pos: w.base_pos(b),
                             heading: v.motion.pose().heading,
                         };
                         v.motion = motion.build(pose, speed);
                     }
-                    Ok(None) => {}
+                    Flight::Flying => {}
                 }
             }
             if let Some(paths) = &mut self.paths {

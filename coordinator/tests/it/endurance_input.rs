@@ -76,13 +76,7 @@ pub fn cases(good: &str) -> Vec<(&'static str, String, Vec<&'static str>)> {
         ("no base", with(good, TANK, ""), vec!["`bases`", "none"]),
         (
             "spares beyond slots",
-            with(
-                good,
-                &format!("spares = 1\n{TANK}"),
-                &format!("{BASE}").replace("slots = 1", "slots = 1"),
-            )
-            .replace("count = 2", "count = 3")
-            .replace("spares = 1", "spares = 2"),
+            with(good, &format!("spares = 2\n{TANK}"), BASE).replace("count = 2", "count = 3"),
             vec!["uav.spares", "= 2", "1 slots"],
         ),
         (
