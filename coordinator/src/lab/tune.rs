@@ -409,6 +409,43 @@ mod tests {
         assert_eq!(one.evaluations, 4 * 4);
     }
 
+    /// The early stop runs fewer trials and changes nothing: the same
+    /// result as ISIS on the full objective of every candidate.
+    #[test]
+    fn early_stop_runs_fewer_trials_and_finds_the_same_weights() {
+        let cfg = IsisConfig {
+            population: 4,
+            generations: 4,
+            ..IsisConfig::default()
+        };
+        // Two parts, the second the first at twice its scale: the worst
+        // is the first's mean, known before the second part runs.
+        let parts = [
+            Part {
+                build: Box::new(build),
+                scale: 1.0,
+            },
+            Part {
+                build: Box::new(build),
+                scale: 2.0,
+            },
+        ];
+        let ran = AtomicU64::new(0);
+        let bounds = [(-30.0, 0.0)];
+        let stopped = tune_parts(&parts, 8, &bounds, None, &cfg, 9, &|_, _| {}, &ran);
+        let full = minimise(
+            |x, g| mean_worst_age(&build, x, g * 8..(g + 1) * 8),
+            &bounds,
+            None,
+            &cfg,
+            9,
+        );
+        assert_eq!(stopped.best, full.best);
+        assert_eq!(stopped.best_value, full.best_value);
+        let ran = ran.into_inner();
+        assert!(ran < 16 * stopped.evaluations as u64, "{ran} trials");
+    }
+
     #[test]
     fn generation_g_uses_trials_g_k_to_g_k_plus_k() {
         let x = [-8.0];
