@@ -14,4 +14,5 @@ pub mod serve;
 pub mod sweep;
 pub mod trace;
 pub mod tune;
+pub mod tune_family;
 pub mod weights;

@@ -210,6 +210,10 @@ pub struct Summary {
     /// (`Scenario::recharge_bound`), beside the usual one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub recharge_bound: Option<f64>,
+    /// The run is shorter than the bound its ratios are of
+    /// (`Scenario::shorter_than_bound`): they are not results.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub ratio_not_a_result: bool,
     pub variants: Vec<VariantSummary>,
 }
 
@@ -365,6 +369,7 @@ pub fn assemble(
         alive_uavs: alive_lower_bound.map(|_| sc.alive_uavs().len() as u32),
         cyclic_bound,
         recharge_bound: sc.recharge_bound(),
+        ratio_not_a_result: sc.shorter_than_bound(),
         variants: summaries,
     };
     let timing = (0..variants.len())
