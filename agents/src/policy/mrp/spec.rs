@@ -45,12 +45,16 @@ pub struct MrpWeights {
 }
 
 /// `policy = "mrp"` with no weights: this pair in scaled units
-/// ([`crate::scale`]), the robust pair found over a family of scenarios
-/// (the family, budget and figures in `experiments/README.md`, *MRP's
-/// default*; `experiments/mrp-family/`).
+/// ([`crate::scale`]): the mean of Table 1's per-UAV tunings for 3, 5
+/// and 10 UAVs converted to these units, checked over a family of
+/// scenarios (`experiments/mrp-family/`; figures in
+/// `experiments/README.md`, *MRP's default*). The family tune's own pair
+/// (`experiments/weights/mrp-family.toml`, reduced budget) does better
+/// there and is meant to replace it.
 pub const DEFAULT: MrpWeights = MrpWeights { w0: -0.6, w1: 0.7 };
 
-/// The spread that goes with [`DEFAULT`] (found with it).
+/// The spread that goes with [`DEFAULT`] (a first guess checked on Table
+/// 1's 5 UAVs: 0.3, 0.5 and 0.8 within 3 % of each other).
 pub const DEFAULT_SPREAD: Spread = Spread { w0: 0.5, w1: 0.5 };
 
 /// How far UAVs' weights spread around the pair (module doc, *Spread*):
