@@ -14,6 +14,8 @@
 mod common;
 mod detection;
 mod determinism;
+mod endurance;
+mod endurance_input;
 mod every_nan;
 mod fleet_priorities;
 mod modes;
