@@ -16,7 +16,10 @@
 //! **Digest.** An update lists only the exceptions: members whose
 //! freshness is older than `t − 1 − delay` or whose records of the last
 //! `window` ticks (up to their freshness) the sender lacks, with a bit
-//! mask of those. On perfect links it is empty but for failed members.
+//! mask of those, and the hops their news took. On perfect links it is
+//! empty but for failed members, and those leave it `2 · suspect_max +
+//! (roster − 1)(1 + delay)` ticks after their last update (never where
+//! the channel can cut the swarm apart: see [`Forget`]).
 //!
 //! **Relaying.** A peer that hears a digest sends, in its next update,
 //! the records it holds that the digest says are missing: the masked
@@ -36,11 +39,16 @@
 //! they are missing within the window). Records are kept only when the
 //! links can lose something and relaying is on.
 
+mod forget;
+mod wanted;
+
+use forget::Forget;
 use surveil_world::comms::{CommsSpec, Detector};
 use surveil_world::grid::CellId;
 use surveil_world::messages::{Gossip as GossipMsg, PeerUpdate, Record, Stale, UavId};
 use surveil_world::rng::hash_key;
 use surveil_world::{Pose, Tick};
+use wanted::Wanted;
 
 /// About how many peers relay one missing record at a tick: 4, every
 /// peer in a swarm of up to five (where every copy counts), a fraction
@@ -109,19 +117,35 @@ pub struct Gossip {
     digests: bool,
     /// Records are kept, asked for and answered.
     relay: bool,
+    /// Where the channel cannot cut the swarm apart, the ages past which
+    /// a member left out of a digest is no longer taken as vouched for,
+    /// and past which the agent leaves it out of its own ([`Forget`]).
+    forget: Option<Forget>,
     fresh: Vec<Tick>,
+    /// `hops[x]`: radio hops the news of `fresh[x]` travelled, the fewest
+    /// among equally fresh news (1: heard from `x` itself). Before any
+    /// news, `roster − 1`: a member not heard yet may be at the far end of
+    /// a chain through every other.
+    hops: Vec<u8>,
     /// `held[x]`: the records of `x` kept, slot `t mod len` for tick `t`.
     held: Vec<Ring>,
-    /// `(origin, tick)` of records asked for by the digests heard now.
-    wanted: Vec<(UavId, Tick)>,
+    /// Records asked for by the digests heard now: per origin, bit `k`
+    /// for tick `base + k` (`base`: 64 before the due tick of the first
+    /// digest heard, so one tick's digests fit), and the asks outside
+    /// those ticks (updates heard late), as `(origin, tick)`.
+    wanted: Wanted,
     /// Per member, for the digests of one tick of sending: how many heard
-    /// updates listed it, and the best freshness they gave.
-    listed: Vec<(u32, Tick)>,
+    /// updates listed it, and the best news they gave (tick, hops).
+    listed: Vec<(u32, Tick, u8)>,
 }
 
 impl Gossip {
     /// UAV `me` in a roster of `roster` with links `comms`. Everyone
-    /// starts as if heard at tick 0 (an update of tick `−1 − delay`).
+    /// starts as if heard at tick 0 (an update of tick `−1 − delay`), as
+    /// far as a member can be (`roster − 1` hops), so that a live member
+    /// at the end of a long chain is not declared before its first news
+    /// can arrive, and one that never sends at all is declared
+    /// `(roster − 2)(1 + delay)` ticks after one heard from the start.
     pub fn new(me: UavId, roster: usize, comms: &CommsSpec) -> Self {
         let relay = comms.relay && !comms.is_lossless();
         let delay = comms.delay as Tick;
@@ -133,10 +157,12 @@ impl Gossip {
             window,
             digests: relay || comms.detector == Detector::Gossip,
             relay,
+            forget: Forget::of(comms, roster),
             fresh: vec![-1 - delay; roster],
+            hops: vec![roster.saturating_sub(1).clamp(1, u8::MAX as usize) as u8; roster],
             held: vec![Ring::new(ring); if relay { roster } else { 0 }],
-            wanted: vec![],
-            listed: vec![(0, Tick::MIN); roster],
+            wanted: Wanted::new(if relay { roster } else { 0 }),
+            listed: vec![(0, Tick::MIN, u8::MAX); roster],
         }
     }
 
@@ -150,6 +176,28 @@ impl Gossip {
     /// The freshest tick each roster member is known to have sent.
     pub fn fresh(&self) -> &[Tick] {
         &self.fresh
+    }
+
+    /// The hops the news of each member's freshest tick travelled.
+    pub fn hops(&self) -> &[u8] {
+        &self.hops
+    }
+
+    /// News that `x` sent at `t`, over `hops` hops: fresher news wins, and
+    /// of equally fresh news the shorter path. Nothing is sent before tick
+    /// 0: a digest's vouching for the start (`t < 0`) is no news.
+    fn news(&mut self, x: usize, t: Tick, hops: u8) {
+        let (Some(f), Some(h)) = (self.fresh.get_mut(x), self.hops.get_mut(x)) else {
+            return;
+        };
+        if t < 0 {
+            return;
+        }
+        if t > *f {
+            (*f, *h) = (t, hops);
+        } else if t == *f {
+            *h = (*h).min(hops);
+        }
     }
 
     /// Merges the updates heard at `now` (in `(t, sender)` order, as the
@@ -170,8 +218,13 @@ impl Gossip {
         for u in updates {
             for r in &u.gossip.records {
                 let t = u.t - r.back as Tick;
-                if let Some(f) = self.fresh.get_mut(r.origin as usize) {
-                    *f = (*f).max(t);
+                // The carrier's digest, merged above, vouched at least
+                // this fresh (it holds the record) and over the hops the
+                // news really took; a record is never fresher, and does
+                // not shorten the path (it travelled behind the news).
+                let o = r.origin as usize;
+                if self.fresh.get(o).is_some_and(|&f| t > f) {
+                    self.news(o, t, 2);
                 }
                 self.keep(r.origin, t, r.pose, &r.seen, &r.passed);
                 record(r.origin, t, r);
@@ -186,9 +239,7 @@ impl Gossip {
         let vouched = s - 1 - self.delay;
         let m = self.fresh.len();
         for u in batch {
-            if let Some(f) = self.fresh.get_mut(u.from as usize) {
-                *f = (*f).max(u.t);
-            }
+            self.news(u.from as usize, u.t, 1);
             self.keep(u.from, u.t, u.pose, &u.seen, &u.passed);
             if !self.digests {
                 continue;
@@ -201,8 +252,11 @@ impl Gossip {
                 let Some(l) = self.listed.get_mut(e.uav as usize) else {
                     continue;
                 };
-                let known = vouched - e.age as Tick;
-                *l = (l.0 + 1, l.1.max(known));
+                let known = (vouched - e.age as Tick, e.hops.saturating_add(1));
+                *l = (l.0 + 1, l.1, l.2);
+                if known.0 > l.1 || (known.0 == l.1 && known.1 < l.2) {
+                    (l.1, l.2) = known;
+                }
                 if self.relay && e.uav != u.from {
                     self.ask(e, u.t);
                 }
@@ -212,29 +266,40 @@ impl Gossip {
             return;
         }
         for x in 0..m {
-            let (count, best) = std::mem::replace(&mut self.listed[x], (0, Tick::MIN));
+            let (count, best, hops) =
+                std::mem::replace(&mut self.listed[x], (0, Tick::MIN, u8::MAX));
             if x == self.me as usize {
                 continue;
             }
+            // A voucher heard `x` itself: two hops from here; a member
+            // long forgotten here is left out for that reason too.
             let vouchers = batch.len() as u32 - count;
-            let known = if vouchers > 0 { vouched } else { best };
-            self.fresh[x] = self.fresh[x].max(known);
+            let trusted = self
+                .forget
+                .is_none_or(|f| vouched - self.fresh[x] <= f.trust);
+            if vouchers > 0 && trusted {
+                self.news(x, vouched, 2);
+            } else if best > Tick::MIN {
+                self.news(x, best, hops);
+            }
         }
     }
 
-    /// The records a digest entry of an update sent at `s` asks for.
+    /// The records a digest entry of an update sent at `s` asks for: the
+    /// ticks its mask says are missing, and those after its freshness up
+    /// to the one after its due tick.
     fn ask(&mut self, e: &Stale, s: Tick) {
         let due = s - 1 - self.delay;
         let known = due - e.age as Tick;
-        for i in 0..self.window.min(64) {
-            if e.gaps >> i & 1 == 1 {
-                self.wanted.push((e.uav, due - i));
-            }
-        }
+        let bits = self.window.min(64) as u32;
+        let gaps = if bits == 64 {
+            e.gaps
+        } else {
+            e.gaps & ((1u64 << bits) - 1)
+        };
         let oldest = (due - self.window + 1).max(0);
-        for t in (known + 1).max(oldest)..=due + 1 {
-            self.wanted.push((e.uav, t));
-        }
+        self.wanted
+            .ask(e.uav, due, gaps, (known + 1).max(oldest), due + 1);
     }
 
     fn held(&self, origin: usize, t: Tick) -> Option<&Held> {
@@ -266,6 +331,9 @@ impl Gossip {
         if let Some(f) = self.fresh.get_mut(self.me as usize) {
             *f = t;
         }
+        if let Some(h) = self.hops.get_mut(self.me as usize) {
+            *h = 0;
+        }
     }
 
     /// The gossip of the update sent at `now` by an agent that believes
@@ -284,17 +352,19 @@ impl Gossip {
                 continue;
             }
             let age = (due - f).max(0);
+            if self.forget.is_some_and(|g| age > g.leave) {
+                continue;
+            }
             let gaps = self.gaps(x, due, f);
             if age > 0 || gaps != 0 {
                 out.stale.push(Stale {
                     uav: x as UavId,
                     age: age.min(u32::MAX as Tick) as u32,
                     gaps,
+                    hops: self.hops[x],
                 });
             }
         }
-        self.wanted.sort_unstable();
-        self.wanted.dedup();
         // A record sent at `k` shows in the digests heard from
         // `k + 2 + 2·delay` on; asked for before, it is not sent again.
         let round_trip = 1 + 2 * self.delay;
@@ -306,8 +376,8 @@ impl Gossip {
             let draw = (hash_key(0x004E_1A75, &key) >> 11) as f64 / (1u64 << 53) as f64;
             o == me || share >= 1.0 || draw < share
         };
-        for (o, t) in std::mem::take(&mut self.wanted) {
-            if t < oldest || !due_here(o, t) {
+        for (o, t) in self.wanted.asks() {
+            if t < oldest {
                 continue;
             }
             let Some(ring) = self.held.get_mut(o as usize) else {
@@ -316,7 +386,7 @@ impl Gossip {
             let Some(h) = ring.get_mut(t) else {
                 continue;
             };
-            if h.sent != Tick::MIN && now - h.sent <= round_trip {
+            if (h.sent != Tick::MIN && now - h.sent <= round_trip) || !due_here(o, t) {
                 continue;
             }
             h.sent = now;
@@ -328,6 +398,7 @@ impl Gossip {
                 passed: h.passed.clone(),
             });
         }
+        self.wanted.clear();
         out
     }
 
@@ -338,12 +409,13 @@ impl Gossip {
             return 0;
         }
         let mut gaps = 0;
-        for i in 0..self.window.min(64) {
+        // Ticks after `fresh` are not missing (not known to exist).
+        for i in (due - fresh).max(0)..self.window.min(64) {
             let t = due - i;
             if t < 0 {
                 break;
             }
-            if t <= fresh && self.held(x, t).is_none() {
+            if self.held(x, t).is_none() {
                 gaps |= 1 << i;
             }
         }

@@ -33,7 +33,12 @@ fn update(t: Tick, from: UavId, stale: Vec<Stale>, records: Vec<Record>) -> Arc<
 }
 
 fn stale(uav: UavId, age: u32, gaps: u64) -> Stale {
-    Stale { uav, age, gaps }
+    Stale {
+        uav,
+        age,
+        gaps,
+        hops: 1,
+    }
 }
 
 /// A sender vouches for every member it does not list at
@@ -109,7 +114,11 @@ fn the_digest_lists_stale_members_and_gaps_and_relayed_records_are_kept() {
     // missing; 2, vouched for by 1 at 4 (age 2), has no record held up to
     // then (ticks 4 to 0: bits 2 to 6).
     let d = a.outgoing_all(7).stale;
-    assert_eq!(d, vec![stale(1, 1, 0b1000), stale(2, 2, 0b111_1100)]);
+    let two = Stale {
+        hops: 2,
+        ..stale(2, 2, 0b111_1100)
+    };
+    assert_eq!(d, vec![stale(1, 1, 0b1000), two]);
     let record = Record {
         origin: 1,
         back: 4,
@@ -122,9 +131,14 @@ fn the_digest_lists_stale_members_and_gaps_and_relayed_records_are_kept() {
         merged.push((o, t, r.seen.clone()))
     });
     assert_eq!(merged, vec![(1, 3, vec![13])]);
-    // At 8 (due 7): 2 vouches for 1 at 6, whose record of 6 was never
-    // heard (bit 1); its record of 3 is no longer missing.
-    assert_eq!(a.outgoing_all(8).stale[0], stale(1, 1, 0b10));
+    // At 8 (due 7): 2 vouches for 1 at 6 (two hops from here), whose
+    // record of 6 was never heard (bit 1); its record of 3 is no longer
+    // missing.
+    let via_two = Stale {
+        hops: 2,
+        ..stale(1, 1, 0b10)
+    };
+    assert_eq!(a.outgoing_all(8).stale[0], via_two);
 }
 
 /// On perfect links nothing is ever missing: no record is kept, and the
@@ -171,6 +185,129 @@ fn in_a_large_swarm_about_relays_peers_relay_a_record_and_every_origin_resends()
         (share - expected).abs() < 0.3 * expected,
         "{share} against {expected}"
     );
+}
+
+/// News of a member travels one hop a tick along a chain, and each agent
+/// knows how many: 0 hears 1, 1 hears 2, 2 hears 3; at 0, member 3 is
+/// fresh three ticks late over three hops, member 2 two ticks late over
+/// two. Of equally fresh news the shorter path counts, and staler news
+/// over a shorter path does not replace fresher news over a longer one.
+#[test]
+fn freshness_knows_the_hops_its_news_travelled() {
+    // What 1 sends at `t`: 2 left out (heard from itself at `t − 1`),
+    // 3 listed one tick older over two hops.
+    let mut g = Gossip::new(0, 4, &lossy());
+    for t in 2..6 {
+        let digest = vec![Stale {
+            hops: 2,
+            ..stale(3, 1, 0)
+        }];
+        g.hear(&[update(t, 1, digest, vec![])], |_, _, _| {});
+    }
+    assert_eq!(&g.fresh()[1..], &[5, 4, 3]);
+    assert_eq!(&g.hops()[1..], &[1, 2, 3]);
+    // 2's own update of 5 (heard directly: a shorter path to news as
+    // fresh as 1 gave of it) and news of 3 at 2 over one hop (staler).
+    let direct = update(5, 2, vec![stale(3, 2, 0)], vec![]);
+    g.hear(&[direct], |_, _, _| {});
+    assert_eq!(&g.fresh()[1..], &[5, 5, 3]);
+    assert_eq!(&g.hops()[1..], &[1, 1, 3]);
+    let mut h = Gossip::new(0, 4, &lossy());
+    h.hear(
+        &[update(
+            4,
+            2,
+            vec![Stale {
+                hops: 2,
+                ..stale(3, 1, 0)
+            }],
+            vec![],
+        )],
+        |_, _, _| {},
+    );
+    h.hear(&[update(4, 1, vec![stale(3, 1, 0)], vec![])], |_, _, _| {});
+    assert_eq!((h.fresh()[3], h.hops()[3]), (2, 2), "as fresh, shorter");
+}
+
+/// The records asked for come out once each, by origin then tick, as a
+/// sorted list of every ask would give them: one tick's asks in the bit
+/// masks, asks about other ticks (updates heard late) in the list beside.
+#[test]
+fn wanted_records_come_out_once_each_in_order() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(27);
+    for case in 0..500 {
+        let mut w = Wanted::new(4);
+        let mut naive = vec![];
+        let due0: Tick = rng.random_range(0..1000);
+        for _ in 0..rng.random_range(1..8) {
+            let origin: UavId = rng.random_range(0..4);
+            let due = if rng.random_bool(0.8) {
+                due0
+            } else {
+                due0 + rng.random_range(-80..80)
+            };
+            let gaps: u64 = if rng.random_bool(0.5) {
+                rng.random()
+            } else {
+                0
+            };
+            let from = due + rng.random_range(-70..4);
+            let to = from + rng.random_range(-2..70);
+            w.ask(origin, due, gaps, from, to);
+            naive.extend(
+                (0..64)
+                    .filter(|i| gaps >> i & 1 == 1)
+                    .map(|i| (origin, due - i)),
+            );
+            naive.extend((from..=to).map(|t| (origin, t)));
+        }
+        naive.sort_unstable();
+        naive.dedup();
+        assert_eq!(w.asks(), naive, "case {case}");
+        w.clear();
+        assert!(w.asks().is_empty());
+    }
+}
+
+/// On perfect links a member silent since its update of 9 (crashed) is
+/// listed with its age until that age passes `2 · suspect_max + (roster −
+/// 1)` = 602, then left out, and an absence no longer vouches for it
+/// once its age here passes `suspect_max` = 300; where the channel can
+/// cut the swarm apart (a range) it stays listed.
+#[test]
+fn a_long_silent_member_leaves_the_digest_where_the_channel_cannot_cut() {
+    let range = CommsSpec {
+        loss: surveil_world::comms::LossModel::Range { range: 0.3 },
+        relay: false,
+        ..CommsSpec::default()
+    };
+    for (comms, leaves) in [(CommsSpec::default(), true), (range, false)] {
+        let mut g = Gossip::new(0, 3, &comms);
+        let mut listed = vec![];
+        for t in 0..700 {
+            // 1 is heard every tick; 2 until its update of 9, and 1
+            // lists it from then on, but for one absence at 400.
+            let digest = if t > 10 && t != 400 {
+                vec![stale(2, (t - 10) as u32, 0)]
+            } else {
+                vec![]
+            };
+            let mut heard = vec![update(t, 1, digest, vec![])];
+            if t <= 9 {
+                heard.push(update(t, 2, vec![], vec![]));
+            }
+            g.hear(&heard, |_, _, _| {});
+            let out = g.outgoing_all(t + 1);
+            listed.push(out.stale.iter().any(|e| e.uav == 2));
+            g.keep_own(t + 1, Pose::default(), &[], &[]);
+        }
+        assert_eq!(g.fresh()[2] == 9, leaves, "the absence at 400 vouched");
+        // Outgoing at `t + 1`: age `t − 9`.
+        let last = listed.iter().rposition(|&l| l).unwrap();
+        let expected = if leaves { 602 + 9 } else { 699 };
+        assert_eq!(last, expected, "leaves {leaves}");
+    }
 }
 
 /// Records are held in slots allocated as ticks reach them: with

@@ -12,6 +12,7 @@ pub mod agent;
 pub mod assign;
 pub mod decide;
 pub mod distance;
+pub mod endurance;
 pub mod gossip;
 pub mod membership;
 pub mod optimize;
@@ -19,6 +20,7 @@ pub mod partition;
 pub mod policy;
 pub mod pose_log;
 pub mod radio;
+pub mod scale;
 pub mod search;
 #[cfg(test)]
 pub(crate) mod swarm;

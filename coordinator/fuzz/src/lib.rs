@@ -98,7 +98,7 @@ pub fn load_scenario(data: &[u8]) {
                     "UAV {} targets {p:?}",
                     tick.uav
                 );
-                outbox.push(Arc::new(update));
+                outbox.extend(update.map(Arc::new));
                 answers.push(answer);
             }
             referee.end_tick(&mut world, &answers);

@@ -162,27 +162,39 @@ pub(super) fn bench(args: BenchArgs) -> anyhow::Result<()> {
 
 pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     args.common.apply()?;
-    let prepared = if study::is_study_file(&args.scenario) {
+    let (Some(scenario), Some(out)) = (&args.scenario, &args.out) else {
+        let Some(SweepMerge::Merge { out, shards }) = args.merge else {
+            unreachable!("clap requires a scenario and --out without merge")
+        };
+        return super::shards::merge(&out, &shards);
+    };
+    let prepared = if study::is_study_file(scenario) {
         if !args.set.is_empty() {
             return Err(SweepError::Study {
-                path: args.scenario.into(),
+                path: scenario.into(),
                 reason: "a study file carries its own parameters; give no --set".into(),
             }
             .into());
         }
-        Study::load(std::path::Path::new(&args.scenario))?.prepare(args.trials)?
+        Study::load(std::path::Path::new(scenario))?.prepare(args.trials)?
     } else {
-        let source = Source::file_or_shipped(&args.scenario)?;
+        let source = Source::file_or_shipped(scenario)?;
         sweep::prepare(&source, &args.set, args.trials)?
     };
-    output::check_out_dir(&args.out)?;
+    output::check_out_dir(out)?;
+    if args.slurm.is_some() {
+        return super::shards::slurm(&args, &prepared);
+    }
     let opts = SweepOptions {
-        out: args.out,
+        out: out.clone(),
         resume: args.resume,
         mode: args.mode,
         progress: !args.common.quiet,
         force: args.common.force,
     };
+    if let Some(shard) = args.shard {
+        return super::shards::shard(&prepared, shard, &opts);
+    }
     let started = std::time::Instant::now();
     let results = sweep::run_sweep(&prepared, &opts)?;
     eprintln!(
@@ -199,26 +211,44 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<()> {
 
 pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
     args.common.apply()?;
-    let (sc, name) = catalog::scenario_or_file(&args.scenario)?;
+    let load = |names: &[String]| -> anyhow::Result<Vec<crate::lab::tune_family::Member>> {
+        names
+            .iter()
+            .map(|n| {
+                let (scenario, name) = catalog::scenario_or_file(n)?;
+                Ok(crate::lab::tune_family::Member { name, scenario })
+            })
+            .collect()
+    };
+    let train = load(&args.scenarios)?;
+    let held_out = load(&args.held_out)?;
     if let Some(out) = &args.out {
         output::check_out_file(out)?;
     }
     let opts = TuneOptions {
         variant: args.variant,
         trials: args.trials,
-        generations: args.generations as usize,
-        population: args.population as usize,
+        generations: args.generations.map(|g| g as usize),
+        population: args.population.map(|p| p as usize),
         per_uav: args.per_uav,
         seed: args.seed,
         progress: !args.common.quiet,
     };
-    let file = tune_scenario(&sc, &name, &opts)?;
+    let file = if train.len() == 1 && held_out.is_empty() {
+        let m = &train[0];
+        tune_scenario(&m.scenario, &m.name, &opts)?
+    } else {
+        crate::lab::tune_family::tune_family(&train, &held_out, &opts)?
+    };
     let command = std::env::args().skip(1).collect::<Vec<_>>().join(" ");
     if let Some(t) = &file.tuning {
         eprintln!(
-            "{name}/{}: tuned {:.1}, analytic {:.1} (mean worst age over the scenario's {} trials)",
-            t.variant, t.tuned_worst_age, t.analytic_worst_age, t.check_trials
+            "{}/{}: tuned {:.1}, analytic {:.1} (mean worst age over the scenario's {} trials)",
+            t.scenario, t.variant, t.tuned_worst_age, t.analytic_worst_age, t.check_trials
         );
+    }
+    if let Some(f) = &file.family {
+        eprint!("{}", crate::lab::tune_family::table(f));
     }
     let text = crate::lab::weights::file_text(&file, &command)?;
     match &args.out {

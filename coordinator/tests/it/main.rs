@@ -12,11 +12,15 @@
 //! traces and the browser pages, and the zenoh commands.
 
 mod common;
+mod detection;
 mod determinism;
+mod endurance;
+mod endurance_input;
 mod every_nan;
 mod fleet_priorities;
 mod fuzz_regressions;
 mod modes;
+mod mrp_default;
 mod path_memory;
 mod policy_ranking;
 mod policy_spec;
@@ -34,7 +38,10 @@ mod browser;
 mod cli;
 mod cli_common;
 mod runtime_cli;
+mod short_run;
+mod slurm;
 mod sweep;
+mod sweep_shards;
 #[cfg(feature = "trace")]
 mod trace_cli;
 #[cfg(feature = "zenoh")]

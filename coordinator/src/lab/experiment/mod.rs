@@ -104,6 +104,10 @@ pub struct VariantSummary {
     /// ([`crate::lab::recovery`]); left out when the scenario plans none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub recovery: Vec<crate::lab::recovery::EventRecovery>,
+    /// With an energy model, per trial: ticks airborne and landings per
+    /// UAV, and the energy-outs.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub endurance: Vec<surveil_world::energy::EnduranceRecord>,
 }
 
 /// The size of peer updates on the wire.
@@ -202,6 +206,14 @@ pub struct Summary {
     /// turn radius.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cyclic_bound: Option<f64>,
+    /// With an energy model: the long-run bound with recharging
+    /// (`Scenario::recharge_bound`), beside the usual one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recharge_bound: Option<f64>,
+    /// The run is shorter than the bound its ratios are of
+    /// (`Scenario::shorter_than_bound`): they are not results.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub ratio_not_a_result: bool,
     pub variants: Vec<VariantSummary>,
 }
 
@@ -297,6 +309,27 @@ pub fn run_scenario_with(
         .collect();
     bar.finish_and_clear();
     let outcomes = outcomes.into_iter().collect::<anyhow::Result<Vec<_>>>()?;
+    if let Some(t) = &opts.trace {
+        crate::lab::trace::write_manifest(
+            &t.out,
+            &trace_manifest(sc, name, seed, trials, opts.mode, t),
+        )?;
+    }
+    Ok(assemble(sc, name, seed, trials, outcomes))
+}
+
+/// The results of scenario `sc` (seed `seed`, `trials` trials) from its
+/// trials' outcomes in (variant, trial) order: what a run computes once
+/// its trials are done, and what a sharded sweep's merge computes from
+/// the outcomes its shards saved, so both give the same bytes.
+pub fn assemble(
+    sc: &Scenario,
+    name: &str,
+    seed: u64,
+    trials: u32,
+    outcomes: Vec<TrialOutcome>,
+) -> RunResults {
+    let variants = sc.variants();
     let lower_bound = sc.lower_bound();
     let alive_lower_bound = sc.alive_lower_bound();
     let cyclic_bound = sc.cyclic_bound();
@@ -336,21 +369,17 @@ pub fn run_scenario_with(
         alive_lower_bound,
         alive_uavs: alive_lower_bound.map(|_| sc.alive_uavs().len() as u32),
         cyclic_bound,
+        recharge_bound: sc.recharge_bound(),
+        ratio_not_a_result: sc.shorter_than_bound(),
         variants: summaries,
     };
-    if let Some(t) = &opts.trace {
-        crate::lab::trace::write_manifest(
-            &t.out,
-            &trace_manifest(sc, name, seed, trials, opts.mode, t),
-        )?;
-    }
     let timing = (0..variants.len())
         .map(|v| {
             let runs = &outcomes[v * trials as usize..(v + 1) * trials as usize];
             runs.iter().map(|o| o.timing.clone()).collect()
         })
         .collect();
-    Ok(RunResults {
+    RunResults {
         summary,
         curves,
         weighted,
@@ -358,7 +387,7 @@ pub fn run_scenario_with(
         grid: sc.grid(),
         timing,
         events,
-    })
+    }
 }
 
 /// The manifest of the trace `opts` wrote for this run.
@@ -456,6 +485,7 @@ fn summarise(
                 .map(|r| &r.series.max_age[..])
                 .collect::<Vec<_>>(),
         ),
+        endurance: runs.iter().filter_map(|r| r.endurance.clone()).collect(),
     }
 }
 
