@@ -64,14 +64,16 @@ fn a_spare_launches_ahead_of_the_uav_it_relieves() {
     e.launched(0, 50);
     let ground = vec![(2, 100.0)];
     let d = e.decide(60, &obs(100.0, Some(0), ground.clone()), at(0.0), &peers);
-    assert!(!d.speak);
+    assert!(d.land_at.is_some(), "stays on the ground: {d:?}");
     let d = e.decide(84, &obs(100.0, Some(0), ground.clone()), at(0.0), &peers);
-    assert!(d.speak && d.land_at.is_none(), "{d:?}");
+    // Launched, flying silently toward the UAV it relieves (UAV 1 at 5).
+    assert_eq!(d.land_at, None, "{d:?}");
+    assert_eq!(d.fly_to, Some(Point::new(5.0, 0.0)), "{d:?}");
     // Not full: it waits.
     let mut e = Endurance::new(cfg(), 2);
     e.launched(0, 50);
     let d = e.decide(84, &obs(99.0, Some(0), vec![(2, 99.0)]), at(0.0), &peers);
-    assert!(!d.speak);
+    assert!(d.land_at.is_some(), "{d:?}");
     // A lower id full on the ground takes the one launch needed.
     let mut c = cfg();
     c.tanks.push(tank());
@@ -80,7 +82,7 @@ fn a_spare_launches_ahead_of_the_uav_it_relieves() {
     e.launched(0, 50);
     let ground = vec![(2, 100.0), (3, 100.0)];
     let d = e.decide(84, &obs(100.0, Some(0), ground), at(0.0), &peers);
-    assert!(!d.speak);
+    assert!(d.land_at.is_some(), "{d:?}");
 }
 
 /// A landed UAV relaunched at `t0` is known to peers by its launch tick:
@@ -93,8 +95,11 @@ fn a_peer_heard_again_is_known_by_its_launch() {
     e.launched(1, 80);
     let ground = vec![(2, 100.0)];
     let d = e.decide(84, &obs(100.0, Some(0), ground.clone()), at(0.0), &peers);
-    assert!(!d.speak, "1 launched at 80 is nearly full");
+    assert!(
+        d.land_at.is_some(),
+        "1 launched at 80 is nearly full: {d:?}"
+    );
     e.gone(1);
     let d = e.decide(84, &obs(100.0, Some(0), ground), at(0.0), &peers[..1]);
-    assert!(d.speak, "one of two airborne is missing");
+    assert_eq!(d.land_at, None, "one of two airborne is missing: {d:?}");
 }
