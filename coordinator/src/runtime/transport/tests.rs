@@ -273,10 +273,8 @@ fn peer_updates_precede_the_next_tick<B: Backend>() {
 }
 
 fn receive_returns_none_at_the_deadline<B: Backend>() {
-    // The two ends' deadlines are ordered by the test itself, not by how
-    // soon the machine runs each thread: the agent answers only once the
-    // world's own wait has ended empty, and leaves only once the world
-    // has read the answer.
+    // The test orders the two ends (not thread start): the agent answers
+    // once the world's wait ended empty, leaves once it read the answer.
     let step = Step::default();
     run::<B>(
         1,
@@ -286,9 +284,7 @@ fn receive_returns_none_at_the_deadline<B: Backend>() {
             assert!(Instant::now() >= until);
             step.wait_for(1);
             a.send_command(&[1]).unwrap();
-            // Never got a tick, so iceoryx2 cannot tell a closed world
-            // from one not started: stay until the command was read.
-            step.wait_for(2);
+            step.wait_for(2); // no tick, so stay until the command was read
         },
         |w| {
             let until = Instant::now() + Duration::from_millis(10);
@@ -316,11 +312,11 @@ impl Step {
 
     fn wait_for(&self, step: u8) {
         let at = self.at.lock().unwrap();
-        let (at, timeout) = self
+        let (_at, t) = self
             .moved
             .wait_timeout_while(at, BOUND, |at| *at < step)
             .unwrap();
-        assert!(!timeout.timed_out(), "step {step} not reached (at {})", *at);
+        assert!(!t.timed_out(), "step {step} not reached");
     }
 }
 
