@@ -19,6 +19,7 @@
 pub mod labels;
 pub mod merge;
 pub mod output;
+mod plots;
 pub mod run;
 pub mod set;
 pub mod shard;
