@@ -8,11 +8,13 @@
 //! true map, records the metrics and advances. The world never reads a clock and does no I/O.
 
 use crate::age_map::{AgeMap, Tick};
+use crate::energy::{EnduranceRecord, EnergyConfig, Flight, Power};
 use crate::geometry::{Point, Pose, TimedPoint};
 use crate::grid::Grid;
 use crate::messages::{Command, TickMsg, UavId};
 use crate::metrics::Series;
 use crate::motion::{Motion, MotionSpec};
+use crate::paths::{PathTail, Paths};
 use crate::priority::PrioritySpec;
 use crate::sensor::{Credits, SensingRule, Sensor};
 use serde::{Deserialize, Serialize};
@@ -42,6 +44,10 @@ pub struct WorldConfig {
     /// the max weighted age.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub priorities: Option<PrioritySpec>,
+    /// Tanks, bases and spares ([`crate::energy`]); `None`: every UAV
+    /// flies for ever, as in the paper.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy: Option<EnergyConfig>,
 }
 
 /// One UAV's own vehicle in a heterogeneous fleet.
@@ -72,6 +78,8 @@ struct Vehicle {
     sensor: Sensor,
     /// Credits of the last integration (sent in the next Tick).
     credits: Credits,
+    /// The last accepted command asked to land at its target.
+    land: bool,
 }
 
 impl Vehicle {
@@ -101,17 +109,20 @@ pub struct World {
     now: Tick,
     vehicles: Vec<Vehicle>,
     series: Series,
-    /// End-of-tick positions per UAV, when recording.
-    paths: Option<Vec<Vec<Point>>>,
+    /// End-of-tick positions per UAV (their last few), when recording.
+    paths: Option<Paths>,
     scratch: Vec<TimedPoint>,
     /// Per-cell weights, with priorities.
     weights: Option<Vec<f64>>,
+    /// Tanks and bases, with an energy model.
+    power: Option<Power>,
 }
 
 impl World {
     /// A world at tick 0 with the UAVs at `starts`; the cells each start
     /// position sees are seen at tick 0, and the dwell of that first visit
-    /// starts from zero (see [`crate::sensor`]).
+    /// starts from zero (see [`crate::sensor`]). With an energy model the
+    /// spares start landed at their bases instead, seeing nothing.
     pub fn new(cfg: WorldConfig, starts: &[Pose], initial: AgeMap) -> Self {
         assert_eq!(
             initial.len(),
@@ -119,14 +130,26 @@ impl World {
             "initial map does not fit the grid"
         );
         let mut truth = initial;
+        let power = cfg.energy.as_ref().map(Power::new);
         let vehicles = starts
             .iter()
             .enumerate()
             .map(|(i, &p)| {
                 let (speed, motion) = cfg.vehicle(i);
+                let base = power.as_ref().and_then(|w| w.landed(i as UavId));
+                let p = match (&power, base) {
+                    (Some(w), Some(b)) => Pose {
+                        pos: w.base_pos(b),
+                        heading: p.heading,
+                    },
+                    _ => p,
+                };
                 let sensor = Sensor::new(cfg.sensing, &cfg.grid, speed, cfg.r_sensor, p.pos);
                 let credits = Credits {
-                    end: sensor.start_cells(&cfg.grid),
+                    end: match base {
+                        Some(_) => vec![],
+                        None => sensor.start_cells(&cfg.grid),
+                    },
                     passed: vec![],
                 };
                 for &c in &credits.end {
@@ -138,6 +161,7 @@ impl World {
                     target: p.pos,
                     sensor,
                     credits,
+                    land: base.is_some(),
                 }
             })
             .collect();
@@ -151,17 +175,37 @@ impl World {
             series: Series::default(),
             paths: None,
             scratch: vec![],
+            power,
         }
     }
 
-    /// Keeps every UAV's end-of-tick positions (for path pictures).
-    pub fn record_paths(&mut self) {
-        self.paths = Some(
-            self.vehicles
-                .iter()
-                .map(|v| vec![v.motion.pose().pos])
-                .collect(),
-        );
+    /// Tanks and bases, with an energy model.
+    pub fn power(&self) -> Option<&Power> {
+        self.power.as_ref()
+    }
+
+    /// The UAVs whose tank ran dry since the last call, by id: the world
+    /// has already taken them out (see [`crate::energy`]); the referee
+    /// records them and the runtime stops their agents.
+    pub fn take_energy_outs(&mut self) -> Vec<UavId> {
+        self.power
+            .as_mut()
+            .map(Power::take_energy_outs)
+            .unwrap_or_default()
+    }
+
+    /// What endurance recorded, with an energy model.
+    pub fn endurance(&self) -> Option<EnduranceRecord> {
+        self.power.as_ref().map(Power::record)
+    }
+
+    /// Keeps every UAV's end-of-tick positions, the last `keep` of each
+    /// at least (`usize::MAX`: all), for path pictures.
+    pub fn record_paths(&mut self, keep: usize) {
+        self.paths = Some(Paths::new(
+            self.vehicles.iter().map(|v| v.motion.pose().pos),
+            keep,
+        ));
     }
 
     pub fn config(&self) -> &WorldConfig {
@@ -188,8 +232,10 @@ impl World {
         &self.series
     }
 
-    pub fn paths(&self) -> Option<&[Vec<Point>]> {
-        self.paths.as_deref()
+    /// Each UAV's recorded positions: the last `keep` of
+    /// [`Self::record_paths`].
+    pub fn paths(&self) -> Option<Vec<PathTail>> {
+        self.paths.as_ref().map(Paths::tails)
     }
 
     pub fn uav_count(&self) -> usize {
@@ -237,6 +283,7 @@ impl World {
             seen: v.seen(&self.cfg.grid),
             passed: v.credits.passed.clone(),
             last: self.now + 1 >= self.cfg.ticks,
+            energy: self.power.as_ref().map(|p| p.observe(uav)),
         }
     }
 
@@ -261,6 +308,7 @@ impl World {
                 && v.alive
             {
                 v.target = self.cfg.grid.clamp(c.target);
+                v.land = c.land;
             }
         }
         let next = self.now + 1;
@@ -269,12 +317,52 @@ impl World {
                 v.credits.clear();
                 continue;
             }
+            let (speed, motion) = self.cfg.vehicle(i);
+            if let Some(w) = &mut self.power
+                && let Some(b) = w.landed(i as UavId)
+            {
+                if v.land {
+                    w.charge(i as UavId);
+                    v.credits.clear();
+                    if let Some(paths) = &mut self.paths {
+                        paths.push(i, v.motion.pose().pos);
+                    }
+                    continue;
+                }
+                // Take-off: from the base, a new visit for the sensor.
+                w.take_off(i as UavId);
+                let pos = w.base_pos(b);
+                let heading = v.motion.pose().heading;
+                v.motion = motion.build(Pose { pos, heading }, speed);
+                v.sensor = Sensor::new(
+                    self.cfg.sensing,
+                    &self.cfg.grid,
+                    speed,
+                    self.cfg.r_sensor,
+                    pos,
+                );
+            }
             self.scratch.clear();
             v.motion.advance(v.target, &mut self.scratch);
             v.sensor
                 .sense(&self.cfg.grid, &self.scratch, &mut v.credits);
+            if let Some(w) = &mut self.power {
+                let land_at = v.land.then_some(v.target);
+                let reach = self.cfg.r_sensor;
+                match w.fly(i as UavId, &self.scratch, land_at, reach, next) {
+                    Flight::EnergyOut => v.alive = false,
+                    Flight::Landed(b) => {
+                        let pose = Pose {
+                            pos: w.base_pos(b),
+                            heading: v.motion.pose().heading,
+                        };
+                        v.motion = motion.build(pose, speed);
+                    }
+                    Flight::Flying => {}
+                }
+            }
             if let Some(paths) = &mut self.paths {
-                paths[i].push(v.motion.pose().pos);
+                paths.push(i, v.motion.pose().pos);
             }
         }
         for v in &self.vehicles {
@@ -301,140 +389,5 @@ impl World {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn world(n: u32) -> World {
-        world_on(Grid::new(n, 1, 1.0), 1.0, 100)
-    }
-
-    fn world_on(grid: Grid, speed: f64, ticks: Tick) -> World {
-        world_by(SensingRule::Dwell, grid, speed, ticks)
-    }
-
-    fn world_by(sensing: SensingRule, grid: Grid, speed: f64, ticks: Tick) -> World {
-        let cfg = WorldConfig {
-            grid,
-            r_sensor: 0.5,
-            speed,
-            sensing,
-            motion: MotionSpec::Kinematic,
-            ticks,
-            fleet: vec![],
-            priorities: None,
-        };
-        let start = Pose {
-            pos: grid.centre(0),
-            heading: 0.0,
-        };
-        World::new(cfg, &[start], AgeMap::for_grid(&grid))
-    }
-
-    /// The cells of a 4×4 grid in a closed tour (a Hamiltonian cycle from
-    /// cell 0): along row 0, serpentine over columns 1–3 of rows 1–3, and
-    /// back down column 0.
-    fn cycle_4x4() -> Vec<(u32, u32)> {
-        let mut c = vec![];
-        for ix in 0..4 {
-            c.push((ix, 0));
-        }
-        for iy in 1..4 {
-            let row: Vec<u32> = if iy % 2 == 1 {
-                (1..4).rev().collect()
-            } else {
-                (1..4).collect()
-            };
-            c.extend(row.into_iter().map(|ix| (ix, iy)));
-        }
-        for iy in (1..4).rev() {
-            c.push((0, iy));
-        }
-        c
-    }
-
-    /// Flies the 4×4 tour centre to centre at `speed` (cells per tick),
-    /// commanding each centre until it is reached; returns the worst age
-    /// after a warm-up of two tours.
-    fn cycle_worst_age(rule: SensingRule, speed: f64) -> Tick {
-        let grid = Grid::new(4, 4, 1.0);
-        let tour = cycle_4x4();
-        let mut w = world_by(rule, grid, speed, 400);
-        let mut k = 1;
-        while !w.finished() {
-            let (ix, iy) = tour[k % tour.len()];
-            let target = grid.centre_of(ix, iy);
-            if w.pose(0).pos == target {
-                k += 1;
-            }
-            let (ix, iy) = tour[k % tour.len()];
-            w.step(&[Command {
-                t: w.now(),
-                uav: 0,
-                target: grid.centre_of(ix, iy),
-                plan_hash: 0,
-            }]);
-        }
-        w.series().summarise(100).worst_age
-    }
-
-    /// A perfect cycle of N = 16 cells at one cell per tick peaks at
-    /// exactly N (the bound) under every rule, and at half a cell per
-    /// tick at 2N under the dwell rule: each cell is credited the instant
-    /// the UAV leaves it, one tour apart, and the max age is read just
-    /// before the instant that credits it. Under the tick rule the half
-    /// speed tour sees most cells at two ticks in a row, and a cell seen
-    /// only at its centre waits a whole tour, 2N.
-    #[test]
-    fn perfect_cycle_peaks_at_exactly_the_bound() {
-        assert_eq!(cycle_4x4().len(), 16);
-        for rule in SensingRule::ALL {
-            assert_eq!(cycle_worst_age(rule, 1.0), 16, "{rule}");
-        }
-        assert_eq!(cycle_worst_age(SensingRule::Dwell, 0.5), 32);
-        assert_eq!(cycle_worst_age(SensingRule::Tick, 0.5), 32);
-    }
-
-    /// Sweeping a row of N cells back and forth: the far cells wait
-    /// 2(N-1) ticks between sightings, and that is what is recorded.
-    #[test]
-    fn back_and_forth_on_a_row_peaks_at_twice_the_length() {
-        let n = 5;
-        let mut w = world(n);
-        let mut go_right = true;
-        while !w.finished() {
-            let x = w.pose(0).pos.x;
-            if x >= n as f64 - 0.5 {
-                go_right = false;
-            } else if x <= 0.5 {
-                go_right = true;
-            }
-            let target = w.grid().centre(if go_right { n - 1 } else { 0 });
-            w.step(&[Command {
-                t: w.now(),
-                uav: 0,
-                target,
-                plan_hash: 0,
-            }]);
-        }
-        let m = w.series().summarise(20);
-        assert_eq!(m.worst_age, 2 * (n as Tick - 1));
-    }
-
-    #[test]
-    fn missing_command_holds_previous_target() {
-        let mut w = world(5);
-        let target = w.grid().centre(4);
-        w.step(&[Command {
-            t: 0,
-            uav: 0,
-            target,
-            plan_hash: 0,
-        }]);
-        w.step(&[]);
-        assert_eq!(w.pose(0).pos, w.grid().centre(2));
-        // Cell 1 was left at 1.5 after a full crossing; cell 2, entered at
-        // 1.5 and reached at its centre, is certain to be credited.
-        assert_eq!(w.tick_message(0).seen, vec![2]);
-        assert_eq!(w.tick_message(0).passed, vec![1]);
-    }
-}
+#[path = "world_tests.rs"]
+mod tests;

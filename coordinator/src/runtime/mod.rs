@@ -77,8 +77,9 @@ pub struct TrialSetup {
     pub policy: PolicySpec,
     /// Ticks excluded from the worst-age window.
     pub warmup: i64,
-    /// Keep the UAV paths for pictures.
-    pub record_paths: bool,
+    /// Keep the UAV paths for pictures: the last this many positions of
+    /// each UAV (`usize::MAX`: all of them), none when `None`.
+    pub record_paths: Option<usize>,
     /// Record a trace of the trial (`surveil run --trace`); it changes
     /// nothing else of the outcome.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -124,7 +125,37 @@ impl TrialSetup {
             seed: self.seed,
             trial: self.trial,
             comms: self.comms.clone(),
+            endurance: self.endurance(),
         }
+    }
+
+    /// What every agent is told of endurance, with an energy model.
+    fn endurance(&self) -> Option<surveil_agents::endurance::EnduranceConfig> {
+        let e = self.world.energy.as_ref()?;
+        let grid = &self.world.grid;
+        let corners = [
+            (0.0, 0.0),
+            (grid.width(), 0.0),
+            (0.0, grid.height()),
+            (grid.width(), grid.height()),
+        ];
+        let far = e
+            .bases
+            .iter()
+            .flat_map(|b| corners.map(|(x, y)| b.pos().dist(surveil_world::Point::new(x, y))))
+            .fold(0.0, f64::max);
+        let slowest = (0..self.uavs())
+            .map(|i| self.world.vehicle(i).0)
+            .fold(f64::INFINITY, f64::min);
+        Some(surveil_agents::endurance::EnduranceConfig {
+            transit: (far / slowest).ceil(),
+            hush: (self.comms.suspect_after as surveil_world::Tick - 1).max(0),
+            delay: self.comms.delay as surveil_world::Tick,
+            tanks: e.uavs.clone(),
+            speeds: (0..self.uavs()).map(|i| self.world.vehicle(i).0).collect(),
+            bases: e.bases.iter().map(|b| b.pos()).collect(),
+            airborne: self.uavs() - e.spares as usize,
+        })
     }
 
     /// The failure plan and the referee of this trial (watching the ends
@@ -137,7 +168,7 @@ impl TrialSetup {
         let ends = self.comms.partitions.iter().map(|p| p.to);
         let mut referee = surveil_world::failure::Referee::new(plan.clone(), n)
             .with_partition_ends(ends)
-            .with_delay(self.comms.delay);
+            .with_links(&self.comms, self.seed, self.trial);
         if self.trace.is_some() {
             referee = referee.record_trace(&self.comms.partitions);
         }
@@ -148,8 +179,8 @@ impl TrialSetup {
     pub fn new_world(&self) -> surveil_world::World {
         let mut world =
             surveil_world::World::new(self.world.clone(), &self.starts, self.initial_map());
-        if self.record_paths {
-            world.record_paths();
+        if let Some(keep) = self.record_paths {
+            world.record_paths(keep);
         }
         world
     }
@@ -212,9 +243,12 @@ impl RuntimeSpec {
 pub struct TrialOutcome {
     pub series: surveil_world::metrics::Series,
     pub metrics: surveil_world::metrics::RunMetrics,
-    pub paths: Option<Vec<Vec<surveil_world::Point>>>,
+    pub paths: Option<Vec<surveil_world::paths::PathTail>>,
     /// Failures, deadline misses and plan agreement.
     pub events: RunEvents,
+    /// With an energy model: airborne ticks, landings, energy-outs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub endurance: Option<surveil_world::energy::EnduranceRecord>,
     /// The trace, when the setup asked for one; never part of
     /// `summary.json`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -237,8 +271,9 @@ impl TrialOutcome {
         Self {
             metrics: world.series().summarise(warmup),
             series: world.series().clone(),
-            paths: world.paths().map(|p| p.to_vec()),
+            paths: world.paths(),
             events,
+            endurance: world.endurance(),
             trace,
             timing,
         }

@@ -12,11 +12,16 @@
 //! traces and the browser pages, and the zenoh commands.
 
 mod common;
+mod detection;
 mod determinism;
+mod endurance;
+mod endurance_input;
 mod every_nan;
 mod fleet_priorities;
+mod fuzz_regressions;
 mod modes;
 mod mrp_default;
+mod path_memory;
 mod policy_ranking;
 mod policy_spec;
 mod policy_spec_toml;

@@ -96,7 +96,8 @@ pub fn run_scenario_with(
         .par_iter()
         .map(|&(v, t)| {
             let mut setup = sc.trial(&variants[v], seed, t);
-            setup.record_paths = opts.record_paths && t == 0;
+            setup.record_paths = (opts.record_paths && t == 0)
+                .then(|| crate::lab::plot::positions_drawn(setup.uavs()));
             setup.trace = opts.trace.as_ref().map(|o| o.request(sc.uav.count));
             let mut out = runner(&setup);
             if let (Some(o), Ok(outcome)) = (&opts.trace, &mut out) {
@@ -183,6 +184,7 @@ pub fn assemble(
         alive_lower_bound,
         alive_uavs: alive_lower_bound.map(|_| sc.alive_uavs().len() as u32),
         cyclic_bound,
+        recharge_bound: sc.recharge_bound(),
         ratio_not_a_result: sc.shorter_than_bound(),
         variants: summaries,
     };

@@ -62,6 +62,10 @@ pub struct VariantSummary {
     /// ([`crate::lab::recovery`]); left out when the scenario plans none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub recovery: Vec<crate::lab::recovery::EventRecovery>,
+    /// With an energy model, per trial: ticks airborne and landings per
+    /// UAV, and the energy-outs.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub endurance: Vec<surveil_world::energy::EnduranceRecord>,
 }
 
 /// The size of peer updates on the wire.
@@ -160,6 +164,10 @@ pub struct Summary {
     /// turn radius.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cyclic_bound: Option<f64>,
+    /// With an energy model: the long-run bound with recharging
+    /// (`Scenario::recharge_bound`), beside the usual one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recharge_bound: Option<f64>,
     /// The run is shorter than the bound its ratios are of
     /// (`Scenario::shorter_than_bound`): they are not results.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
@@ -177,7 +185,7 @@ pub struct RunResults {
     /// (each empty without priorities).
     pub weighted: Vec<Vec<f64>>,
     /// Per variant, the paths of its first trial, when recorded.
-    pub paths: Vec<Option<Vec<Vec<surveil_world::Point>>>>,
+    pub paths: Vec<Option<Vec<surveil_world::paths::PathTail>>>,
     /// The grid the run used.
     pub grid: surveil_world::Grid,
     /// Wall-clock figures per variant and trial: kept out of the summary,
@@ -251,6 +259,7 @@ pub(super) fn summarise(
                 .map(|r| &r.series.max_age[..])
                 .collect::<Vec<_>>(),
         ),
+        endurance: runs.iter().filter_map(|r| r.endurance.clone()).collect(),
     }
 }
 

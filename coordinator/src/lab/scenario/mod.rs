@@ -3,7 +3,8 @@
 //! - [`load`]: TOML text to a checked [`Scenario`], errors located by file,
 //!   line and field;
 //! - [`validate`]: what every value may be (each spec's own `check()` plus
-//!   the rules that span tables and the size limits);
+//!   the rules that span tables and the size limits); `energy` the same
+//!   for tanks, bases and spares, and their world config;
 //! - [`source`]: where the text comes from (a file or a shipped
 //!   experiment), and the one reader of input files;
 //! - [`shipped`]: the shipped experiments, parsed;
@@ -13,6 +14,7 @@
 //!   follows).
 
 pub mod build;
+mod energy;
 pub mod load;
 pub mod schema;
 pub mod shipped;

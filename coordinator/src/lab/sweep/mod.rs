@@ -18,6 +18,7 @@
 
 pub mod labels;
 pub mod merge;
+mod plots;
 pub mod points;
 pub mod results;
 pub mod set;

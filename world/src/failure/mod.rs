@@ -35,96 +35,8 @@ use crate::trace::{EventKind, Recorder, Trace};
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 
-/// How a UAV fails.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum FailureKind {
-    /// Vehicle and agent are gone: it stops flying, seeing and talking.
-    Crash,
-    /// The radio is dead: the vehicle flies on toward its last target,
-    /// the agent sends nothing.
-    Silent,
-}
-
-/// One planned failure, as a scenario's `[[failures]]` entry names it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "kebab-case")]
-pub struct FailureSpec {
-    pub uav: UavId,
-    /// The first tick at which the UAV is failed.
-    pub tick: Tick,
-    pub kind: FailureKind,
-}
-
-/// Why a failure plan cannot be used.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum FailurePlanError {
-    /// The plan names a UAV the run does not have.
-    #[error("failure for uav {uav}, but the run has only {count} UAVs")]
-    NoSuchUav { uav: UavId, count: usize },
-    /// The plan fails one UAV twice.
-    #[error("uav {uav} is planned to fail twice")]
-    Twice { uav: UavId },
-    /// Tick 0 has no previous tick to hold a target from; failures start
-    /// at tick 1 or later.
-    #[error("failure of uav {uav} at tick {tick}: failures start at tick 1")]
-    TooEarly { uav: UavId, tick: Tick },
-}
-
-/// A validated failure plan: at most one failure per UAV, sorted by
-/// `(tick, uav)`.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct FailurePlan {
-    specs: Vec<FailureSpec>,
-}
-
-impl FailurePlan {
-    pub fn new(specs: &[FailureSpec], uav_count: usize) -> Result<Self, FailurePlanError> {
-        let mut sorted = specs.to_vec();
-        sorted.sort_by_key(|s| (s.tick, s.uav));
-        for (i, s) in sorted.iter().enumerate() {
-            if s.uav as usize >= uav_count {
-                return Err(FailurePlanError::NoSuchUav {
-                    uav: s.uav,
-                    count: uav_count,
-                });
-            }
-            if s.tick < 1 {
-                return Err(FailurePlanError::TooEarly {
-                    uav: s.uav,
-                    tick: s.tick,
-                });
-            }
-            if sorted[..i].iter().any(|o| o.uav == s.uav) {
-                return Err(FailurePlanError::Twice { uav: s.uav });
-            }
-        }
-        Ok(Self { specs: sorted })
-    }
-
-    pub fn specs(&self) -> &[FailureSpec] {
-        &self.specs
-    }
-
-    /// The planned failure of one UAV, if any.
-    pub fn of(&self, uav: UavId) -> Option<FailureSpec> {
-        self.specs.iter().copied().find(|s| s.uav == uav)
-    }
-
-    /// UAVs whose crash is injected at the start of tick `t`, by id.
-    pub fn crashes_at(&self, t: Tick) -> impl Iterator<Item = UavId> + '_ {
-        self.specs
-            .iter()
-            .filter(move |s| s.tick == t && s.kind == FailureKind::Crash)
-            .map(|s| s.uav)
-    }
-
-    /// Whether `uav`'s agent must stay silent when it handles `Tick(t)`.
-    pub fn silent(&self, uav: UavId, t: Tick) -> bool {
-        self.of(uav)
-            .is_some_and(|s| s.kind == FailureKind::Silent && t >= s.tick)
-    }
-}
+mod plan;
+pub use plan::{FailureKind, FailurePlan, FailurePlanError, FailureSpec};
 
 /// One failure the world declared.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -198,6 +110,10 @@ pub struct Referee {
     partition_ends: Vec<Tick>,
     /// Ticks a delivered peer update is late (`[comms] delay`).
     delay: Tick,
+    /// Whether a radio path joined two UAVs, when the links are known
+    /// ([`Referee::with_links`]); without, every wrong declaration is
+    /// counted false.
+    reach: Option<crate::reach::Reach>,
     /// Senders of the updates not yet due, with the tick they are due
     /// (oldest first): their copies to a UAV that does not answer then are
     /// counted as addressed to the failed.
@@ -206,6 +122,8 @@ pub struct Referee {
     events: RunEvents,
     /// What happened each tick, when asked ([`Referee::record_trace`]).
     recorder: Option<Box<Recorder>>,
+    /// `(uav, tick)` of the energy-outs the world reported, as crashes.
+    energy_outs: Vec<(UavId, Tick)>,
 }
 
 impl Referee {
@@ -215,10 +133,12 @@ impl Referee {
             declared: vec![None; uav_count],
             partition_ends: vec![],
             delay: 0,
+            reach: None,
             pending: Default::default(),
             tally: Tally::new(uav_count),
             events: RunEvents::default(),
             recorder: None,
+            energy_outs: vec![],
         }
     }
 
@@ -246,23 +166,40 @@ impl Referee {
         self
     }
 
+    /// The links of `[comms]` in trial `trial` of scenario seed `seed`:
+    /// their delay, and whether a radio path joined a declared live peer
+    /// to the agent that declared it (false or unreachable).
+    pub fn with_links(self, spec: &crate::comms::CommsSpec, seed: u64, trial: u64) -> Self {
+        let mut r = self.with_delay(spec.delay);
+        r.reach = Some(crate::reach::Reach::new(spec, seed, trial));
+        r
+    }
+
     pub fn plan(&self) -> &FailurePlan {
         &self.plan
     }
 
     /// Injects the crashes planned for the world's current tick into the
     /// world and returns them, so the runtime stops those agents before
-    /// publishing the tick.
+    /// publishing the tick; the energy-outs of the last step are crashes
+    /// too (the world has already taken them out), returned with them.
     pub fn begin_tick(&mut self, world: &mut World) -> Vec<UavId> {
         let now = world.now();
-        let crashes: Vec<UavId> = self.plan.crashes_at(now).collect();
+        let mut crashes: Vec<UavId> = self.plan.crashes_at(now).collect();
         for &u in &crashes {
             world.fail(u);
         }
+        for u in world.take_energy_outs() {
+            self.energy_outs.push((u, now));
+            if !crashes.contains(&u) {
+                crashes.push(u);
+            }
+        }
+        crashes.sort_unstable();
         if let Some(r) = &mut self.recorder {
             for s in self.plan.specs().iter().filter(|s| s.tick == now) {
                 let kind = match s.kind {
-                    FailureKind::Crash => EventKind::Crash,
+                    FailureKind::Crash | FailureKind::EnergyOut => EventKind::Crash,
                     FailureKind::Silent => EventKind::Silent,
                 };
                 r.event(now, kind, Some(s.uav), None);
@@ -313,7 +250,16 @@ impl Referee {
         let ev = &mut self.events;
         for &u in &missing {
             self.declared[u as usize] = Some(now);
-            let planned = self.plan.of(u).filter(|s| s.tick <= now);
+            let out = self.energy_outs.iter().find(|o| o.0 == u);
+            let planned = self
+                .plan
+                .of(u)
+                .filter(|s| s.tick <= now)
+                .or(out.map(|&(uav, tick)| FailureSpec {
+                    uav,
+                    tick,
+                    kind: FailureKind::EnergyOut,
+                }));
             ev.failures.push(FailureRecord {
                 uav: u,
                 kind: planned.map(|s| s.kind),
@@ -334,12 +280,21 @@ impl Referee {
             let out = &mut ev.plan_agreement.recoveries;
             self.tally.open(out, RecoveryKind::PartitionEnd, None, now);
         }
+        if let Some(r) = &mut self.reach {
+            let poses = (0..self.declared.len() as UavId)
+                .map(|u| world.pose(u).pos)
+                .collect();
+            let senders: Vec<UavId> = accepted.iter().map(|a| a.command.uav).collect();
+            r.record(now, poses, &senders);
+        }
         let declared = &self.declared;
         let failures = &mut ev.failures;
+        let reach = &mut self.reach;
         self.tally.reports(
             &accepted,
             now,
             |of| declared[of as usize].is_some(),
+            |of, by| reach.as_mut().is_none_or(|r| r.path(of, by, now)),
             &mut ev.messages,
             &mut ev.suspicions,
             |of, d| {
@@ -387,7 +342,13 @@ impl Referee {
         if due >= ticks {
             counts.in_flight += accepted.iter().map(|a| a.report.sent as u64).sum::<u64>();
         } else {
-            let senders = accepted.iter().map(|a| a.command.uav).collect();
+            // (A UAV asking to land, on the ground or on its way, sends
+            // nothing: `crate::energy`.)
+            let senders = accepted
+                .iter()
+                .filter(|a| !a.command.land)
+                .map(|a| a.command.uav)
+                .collect();
             self.pending.push_back((due, senders));
         }
     }
@@ -407,5 +368,4 @@ impl Referee {
 }
 
 #[cfg(test)]
-#[path = "failure_tests.rs"]
 mod tests;
