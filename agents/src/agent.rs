@@ -269,6 +269,7 @@ impl Agent {
             settled: latest - SETTLE,
             first,
             patience: first + self.suspect_after,
+            hand_over: self.endurance.is_some(),
         });
         let ctx = Context {
             grid: &self.grid,

@@ -62,6 +62,12 @@ pub struct Heard<'a> {
     /// The tick until which a planner waits for every member's start
     /// pose before it plans without some: `first + suspect_after`.
     pub patience: Tick,
+    /// Whether a change that takes as many members out as it brings in
+    /// is a hand-over, the joiners taking the leavers' places in the
+    /// plan ([`crate::policy::agree::substitution`]): with an energy
+    /// model, where such a change is a spare relieving a UAV that left
+    /// for its base.
+    pub hand_over: bool,
 }
 
 /// A decision rule, called once per tick.

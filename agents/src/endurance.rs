@@ -20,20 +20,28 @@
 //!   update of tick `t0` has `capacity − (t − t0)·per_tick` at `t`: every
 //!   agent knows every airborne peer's energy without a word about it.
 //!   (Starting airborne counts as a launch at tick 0.)
-//! - **Launch.** A landed, full UAV counts the members it heard at the
-//!   latest tick it can have (speaking, so in the air and not leaving),
-//!   less those that will leave (by the rule above, from their last heard
-//!   pose) before it could reach them: the launches needed to keep
-//!   `count − spares` in the air. The full UAVs on the ground, by id,
-//!   take those launches in order, so a spare is on its way before the
-//!   UAV it relieves leaves (the hand-over planned ahead), and two spares
-//!   never launch for one hole.
+//! - **Launch and hand-over.** Every agent computes who launches and
+//!   who leaves at each tick alike, from the bases' roll call and the
+//!   members heard at the latest tick ([`Endurance::exchanges`]): the
+//!   full UAVs on the ground, by id, launch for the members missing
+//!   (holes) and for the members that will have to leave (by the rule
+//!   above, from their last heard pose) before a relief could reach
+//!   them. Each launch for such a member is paired with it, and it
+//!   leaves at the tick its relief launches, earlier than its tank needs:
+//!   the leaver goes silent at the tick the relief takes off, and the
+//!   relief stays silent for `hush` ticks, flying toward it, so that its
+//!   peers declare the leaver at the tick they first hear the relief, a
+//!   change that takes one member out and brings one in, which SD and
+//!   cyclic make a hand-over (the relief inherits the leaver's rectangle
+//!   or slot, `crate::policy::agree`), not a re-plan. Two spares never
+//!   launch for one hole: a UAV just taken off counts as on its way
+//!   until it can have been heard.
 //! - **Rotation.** UAVs that all start full would all have to leave at
 //!   once, more than the bases hold. So the swarm rotates: every `Δ`
-//!   ticks after the latest launch it heard, the lowest full UAV on the
-//!   ground launches although nobody is missing, and when a launch makes
-//!   the speaking members more than `count − spares`, the one among the
-//!   others with the least energy (ties: the lower id) leaves.
+//!   ticks after the latest launch, when no launch is needed, the lowest
+//!   full UAV on the ground launches although nobody is missing, paired
+//!   with the member with the least energy (ties: the lower id), which
+//!   leaves.
 //!   `Δ = ⌊(capacity − reserve) / per_tick − transit⌋ / (count − spares)`
 //!   with the longest transit from a base to a corner of the area: each
 //!   UAV then flies about `Δ · (count − spares)` ticks a sortie, within
@@ -111,6 +119,8 @@ pub struct Endurance {
     /// UAVs that took off and cannot have been heard yet, with the tick
     /// they were first missing from the roll call.
     rising: Vec<(UavId, Tick)>,
+    /// Its own last ticks: the pose it told its peers, if it spoke.
+    said: std::collections::VecDeque<(Tick, Option<Pose>)>,
 }
 
 /// Ticks to fly `d` at `speed`, arriving within one tick's reach.
@@ -157,6 +167,7 @@ impl Endurance {
             relieving: None,
             ground: vec![],
             rising: vec![],
+            said: Default::default(),
         }
     }
 
@@ -236,30 +247,54 @@ impl Endurance {
             }
         }
         self.ground = obs.ground.iter().map(|g| g.0).collect();
-        let full = |&(u, e): &(UavId, f64)| e >= self.cfg.tanks[u as usize].capacity;
-        let relief = obs.ground.iter().find(|g| full(g)).map(|g| g.0);
-        let rotating = relief.is_some() && now >= self.last_launch + self.spacing;
-        if rotating {
+        // The members as every agent heard them: the peers, and this UAV
+        // if it spoke at that tick.
+        let latest = now - 1 - self.cfg.delay;
+        let mut members = speaking.to_vec();
+        if let Some(&(_, Some(p))) = self.said.iter().find(|s| s.0 == latest) {
+            members.push((self.me, p));
+            members.sort_by_key(|m| m.0);
+        }
+        let (launch, leave) = self.exchanges(now, obs, &members);
+        if !launch.is_empty() {
             self.last_launch = now;
         }
+        let d = self.choose(now, obs, pose, &tank, speed, &launch, &leave, &members);
+        self.said.push_back((now, d.speak.then_some(pose)));
+        while self.said.len() > 2 + self.cfg.delay as usize {
+            self.said.pop_front();
+        }
+        d
+    }
+
+    /// [`Endurance::decide`] once the tick's launches and leaves are
+    /// known.
+    #[allow(clippy::too_many_arguments)]
+    fn choose(
+        &mut self,
+        now: Tick,
+        obs: &EnergyObs,
+        pose: Pose,
+        tank: &EnergySpec,
+        speed: f64,
+        launch: &[UavId],
+        leave: &[UavId],
+        members: &[(UavId, Pose)],
+    ) -> Decision {
         if let Some(b) = obs.landed {
             self.phase = Phase::Landed;
-            let go = obs.energy >= tank.capacity
-                && ((rotating && relief == Some(self.me))
-                    || self.fills_hole(now, b, obs, speaking));
-            if go {
+            if let Some(k) = launch.iter().position(|&u| u == self.me) {
                 self.phase = Phase::Patrol;
-                self.launched[me] = Some(now);
-                self.last_launch = self.last_launch.max(now);
+                self.launched[self.me as usize] = Some(now);
                 self.quiet_until = now + self.cfg.hush;
-                // Toward the UAV it relieves: the one that leaves now.
-                self.relieving = self.lowest(now, speaking, false).map(|u| {
-                    speaking
-                        .iter()
-                        .find(|p| p.0 == u)
-                        .map_or(pose.pos, |p| p.1.pos)
-                });
-                return self.flying();
+                // Toward the UAV it relieves, the one that leaves now (a
+                // launch into a hole has none: toward its rectangle or
+                // slot, as the policy says, once heard).
+                self.relieving = leave
+                    .get(k)
+                    .and_then(|u| members.iter().find(|m| m.0 == *u))
+                    .map(|m| m.1.pos);
+                return self.flying(now);
             }
             return Decision {
                 land_at: Some(self.cfg.bases[b as usize]),
@@ -278,8 +313,7 @@ impl Endurance {
                 self.phase = Phase::Patrol;
                 let b = self.base_for(pose.pos, &obs.free);
                 let d = pose.pos.dist(self.cfg.bases[b as usize]);
-                let relieved = rotating && self.lowest(now, speaking, true) == Some(self.me);
-                if must_leave(&tank, obs.energy, d, speed) || relieved {
+                if must_leave(tank, obs.energy, d, speed) || leave.contains(&self.me) {
                     self.phase = Phase::Leaving(b);
                 }
             }
@@ -293,73 +327,112 @@ impl Endurance {
                 fly_to: None,
                 speak: false,
             },
-            _ => self.flying(),
+            _ => self.flying(now),
         }
     }
 
     /// Flying its policy, or on its silent way to relieve a peer.
-    fn flying(&self) -> Decision {
+    fn flying(&self, now: Tick) -> Decision {
+        let quiet = now < self.quiet_until;
         Decision {
             land_at: None,
-            fly_to: self.relieving,
-            speak: self.relieving.is_none(),
+            fly_to: self.relieving.filter(|_| quiet),
+            speak: !quiet,
         }
     }
 
-    /// The member a rotation relieves: of the speaking members (and this
-    /// UAV, when `with_me`), the one with the least energy (ties: the
-    /// lower id).
-    fn lowest(&self, now: Tick, speaking: &[(UavId, Pose)], with_me: bool) -> Option<UavId> {
-        let key = |u: UavId| (self.estimate(u, now).unwrap_or(f64::INFINITY), u);
-        speaking
-            .iter()
-            .map(|&(u, _)| u)
-            .chain(with_me.then_some(self.me))
-            .min_by(|&a, &b| {
-                let (ka, kb) = (key(a), key(b));
-                ka.0.total_cmp(&kb.0).then(ka.1.cmp(&kb.1))
-            })
-    }
-
-    /// Whether this full UAV on the ground at base `b` launches to fill a
-    /// hole: the speaking members that will not leave before it could
-    /// reach them are fewer than the swarm's airborne size, and its rank
-    /// among the full UAVs on the ground is within the shortfall.
-    fn fills_hole(&self, now: Tick, b: u32, obs: &EnergyObs, peers: &[(UavId, Pose)]) -> bool {
-        let from = self.cfg.bases[b as usize];
-        let my_speed = self.cfg.speeds[self.me as usize];
-        let staying = peers
-            .iter()
-            .filter(|&&(q, _)| q != self.me && !obs.ground.iter().any(|g| g.0 == q))
-            .filter(|&&(q, pose)| {
-                let Some(energy) = self.estimate(q, now) else {
-                    return true;
-                };
-                let qi = q as usize;
-                let tank = self.cfg.tanks[qi];
-                let speed = self.cfg.speeds[qi];
-                let qb = self.base_for(pose.pos, &obs.free);
-                let d = pose.pos.dist(self.cfg.bases[qb as usize]);
-                let lead = ticks_to(from.dist(pose.pos), my_speed);
-                ticks_until_leave(&tank, energy, d, speed) > lead
-            })
-            .count();
+    /// Who launches at `now` and who leaves with them, by id, as every
+    /// agent computes it from the bases' roll call and the `members`
+    /// heard at the latest tick (sorted, with their poses then):
+    ///
+    /// - `holes`: members missing from the airborne size (not counting
+    ///   UAVs just taken off); `soon`: members that will have to leave
+    ///   before the first full UAV on the ground could reach them from
+    ///   their base, soonest
+    ///   first (then the lower id);
+    /// - the full UAVs on the ground, lowest id first, launch for the
+    ///   holes and then for those soon to leave; each of the latter
+    ///   launches paired with one of them, which leaves at that tick, so
+    ///   that its peers lose it at the tick they first hear its relief: a
+    ///   hand-over (`crate::policy::agree`), not a leave and a join;
+    /// - with neither, a rotation when it is due: the lowest full UAV on
+    ///   the ground launches and the member with the least energy leaves.
+    ///
+    /// The `i`-th launcher relieves the `i`-th leaver; launchers beyond
+    /// the leavers fill holes.
+    fn exchanges(
+        &self,
+        now: Tick,
+        obs: &EnergyObs,
+        members: &[(UavId, Pose)],
+    ) -> (Vec<UavId>, Vec<UavId>) {
         // Before the first updates can arrive nobody is known missing.
         if now < 1 + self.cfg.delay {
-            return false;
+            return (vec![], vec![]);
         }
+        let mut full: Vec<UavId> = obs
+            .ground
+            .iter()
+            .filter(|&&(u, e)| e >= self.cfg.tanks[u as usize].capacity)
+            .map(|g| g.0)
+            .collect();
+        full.sort_unstable();
+        let Some(&first) = full.first() else {
+            return (vec![], vec![]);
+        };
+        let first_speed = self.cfg.speeds[first as usize];
+        let airborne: Vec<&(UavId, Pose)> = members
+            .iter()
+            .filter(|m| !obs.ground.iter().any(|g| g.0 == m.0))
+            .collect();
+        let mut soon: Vec<(f64, UavId)> = airborne
+            .iter()
+            .filter_map(|&&(q, pose)| {
+                let energy = self.estimate(q, now)?;
+                let qi = q as usize;
+                let (tank, speed) = (self.cfg.tanks[qi], self.cfg.speeds[qi]);
+                let qb = self.base_for(pose.pos, &obs.free);
+                let d = pose.pos.dist(self.cfg.bases[qb as usize]);
+                // The relief is taken to fly from the base the member
+                // would land at (the roll call does not say which base
+                // each UAV on the ground is at; with one base, exact).
+                let lead = ticks_to(d, first_speed);
+                let left = ticks_until_leave(&tank, energy, d, speed);
+                (left <= lead).then_some((left, q))
+            })
+            .collect();
+        soon.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let rising = self
             .rising
             .iter()
-            .filter(|r| !peers.iter().any(|p| p.0 == r.0))
+            .filter(|r| !members.iter().any(|m| m.0 == r.0))
             .count();
-        let needed = self.cfg.airborne.saturating_sub(staying + rising);
-        let rank = obs
-            .ground
-            .iter()
-            .filter(|&&(u, e)| e >= self.cfg.tanks[u as usize].capacity && u < self.me)
-            .count();
-        rank < needed
+        let holes = self.cfg.airborne.saturating_sub(airborne.len() + rising);
+        let launches = (holes + soon.len()).min(full.len());
+        if launches > 0 {
+            let paired = launches.saturating_sub(holes).min(soon.len());
+            let leave: Vec<UavId> = soon[..paired].iter().map(|s| s.1).collect();
+            // Launchers paired with a leaver first, in the leavers' order.
+            let mut launch: Vec<UavId> = full[..launches].to_vec();
+            launch.rotate_left(launches - paired);
+            return (launch, leave);
+        }
+        if now >= self.last_launch + self.spacing
+            && let Some(u) = self.lowest(now, &airborne)
+        {
+            return (vec![first], vec![u]);
+        }
+        (vec![], vec![])
+    }
+
+    /// The member a rotation relieves: the one with the least energy
+    /// (ties: the lower id).
+    fn lowest(&self, now: Tick, members: &[&(UavId, Pose)]) -> Option<UavId> {
+        let key = |u: UavId| (self.estimate(u, now).unwrap_or(f64::INFINITY), u);
+        members.iter().map(|m| m.0).min_by(|&a, &b| {
+            let (ka, kb) = (key(a), key(b));
+            ka.0.total_cmp(&kb.0).then(ka.1.cmp(&kb.1))
+        })
     }
 }
 

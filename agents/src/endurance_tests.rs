@@ -55,13 +55,15 @@ fn a_uav_leaves_when_one_more_step_would_eat_into_the_reserve() {
 /// could reach it, not before; only full, and the lower id first.
 #[test]
 fn a_spare_launches_ahead_of_the_uav_it_relieves() {
-    let mut e = Endurance::new(cfg(), 2);
+    let mut c = cfg();
+    c.hush = 3;
+    let mut e = Endurance::new(c, 2);
     assert_eq!(e.spares().collect::<Vec<_>>(), vec![2]);
     let peers = [(0, at(20.0)), (1, at(5.0))];
     // UAV 0 relaunched at 50 stays long; UAV 1 launched at 0: at 60 it
     // has 40, must leave at 5 away when 40 − k − 1 − 6 < 5: in 28 ticks;
     // the spare needs 5 to reach it.
-    e.launched(0, 50);
+    e.launched(0, 53);
     let ground = vec![(2, 100.0)];
     let d = e.decide(60, &obs(100.0, Some(0), ground.clone()), at(0.0), &peers);
     assert!(d.land_at.is_some(), "stays on the ground: {d:?}");
@@ -102,4 +104,24 @@ fn a_peer_heard_again_is_known_by_its_launch() {
     e.gone(1);
     let d = e.decide(84, &obs(100.0, Some(0), ground), at(0.0), &peers[..1]);
     assert_eq!(d.land_at, None, "one of two airborne is missing: {d:?}");
+}
+
+/// The UAV a launch relieves leaves at the tick its relief takes off,
+/// before its tank makes it (UAV 1 at 84 could fly 4 more ticks), so
+/// that its peers lose it when they first hear the relief; UAV 0, far
+/// from leaving, stays.
+#[test]
+fn the_relieved_uav_leaves_at_its_reliefs_launch() {
+    let ground = vec![(2, 100.0)];
+    for (me, pose, e0, leaves) in [(1, at(5.0), 17.0, true), (0, at(20.0), 67.0, false)] {
+        let mut e = Endurance::new(cfg(), me);
+        e.launched(0, 50);
+        let other = if me == 1 { (0, at(20.0)) } else { (1, at(5.0)) };
+        let flying = obs(e0, None, ground.clone());
+        let d = e.decide(83, &flying, pose, &[other]);
+        assert_eq!(d.land_at, None, "UAV {me} flies at 83");
+        let d = e.decide(84, &obs(e0 - 1.0, None, ground.clone()), pose, &[other]);
+        assert!(!must_leave(&tank(), e0 - 1.0, pose.pos.x, 1.0));
+        assert_eq!(d.land_at.is_some(), leaves, "UAV {me} at 84: {d:?}");
+    }
 }

@@ -34,6 +34,18 @@
 //! - after a member joined: the latest poses (those just heard; the
 //!   joining member's older ones were not heard by the others).
 //!
+//! **Hand-overs** (with an energy model only, [`Heard::hand_over`]): when
+//! a change takes as many members out as it brings in (a UAV leaving for
+//! its base at the tick the spare that relieves it is first heard), the
+//! proposal is the current view with each leaver's entry taken by a
+//! joiner ([`substitution`]): same poses, same tick, the joiner at the
+//! leaver's index. A plan is a function of the view's entries in order
+//! (SD's GA and assignment, the cyclic slots), so every agent makes the
+//! old plan again with the joiner in the leaver's place: the relief flies
+//! the leaver's rectangle or slot and nobody else moves. Such a view's
+//! members are therefore not always sorted; views are compared and kept
+//! by their member *set* ([`same_members`]).
+//!
 //! **Adopting.** Every `PeerUpdate` carries the sender's [`ViewId`]
 //! (epoch, hash). A view *beats* another when its epoch is higher, or
 //! equal with a lower hash: a total order on views that every agent
@@ -111,6 +123,37 @@ pub fn basis(h: &Heard) -> Tick {
     if h.joined { h.latest } else { h.settled }
 }
 
+/// Whether two member lists hold the same members, in any order.
+pub fn same_members(a: &[UavId], b: &[UavId]) -> bool {
+    a.len() == b.len() && sorted(a) == sorted(b)
+}
+
+fn sorted(a: &[UavId]) -> Vec<UavId> {
+    let mut v = a.to_vec();
+    v.sort_unstable();
+    v
+}
+
+/// The members of a hand-over from view members `current` to the sorted
+/// `members` now believed alive: when as many left as joined (at least
+/// one), `current` with the leavers' entries, in index order, taken by
+/// the joiners in id order; `None` otherwise.
+pub fn substitution(current: &[UavId], members: &[UavId]) -> Option<Vec<UavId>> {
+    let mut joiners = members.iter().filter(|u| !current.contains(u));
+    let leavers = current.iter().filter(|u| !members.contains(u)).count();
+    if leavers == 0 || leavers != joiners.clone().count() {
+        return None;
+    }
+    let out = current
+        .iter()
+        .map(|&u| match members.contains(&u) {
+            true => u,
+            false => *joiners.next().expect("as many joiners as leavers"),
+        })
+        .collect();
+    Some(out)
+}
+
 /// Whether view `a` beats view `b`: higher epoch, then lower hash.
 pub fn beats(a: ViewId, b: ViewId) -> bool {
     a.epoch > b.epoch || (a.epoch == b.epoch && a.hash < b.hash)
@@ -133,7 +176,7 @@ pub struct Agreement {
     offered: Option<(ViewId, View)>,
     /// The view ids heard at this tick.
     heard: Vec<ViewId>,
-    /// The last view installed for each member set.
+    /// The last view installed for each member set (sorted).
     history: BTreeMap<Vec<UavId>, View>,
 }
 
@@ -206,6 +249,23 @@ impl Agreement {
         });
     }
 
+    /// Proposes the hand-over view of `members` (from [`substitution`]
+    /// of the current view's): the current view's poses and tick under
+    /// the next epoch, never an old view of that member set, which would
+    /// bring its own plan back.
+    pub fn hand_over(&mut self, members: Vec<UavId>) {
+        let Some(cur) = self.current.as_ref() else {
+            return;
+        };
+        let view = View {
+            epoch: self.max_epoch + 1,
+            at: cur.at,
+            members,
+            poses: cur.poses.clone(),
+        };
+        self.install(view);
+    }
+
     /// Whether a view was made for exactly `members` before (and would
     /// be proposed again).
     pub fn planned_before(&self, members: &[UavId]) -> bool {
@@ -226,7 +286,8 @@ impl Agreement {
     fn install(&mut self, v: View) {
         self.current_id = v.id();
         self.max_epoch = self.max_epoch.max(v.epoch);
-        if self.history.len() >= HISTORY && !self.history.contains_key(&v.members) {
+        let key = sorted(&v.members);
+        if self.history.len() >= HISTORY && !self.history.contains_key(&key) {
             let oldest = self
                 .history
                 .iter()
@@ -234,7 +295,7 @@ impl Agreement {
                 .map(|(k, _)| k.clone());
             oldest.map(|k| self.history.remove(&k));
         }
-        self.history.insert(v.members.clone(), v.clone());
+        self.history.insert(key, v.clone());
         self.current = Some(v);
     }
 

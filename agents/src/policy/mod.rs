@@ -32,6 +32,8 @@
 
 pub mod agree;
 pub mod def;
+#[cfg(test)]
+mod handover_tests;
 pub mod registry;
 pub mod spec;
 

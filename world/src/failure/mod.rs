@@ -241,7 +241,8 @@ impl Referee {
             }
         }
         accepted.sort_by_key(|a| a.command.uav);
-        self.count_copies(&accepted, now, world.config().ticks);
+        let energy = world.power().is_some();
+        self.count_copies(&accepted, now, world.config().ticks, energy);
         let missing: Vec<UavId> = self
             .awaited()
             .into_iter()
@@ -306,7 +307,15 @@ impl Referee {
                 }
             },
         );
-        let hashes: Vec<u64> = accepted.iter().map(|a| a.command.plan_hash).collect();
+        // With an energy model only the UAVs flying their policy hold the
+        // swarm's plan: one on the ground, on its way there or on its
+        // silent way to relieve a peer sends nothing (`crate::energy`),
+        // and its hash is of a view it is not in.
+        let hashes: Vec<u64> = accepted
+            .iter()
+            .filter(|a| !energy || a.report.bytes > 0)
+            .map(|a| a.command.plan_hash)
+            .collect();
         if hashes.windows(2).any(|w| w[0] != w[1]) {
             let pa = &mut ev.plan_agreement;
             pa.disagreeing_ticks += 1;
@@ -329,7 +338,7 @@ impl Referee {
     /// for a UAV whose answer was not accepted (it crashed, is silent or
     /// was declared), and those of updates sent at `now` that are due
     /// after the last tick of a run of `ticks` ticks.
-    fn count_copies(&mut self, accepted: &[&Answer], now: Tick, ticks: Tick) {
+    fn count_copies(&mut self, accepted: &[&Answer], now: Tick, ticks: Tick, energy: bool) {
         let n = self.declared.len() as UavId;
         let counts = &mut self.events.messages;
         while self.pending.front().is_some_and(|(due, _)| *due <= now) {
@@ -343,10 +352,11 @@ impl Referee {
             counts.in_flight += accepted.iter().map(|a| a.report.sent as u64).sum::<u64>();
         } else {
             // (A UAV asking to land, on the ground or on its way, sends
-            // nothing: `crate::energy`.)
+            // nothing, nor one on its silent way to relieve a peer, whose
+            // report says it sent no bytes: `crate::energy`.)
             let senders = accepted
                 .iter()
-                .filter(|a| !a.command.land)
+                .filter(|a| !a.command.land && (!energy || a.report.bytes > 0))
                 .map(|a| a.command.uav)
                 .collect();
             self.pending.push_back((due, senders));

@@ -190,7 +190,10 @@ impl CyclicPolicy {
             }
             Some(v) if ctx.membership_changed || !v.members.contains(&self.me) => {
                 let members = agree::members(h);
-                if v.members != members {
+                let handed = agree::substitution(&v.members, &members).filter(|_| h.hand_over);
+                if let Some(handed) = handed {
+                    self.agreement.hand_over(handed);
+                } else if !agree::same_members(&v.members, &members) {
                     let at = agree::basis(h);
                     let poses = members
                         .iter()

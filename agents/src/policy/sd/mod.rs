@@ -90,6 +90,9 @@ pub struct SdPolicy {
     priorities: Option<crate::decide::CellWeights>,
     /// With `inside = "tour"`: the tour of the rectangle flown now.
     tour: Option<inside::TourFollower>,
+    /// The current plan is the previous one's partition with other
+    /// owners (a hand-over): a rectangle taken over keeps its true ages.
+    handed: bool,
 }
 
 impl SdPolicy {
@@ -109,6 +112,7 @@ impl SdPolicy {
             fleet: None,
             priorities: None,
             tour: None,
+            handed: false,
         }
     }
 
@@ -169,7 +173,7 @@ impl SdPolicy {
         uavs.push((self.me, me_pose));
         uavs.sort_by_key(|&(u, _)| u);
         let members: Vec<UavId> = uavs.iter().map(|&(u, _)| u).collect();
-        if current.is_none_or(|v| v.members != members) {
+        if current.is_none_or(|v| !agree::same_members(&v.members, &members)) {
             let poses = uavs.iter().map(|&(_, p)| p).collect();
             self.agreement.propose(members, poses, ctx.now);
         }
@@ -190,8 +194,13 @@ impl SdPolicy {
             return;
         }
         let members = agree::members(h);
-        if current.members == members {
+        if agree::same_members(&current.members, &members) {
             return;
+        }
+        if h.hand_over
+            && let Some(handed) = agree::substitution(&current.members, &members)
+        {
+            return self.agreement.hand_over(handed);
         }
         let at = agree::basis(h);
         let poses = members
@@ -211,7 +220,9 @@ impl SdPolicy {
             return;
         };
         let key = content_hash(v);
+        let old_rects = self.plan.as_ref().map(|(_, p)| p.rects.clone());
         if let Some((_, p)) = self.cache.iter().find(|(k, _)| *k == key) {
+            self.handed = old_rects.as_ref() == Some(&p.rects);
             self.plan = Some((id, p.clone()));
             return;
         }
@@ -232,6 +243,7 @@ impl SdPolicy {
             self.cache.remove(0);
         }
         self.cache.push((key, p.clone()));
+        self.handed = old_rects.as_ref() == Some(&p.rects);
         self.plan = Some((id, p));
     }
 }
@@ -279,6 +291,10 @@ impl Policy for SdPolicy {
         }
         let est = self.estimator_of(ctx, self.me);
         if self.spec.restart_ages {
+            if std::mem::take(&mut self.handed) {
+                // The previous owner's ages are a settled cycle: go on.
+                self.restart.inherit(own, ctx.now);
+            }
             self.restart.fly(own, est.tour_ticks(&rect), ctx.now);
         }
         // The pruned search reads the map's own ages; once the ages are

@@ -67,6 +67,19 @@ impl Restart {
         }
     }
 
+    /// The UAV takes `rect` over at `now` in a hand-over (the plan's
+    /// partition unchanged, its owner relieved): the ages there are the
+    /// cycle the previous owner flew, so they are kept, not restarted.
+    /// Nothing changes when `rect` is the one flown.
+    pub fn inherit(&mut self, rect: Option<Rect>, now: Tick) {
+        if self.flown.is_some_and(|(r, _)| r == rect) {
+            return;
+        }
+        self.flown = Some((rect, now));
+        self.settled = Some(rect);
+        self.from = None;
+    }
+
     /// Whether ages are capped now (else [`Restart::age`] is the identity).
     pub fn caps(&self) -> bool {
         self.from.is_some()

@@ -200,6 +200,7 @@ fn a_member_set_planned_before_costs_no_ga() {
                 settled: now - 5,
                 first: 1,
                 patience: 11,
+                hand_over: false,
             };
             let peers: Vec<(UavId, Pose)> = alive[1..]
                 .iter()
