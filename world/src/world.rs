@@ -16,7 +16,7 @@ use crate::metrics::Series;
 use crate::motion::{Motion, MotionSpec};
 use crate::paths::{PathTail, Paths};
 use crate::priority::PrioritySpec;
-use crate::sensor::{SensingRule, Sensor, Sweep};
+use crate::sensor::{Credits, SensingRule, Sensor};
 use serde::{Deserialize, Serialize};
 
 /// The physical setting of a run.
@@ -77,7 +77,7 @@ struct Vehicle {
     /// Sensing state (under the dwell rule: of the current visit).
     sensor: Sensor,
     /// Credits of the last integration (sent in the next Tick).
-    sweep: Sweep,
+    credits: Credits,
     /// The last accepted command asked to land at its target.
     land: bool,
 }
@@ -91,7 +91,7 @@ impl Vehicle {
     /// It only informs the agents; the true map takes the credit when it
     /// is earned.
     fn seen(&self, grid: &Grid) -> Vec<crate::grid::CellId> {
-        let mut seen = self.sweep.end.clone();
+        let mut seen = self.credits.end.clone();
         if self.alive
             && let Some(c) = self.sensor.committed(grid, self.motion.pose().pos)
             && !seen.contains(&c)
@@ -145,14 +145,14 @@ impl World {
                     _ => p,
                 };
                 let sensor = Sensor::new(cfg.sensing, &cfg.grid, speed, cfg.r_sensor, p.pos);
-                let sweep = Sweep {
+                let credits = Credits {
                     end: match base {
                         Some(_) => vec![],
                         None => sensor.start_cells(&cfg.grid),
                     },
                     passed: vec![],
                 };
-                for &c in &sweep.end {
+                for &c in &credits.end {
                     truth.see(c, 0);
                 }
                 Vehicle {
@@ -160,7 +160,7 @@ impl World {
                     alive: true,
                     target: p.pos,
                     sensor,
-                    sweep,
+                    credits,
                     land: base.is_some(),
                 }
             })
@@ -269,8 +269,8 @@ impl World {
 
     /// The credits of one UAV's last integration, as the true map took
     /// them (`Tick(now)` reports them too, with the certain one ahead).
-    pub fn sweep(&self, uav: UavId) -> &Sweep {
-        &self.vehicles[uav as usize].sweep
+    pub fn credits(&self, uav: UavId) -> &Credits {
+        &self.vehicles[uav as usize].credits
     }
 
     /// `Tick(now)` for one live UAV.
@@ -281,7 +281,7 @@ impl World {
             uav,
             pose: v.motion.pose(),
             seen: v.seen(&self.cfg.grid),
-            passed: v.sweep.passed.clone(),
+            passed: v.credits.passed.clone(),
             last: self.now + 1 >= self.cfg.ticks,
             energy: self.power.as_ref().map(|p| p.observe(uav)),
         }
@@ -314,7 +314,7 @@ impl World {
         let next = self.now + 1;
         for (i, v) in self.vehicles.iter_mut().enumerate() {
             if !v.alive {
-                v.sweep.clear();
+                v.credits.clear();
                 continue;
             }
             let (speed, motion) = self.cfg.vehicle(i);
@@ -323,7 +323,7 @@ impl World {
             {
                 if v.land {
                     w.charge(i as UavId);
-                    v.sweep.clear();
+                    v.credits.clear();
                     if let Some(paths) = &mut self.paths {
                         paths.push(i, v.motion.pose().pos);
                     }
@@ -344,7 +344,8 @@ impl World {
             }
             self.scratch.clear();
             v.motion.advance(v.target, &mut self.scratch);
-            v.sensor.sense(&self.cfg.grid, &self.scratch, &mut v.sweep);
+            v.sensor
+                .sense(&self.cfg.grid, &self.scratch, &mut v.credits);
             if let Some(w) = &mut self.power {
                 let land_at = v.land.then_some(v.target);
                 let reach = self.cfg.r_sensor;
@@ -365,7 +366,7 @@ impl World {
             }
         }
         for v in &self.vehicles {
-            for &c in &v.sweep.passed {
+            for &c in &v.credits.passed {
                 self.truth.see(c, self.now);
             }
         }
@@ -379,7 +380,7 @@ impl World {
             self.series.max_weighted_age.push(m);
         }
         for v in &self.vehicles {
-            for &c in &v.sweep.end {
+            for &c in &v.credits.end {
                 self.truth.see(c, next);
             }
         }

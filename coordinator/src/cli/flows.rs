@@ -6,6 +6,7 @@ use crate::lab::reproduce::{
     ReproduceOptions, Reproducible, reproduce_one, reproduce_study, select,
 };
 use crate::lab::scenario::Scenario;
+use crate::lab::scenario::shipped;
 use crate::lab::sweep::study::{self, Study};
 use crate::lab::sweep::{self, Source, SweepError, SweepOptions};
 use crate::lab::tune::{TuneOptions, tune_scenario};
@@ -19,7 +20,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<()> {
     }
     let (mut sc, name) = match &args.scenario {
         Some(path) => Scenario::load_named(path)?,
-        None => catalog::default_scenario()?,
+        None => shipped::default_scenario()?,
     };
     if let Some(rule) = args.sensing {
         sc.sensing.rule = rule;
@@ -44,7 +45,7 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<()> {
             Some(path) => std::fs::read_to_string(path)?,
             None => catalog::DEFAULT.1.to_owned(),
         };
-        output::write_atomic(&dir.join(output::SCENARIO_COPY), text.as_bytes())?;
+        crate::files::write_atomic(&dir.join(output::SCENARIO_COPY), text.as_bytes())?;
     }
     if args.json {
         print!("{}", output::summary_json(&results));
@@ -70,7 +71,8 @@ fn trace_options(
     args: &RunArgs,
     sc: &Scenario,
 ) -> anyhow::Result<Option<crate::lab::trace::TraceOptions>> {
-    use crate::lab::trace::{BeliefMaps, BeliefWord, TraceOptions, TraceRefused};
+    use crate::lab::scenario::trace_spec::{BeliefMaps, BeliefWord};
+    use crate::lab::trace::{TraceOptions, TraceRefused};
     let Some(out) = &args.out else {
         return Ok(None);
     };
@@ -122,7 +124,7 @@ pub(super) fn reproduce(args: ReproduceArgs) -> anyhow::Result<()> {
                 let (results, secs) = reproduce_study(name, &opts)?;
                 let dir = opts.out.join("studies").join(name);
                 eprintln!("{name}: {secs:.1} s, results in {}", dir.display());
-                print!("{}", sweep::output::table(&results));
+                print!("{}", sweep::results::table(&results));
             }
         }
     }
@@ -205,7 +207,7 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         started.elapsed().as_secs_f64(),
         opts.out.display()
     );
-    print!("{}", sweep::output::table(&results));
+    print!("{}", sweep::results::table(&results));
     Ok(())
 }
 
@@ -215,7 +217,7 @@ pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
         names
             .iter()
             .map(|n| {
-                let (scenario, name) = catalog::scenario_or_file(n)?;
+                let (scenario, name) = shipped::scenario_or_file(n)?;
                 Ok(crate::lab::tune_family::Member { name, scenario })
             })
             .collect()
@@ -252,7 +254,7 @@ pub(super) fn tune(args: TuneArgs) -> anyhow::Result<()> {
     }
     let text = crate::lab::weights::file_text(&file, &command)?;
     match &args.out {
-        Some(out) => output::write_atomic(out, text.as_bytes())?,
+        Some(out) => crate::files::write_atomic(out, text.as_bytes())?,
         None => print!("{text}"),
     }
     Ok(())

@@ -34,7 +34,7 @@ pub(super) fn merge(out: &Path, shards: &[PathBuf]) -> anyhow::Result<()> {
         merged.trials,
         out.display()
     );
-    print!("{}", crate::lab::sweep::output::table(&merged.results));
+    print!("{}", crate::lab::sweep::results::table(&merged.results));
     Ok(())
 }
 

@@ -2,20 +2,25 @@
 //! - [`schema`]: the serde types, as written;
 //! - [`load`]: TOML text to a checked [`Scenario`], errors located by file,
 //!   line and field;
-//! - [`check`]: what every value may be (each spec's own `check()` plus
+//! - [`validate`]: what every value may be (each spec's own `check()` plus
 //!   the rules that span tables and the size limits); `energy` the same
 //!   for tanks, bases and spares, and their world config;
 //! - [`source`]: where the text comes from (a file or a shipped
 //!   experiment), and the one reader of input files;
+//! - [`shipped`]: the shipped experiments, parsed;
 //! - [`build`]: the grid, the variants and the one constructor of a
-//!   trial's setup.
+//!   trial's setup;
+//! - [`trace_spec`]: the `[trace]` table (whose belief maps a trace
+//!   follows).
 
 pub mod build;
-pub mod check;
 mod energy;
 pub mod load;
 pub mod schema;
+pub mod shipped;
 pub mod source;
+pub mod trace_spec;
+pub mod validate;
 mod warnings;
 
 pub use build::ResolvedVariant;

@@ -3,9 +3,9 @@
 //! - [`set`]: `--set PATH=V1,V2,...` and writing a value into the text;
 //! - this file: every point of the grid resolved and checked up front,
 //!   so a bad path or value stops the sweep before anything is written;
-//! - [`run`]: running the points, each finished point saved as it
+//! - [`points`]: running the points, each finished point saved as it
 //!   completes, `--resume` after an interruption;
-//! - [`output`]: `sweep.json`, `sweep.csv`, the worst-age plot, the table;
+//! - [`results`]: `sweep.json`, `sweep.csv`, the worst-age plot, the table;
 //! - [`study`]: studies, a scenario plus its parameters in a
 //!   `*.sweep.toml` file, and the ones shipped under `experiments/studies`;
 //! - [`shard`], [`merge`], [`slurm`]: a sweep split into slices run
@@ -18,9 +18,9 @@
 
 pub mod labels;
 pub mod merge;
-pub mod output;
 mod plots;
-pub mod run;
+pub mod points;
+pub mod results;
 pub mod set;
 pub mod shard;
 pub mod slurm;
@@ -31,8 +31,8 @@ use crate::lab::scenario::{Scenario, ScenarioLoadError};
 use set::{Parameter, SetError};
 use std::path::PathBuf;
 
-pub use output::SweepResults;
-pub use run::{SweepOptions, run_sweep};
+pub use points::{SweepOptions, run_sweep};
+pub use results::SweepResults;
 
 /// Most points one sweep may have: beyond this a typo (a parameter given
 /// a hundred values too many) is likelier than a study.
@@ -221,7 +221,7 @@ fn blame(parameters: &[Parameter], values: &[serde_json::Value], e: &ScenarioLoa
         ScenarioLoadError::Invalid { error, .. } => error.field.as_str(),
         ScenarioLoadError::Read { .. } => "",
     };
-    let shown = |v: &serde_json::Value| output::cell(v);
+    let shown = |v: &serde_json::Value| labels::cell(v);
     for (p, v) in parameters.iter().zip(values) {
         if p.path.relates_to(field) {
             return format!("--set {}, value {}", p.arg, shown(v));

@@ -1,7 +1,8 @@
 //! The sweep's picture: each figure against the swept parameter, a line
 //! per variant.
 
-use super::output::{SweepResults, cell};
+use super::labels::cell;
+use super::results::SweepResults;
 use crate::lab::plot;
 use serde_json::Value;
 use std::path::Path;

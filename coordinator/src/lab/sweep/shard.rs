@@ -22,9 +22,9 @@
 //!
 //! `--resume` keeps the trials of a matching `shard.json` and runs the rest.
 
-use super::run::{Manifest, SweepOptions, check_memory, hold_for_test};
+use super::points::{Manifest, SweepOptions, check_memory, hold_for_test};
 use super::{Sweep, SweepError};
-use crate::lab::output::write_atomic;
+use crate::files::write_atomic;
 use crate::lab::scenario::Scenario;
 use crate::runtime::TrialOutcome;
 use anyhow::Context;

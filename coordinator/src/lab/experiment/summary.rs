@@ -1,7 +1,12 @@
-//! Statistics over a variant's trials: what [`super::Summary`] holds per
-//! variant, and how it is computed from the trials' outcomes.
+//! What a scenario run yields: the statistics of each variant over its
+//! trials ([`VariantSummary`]), the run's [`Summary`] (what
+//! `summary.json` holds) and the [`RunResults`] the outputs are drawn
+//! from. Kept apart from the runner so the writers of outputs and traces
+//! depend on the results, not on how they were run.
 
-use super::*;
+use crate::lab::scenario::ResolvedVariant;
+use crate::runtime::TrialOutcome;
+use serde::Serialize;
 
 /// Statistics of one variant over its trials.
 #[derive(Clone, Debug, Serialize)]
@@ -129,6 +134,66 @@ fn all_quiet(events: &[surveil_world::failure::RunEvents]) -> bool {
     events
         .iter()
         .all(surveil_world::failure::RunEvents::is_quiet)
+}
+
+/// The summary of a scenario run: what `summary.json` holds.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    pub scenario: String,
+    pub seed: u64,
+    pub trials: u32,
+    pub ticks: i64,
+    pub warmup: i64,
+    pub cells: usize,
+    pub uavs: u32,
+    /// The sensing rule the run used; `lower_bound` is the bound proven
+    /// for it (`surveil_world::bound`).
+    pub sensing: surveil_world::sensor::SensingRule,
+    /// The full fleet's lower bound on the worst age.
+    pub lower_bound: f64,
+    /// With planned failures: the bound of the UAVs alive over the
+    /// measured window (`Scenario::alive_lower_bound`), which `ratio`
+    /// is taken against.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alive_lower_bound: Option<f64>,
+    /// How many UAVs that bound is of.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alive_uavs: Option<u32>,
+    /// What evenly spaced UAVs on one closed tour through every cell
+    /// reach (`Scenario::cyclic_bound`); left out when the vehicle has a
+    /// turn radius.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cyclic_bound: Option<f64>,
+    /// With an energy model: the long-run bound with recharging
+    /// (`Scenario::recharge_bound`), beside the usual one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recharge_bound: Option<f64>,
+    /// The run is shorter than the bound its ratios are of
+    /// (`Scenario::shorter_than_bound`): they are not results.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub ratio_not_a_result: bool,
+    pub variants: Vec<VariantSummary>,
+}
+
+/// A finished run: the summary plus what the outputs need.
+pub struct RunResults {
+    pub summary: Summary,
+    /// Per variant, per tick (index `i` = tick `i + 1`): max age and mean
+    /// age averaged over trials.
+    pub curves: Vec<(Vec<f64>, Vec<f64>)>,
+    /// Per variant, per tick: the max weighted age averaged over trials
+    /// (each empty without priorities).
+    pub weighted: Vec<Vec<f64>>,
+    /// Per variant, the paths of its first trial, when recorded.
+    pub paths: Vec<Option<Vec<surveil_world::paths::PathTail>>>,
+    /// The grid the run used.
+    pub grid: surveil_world::Grid,
+    /// Wall-clock figures per variant and trial: kept out of the summary,
+    /// which must not depend on the machine.
+    pub timing: Vec<Vec<crate::runtime::Timing>>,
+    /// The scenario's planned events (failures, partitions), for the
+    /// markers on the max-age plot.
+    pub events: Vec<crate::lab::recovery::Event>,
 }
 
 /// The bounds a variant's worst ages are compared with.
