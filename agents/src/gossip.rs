@@ -86,6 +86,7 @@ impl Ring {
         t.rem_euclid(self.len as Tick) as usize
     }
 
+    #[cfg(test)]
     fn get(&self, t: Tick) -> Option<&Held> {
         let slot = self.slots.get(self.index(t))?;
         slot.as_ref().filter(|h| h.t == t)
@@ -302,6 +303,7 @@ impl Gossip {
             .ask(e.uav, due, gaps, (known + 1).max(oldest), due + 1);
     }
 
+    #[cfg(test)]
     fn held(&self, origin: usize, t: Tick) -> Option<&Held> {
         self.held.get(origin)?.get(t)
     }
@@ -372,9 +374,12 @@ impl Gossip {
         let share = RELAYS as f64 / peers.max(1) as f64;
         let me = self.me;
         let due_here = |o: UavId, t: Tick| {
+            if o == me || share >= 1.0 {
+                return true;
+            }
             let key = [o as u64, t as u64, now as u64, me as u64];
             let draw = (hash_key(0x004E_1A75, &key) >> 11) as f64 / (1u64 << 53) as f64;
-            o == me || share >= 1.0 || draw < share
+            draw < share
         };
         for (o, t) in self.wanted.asks() {
             if t < oldest {
@@ -405,19 +410,25 @@ impl Gossip {
     /// Bit `i`: the record of `x` at `due − i` is missing, `x` being known
     /// alive then (no later than `fresh`).
     fn gaps(&self, x: usize, due: Tick, fresh: Tick) -> u64 {
-        if self.held.get(x).is_none() {
+        let Some(ring) = self.held.get(x) else {
             return 0;
-        }
+        };
         let mut gaps = 0;
         // Ticks after `fresh` are not missing (not known to exist).
-        for i in (due - fresh).max(0)..self.window.min(64) {
+        let first = (due - fresh).max(0);
+        let last = self.window.min(64).min(due + 1);
+        if first >= last {
+            return 0;
+        }
+        // Slot of `due − i`, stepped down instead of divided for each tick.
+        let mut slot = ring.index(due - first);
+        for i in first..last {
             let t = due - i;
-            if t < 0 {
-                break;
-            }
-            if self.held(x, t).is_none() {
+            let held = ring.slots.get(slot).and_then(Option::as_ref);
+            if held.is_none_or(|h| h.t != t) {
                 gaps |= 1 << i;
             }
+            slot = slot.checked_sub(1).unwrap_or(ring.len - 1);
         }
         gaps
     }

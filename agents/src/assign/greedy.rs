@@ -13,7 +13,9 @@
 //! whose rectangle was taken is refreshed with the UAV's next nearest. The
 //! nearest free rectangle comes from a bucket grid over the cells (each
 //! rectangle listed in every bucket it overlaps), searched in rings.
-//! [`crate::policy::sd::greedy`] keeps the sorted form as the reference.
+//! Up to [`TABLE_UP_TO`] rectangles the same rule runs on the table of all
+//! distances (no index, no heap). [`crate::policy::sd::greedy`] keeps the
+//! sorted form as the reference.
 
 use crate::partition::Rect;
 use std::cmp::{Ordering, Reverse};
@@ -113,9 +115,63 @@ impl<'a> RectIndex<'a> {
     }
 }
 
+/// Rectangles up to which [`nearest_first`] works on the table of all
+/// `m²` distances instead of the bucket grid and the heap: 32. The GA
+/// calls it hundreds of times a plan, and for a dozen UAVs the index's
+/// allocations and ring scans cost several times the table (on a 60 × 10
+/// strip with 12 UAVs the buckets are 15 cells wide, so most rectangles
+/// are scanned for every UAV anyway); sorting the table's pairs costs as
+/// much again as the heap.
+pub const TABLE_UP_TO: usize = 32;
+
 /// Per rectangle, the index into `uavs` of the UAV the nearest-first
 /// heuristic gives it (identical to sorting all pairs).
 pub fn nearest_first(grid: &Grid, rects: &[Rect], uavs: &[(u32, Pose)]) -> Vec<usize> {
+    if rects.len() <= TABLE_UP_TO {
+        return by_table(grid, rects, uavs);
+    }
+    by_heap(grid, rects, uavs)
+}
+
+/// The heap's rule on a table of distances: every free UAV's nearest
+/// free rectangle is kept, the least of those pairs is taken, and the
+/// UAVs whose nearest it was look again. `O(m²)` distances, no sorting.
+fn by_table(grid: &Grid, rects: &[Rect], uavs: &[(u32, Pose)]) -> Vec<usize> {
+    let m = rects.len();
+    let mut d = Vec::with_capacity(m * uavs.len());
+    for &(_, pose) in uavs {
+        d.extend(rects.iter().map(|r| {
+            r.nearest_centre(grid, pose.pos)
+                .map_or(f64::INFINITY, |c| pose.pos.dist2(c))
+        }));
+    }
+    let mut owner = vec![usize::MAX; m];
+    let nearest = |i: usize, owner: &[usize]| -> Option<Pair> {
+        let row = &d[i * m..(i + 1) * m];
+        let mut best: Option<Pair> = None;
+        for (p, &dp) in row.iter().enumerate() {
+            let c = Pair(dp, i, p);
+            if owner[p] == usize::MAX && best.is_none_or(|b| c < b) {
+                best = Some(c);
+            }
+        }
+        best
+    };
+    let mut next: Vec<Option<Pair>> = (0..uavs.len()).map(|i| nearest(i, &owner)).collect();
+    while let Some(Pair(_, i, p)) = next.iter().flatten().min().copied() {
+        owner[p] = i;
+        next[i] = None;
+        for k in 0..next.len() {
+            if next[k].is_some_and(|e| e.2 == p) {
+                next[k] = nearest(k, &owner);
+            }
+        }
+    }
+    owner
+}
+
+/// The heap over each free UAV's nearest free rectangle (module notes).
+fn by_heap(grid: &Grid, rects: &[Rect], uavs: &[(u32, Pose)]) -> Vec<usize> {
     let m = rects.len();
     let index = RectIndex::new(grid, rects);
     let mut taken = vec![false; m];
@@ -171,7 +227,10 @@ mod tests {
                     (i as u32, Pose { pos: Point::new(x * grid.width(), y * grid.height()), heading: 0.0 })
                 })
                 .collect();
-            prop_assert_eq!(nearest_first(&grid, &rects, &uavs), crate::policy::sd::greedy(&grid, &rects, &uavs));
+            let reference = crate::policy::sd::greedy(&grid, &rects, &uavs);
+            prop_assert_eq!(&by_heap(&grid, &rects, &uavs), &reference);
+            prop_assert_eq!(&by_table(&grid, &rects, &uavs), &reference);
+            prop_assert_eq!(&nearest_first(&grid, &rects, &uavs), &reference);
         }
     }
 }

@@ -102,14 +102,67 @@ pub fn intercept(
     speed: f64,
     lo: Tick,
 ) -> (Tick, Point) {
+    intercept_by(tour, from, s0, rate, speed, lo, None)
+}
+
+/// [`intercept`], skipping ticks that cannot be the answer when `step`
+/// bounds the distance between consecutive points of the tour: from a
+/// tick whose point is `gap` beyond reach, the point moves at most
+/// `rate · step` a tick and the reach grows `speed (1 + ε)`, so no tick
+/// before `gap / (rate · step + speed (1 + ε))` more can be within it.
+/// The same answer as trying every tick (the skip is rounded down with
+/// room for the rounding of `gap`), in a few tries instead of dozens.
+fn intercept_by(
+    tour: &Tour,
+    from: Point,
+    s0: f64,
+    rate: f64,
+    speed: f64,
+    lo: Tick,
+    step: Option<f64>,
+) -> (Tick, Point) {
     let last = horizon(tour, speed).max(lo);
-    for k in lo..=last {
+    let closing = step.map(|s| rate * s + speed * (1.0 + REACH_EPS));
+    let mut k = lo;
+    while k <= last {
         let p = tour.point(s0 + rate * k as f64);
-        if from.dist(p) <= speed * k as f64 * (1.0 + REACH_EPS) + 1e-12 {
+        let reach = speed * k as f64 * (1.0 + REACH_EPS) + 1e-12;
+        let d2 = from.dist2(p);
+        if within(from, p, d2, reach) {
             return (k, p);
         }
+        let skip = closing.map_or(1.0, |c| ((d2.sqrt() - reach) / c * (1.0 - 1e-6)).floor());
+        k += (skip.max(1.0) as Tick).min(last - k + 1);
     }
     (last, tour.point(s0 + rate * last as f64))
+}
+
+/// Whether `from.dist(p) <= reach`, exactly as that test decides, with the
+/// squared distance `d2` settling every case but a hair's breadth from
+/// the bound (where `hypot` decides): the rounding of `d2` and of `hypot`
+/// are both below `1e-15` relative, far inside the `1e-10` margins.
+fn within(from: Point, p: Point, d2: f64, reach: f64) -> bool {
+    let r2 = reach * reach;
+    if d2 < r2 * (1.0 - 1e-10) {
+        return true;
+    }
+    if d2 > r2 * (1.0 + 1e-10) {
+        return false;
+    }
+    from.dist(p) <= reach
+}
+
+/// The longest distance between consecutive points of the tour's cells
+/// (the last back to the first included): a bound on how far its point
+/// moves in one step.
+fn step_bound(tour: &Tour) -> f64 {
+    let n = tour.cells.len();
+    (0..n)
+        .map(|k| {
+            let (a, b) = (tour.cells[k], tour.cells[(k + 1) % n]);
+            tour.grid.centre(a).dist(tour.grid.centre(b))
+        })
+        .fold(0.0, f64::max)
 }
 
 /// `reach[x]`: ticks a UAV at `pose` needs to meet a slot that is at arc
@@ -120,8 +173,10 @@ pub fn reach(tour: &Tour, pose: &Pose, speed: f64) -> Vec<Tick> {
 
 /// [`reach`] for slots advancing `r` steps a tick.
 pub fn reach_at(tour: &Tour, pose: &Pose, speed: f64, r: f64) -> Vec<Tick> {
+    // Slightly over the true bound, so that rounding never overstates a skip.
+    let step = Some(step_bound(tour) * (1.0 + 1e-9));
     (0..tour.len())
-        .map(|x| intercept(tour, pose.pos, x as f64, r, speed, 0).0)
+        .map(|x| intercept_by(tour, pose.pos, x as f64, r, speed, 0, step).0)
         .collect()
 }
 
@@ -187,4 +242,64 @@ pub fn plan_fleet(
         }
     }
     best
+}
+
+#[cfg(test)]
+mod skip_tests {
+    use super::*;
+    use proptest::prelude::*;
+    use surveil_world::Grid;
+
+    /// Every tick tried, `hypot` deciding: the rule as first written.
+    fn every_tick(tour: &Tour, from: Point, s0: f64, rate: f64, speed: f64, lo: Tick) -> (Tick, Point) {
+        let last = horizon(tour, speed).max(lo);
+        for k in lo..=last {
+            let p = tour.point(s0 + rate * k as f64);
+            if from.dist(p) <= speed * k as f64 * (1.0 + REACH_EPS) + 1e-12 {
+                return (k, p);
+            }
+        }
+        (last, tour.point(s0 + rate * last as f64))
+    }
+
+    proptest! {
+        /// Skipping ticks gives the tick and point of trying every one,
+        /// on tours of any shape (one-wide ones included), from anywhere
+        /// in or near the area, at any speed and slot rate.
+        #[test]
+        fn skipping_finds_what_trying_every_tick_finds(
+            nx in 1u32..30, ny in 1u32..30, cell in 0.01f64..0.1,
+            x in -0.2f64..1.2, y in -0.2f64..1.2, s0 in 0.0f64..2000.0,
+            speed_cells in 0.05f64..2.0, slow in 0.05f64..1.0, lo in 0i64..5,
+        ) {
+            let grid = Grid::new(nx, ny, cell);
+            let tour = Tour::boustrophedon(&grid);
+            let from = Point::new(x * grid.width(), y * grid.height());
+            let speed = speed_cells * cell;
+            let r = rate(&tour, speed) * slow;
+            let step = Some(step_bound(&tour) * (1.0 + 1e-9));
+            let s0 = s0 % tour.len() as f64;
+            let want = every_tick(&tour, from, s0, r, speed, lo);
+            prop_assert_eq!(intercept_by(&tour, from, s0, r, speed, lo, step), want);
+            prop_assert_eq!(intercept_by(&tour, from, s0, r, speed, lo, None), want);
+            // Slots sitting on whole steps, as the plan's reach table has them.
+            let whole = s0.floor();
+            let want = every_tick(&tour, from, whole, r, speed, lo);
+            prop_assert_eq!(intercept_by(&tour, from, whole, r, speed, lo, step), want);
+        }
+    }
+
+    /// The squared test agrees with `hypot` on both sides of the bound and
+    /// on it.
+    #[test]
+    fn the_squared_test_is_the_hypot_test() {
+        let o = Point::new(0.0, 0.0);
+        for (x, y) in [(3.0, 4.0), (0.3, 0.4), (1e-13, 0.0), (0.0, 0.0), (0.1, 0.2)] {
+            let p = Point::new(x, y);
+            let d = o.dist(p);
+            for reach in [d, d * (1.0 + 1e-16), d * (1.0 - 1e-16), d * 1.1, d * 0.9, 1e-12] {
+                assert_eq!(within(o, p, o.dist2(p), reach), d <= reach, "{p:?} {reach}");
+            }
+        }
+    }
 }
