@@ -44,6 +44,42 @@ pub struct Tuning {
     pub analytic_worst_age: f64,
 }
 
+/// How a family tuning was done and what it found, as a weights file
+/// records it (`[family]`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FamilyTuning {
+    /// The scenarios tuned on and those only checked.
+    pub train: Vec<String>,
+    pub held_out: Vec<String>,
+    pub variant: String,
+    pub trials_per_evaluation: u64,
+    pub generations: usize,
+    pub population: usize,
+    pub isis_seed: u64,
+    pub evaluations: usize,
+    pub trials_run: u64,
+    /// The objective (worst ratio over `train`) of the tuned parameters
+    /// in the last generation's trials.
+    pub objective: f64,
+    /// Every scenario on its own trials.
+    pub checks: Vec<FamilyCheck>,
+}
+
+/// One scenario's check: mean worst age over its bound, tuned and for
+/// each other variant of the scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FamilyCheck {
+    pub scenario: String,
+    pub held_out: bool,
+    pub lower_bound: f64,
+    pub trials: u32,
+    pub tuned_ratio: f64,
+    /// `[name, ratio]` of each other variant.
+    pub others: Vec<(String, f64)>,
+}
+
 /// A weights file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WeightsFile {
@@ -56,7 +92,7 @@ pub struct WeightsFile {
     pub tuning: Option<Tuning>,
     /// A family tuning's record (`surveil tune A B … --held-out …`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub family: Option<crate::lab::tune_family::FamilyTuning>,
+    pub family: Option<FamilyTuning>,
 }
 
 /// Why a weights file does not fit a variant.

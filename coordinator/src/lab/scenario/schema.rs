@@ -1,5 +1,5 @@
 //! The scenario file as written: serde types only. Every table rejects
-//! unknown fields; what the values may be is [`super::check`]'s business,
+//! unknown fields; what the values may be is [`super::validate`]'s business,
 //! what they turn into is [`super::build`]'s.
 
 use crate::runtime::RuntimeSpec;
@@ -193,7 +193,7 @@ pub struct Scenario {
     /// `[trace]`: `surveil run --out` writes a trace of every trial, as
     /// with `--trace` ([`crate::lab::trace`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub trace: Option<crate::lab::trace::TraceSpec>,
+    pub trace: Option<crate::lab::scenario::trace_spec::TraceSpec>,
     /// `[[bases]]`: where UAVs with an energy model land and recharge.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub bases: Vec<BaseSpec>,

@@ -10,11 +10,11 @@
 //! the first byte is written: shards of another sweep or version, a
 //! shard missing, given twice or unfinished are refused with one line.
 
-use super::output::{PointResult, SweepResults, write_all};
-use super::run::{Manifest, PointFile, point_path, start};
+use super::points::{Manifest, PointFile, point_path, start};
+use super::results::{PointResult, SweepResults, write_all};
 use super::shard::{ShardManifest, Unit, read_manifest, read_trial, trial_path, units};
 use super::{SweepError, fnv1a};
-use crate::lab::output::write_atomic;
+use crate::files::write_atomic;
 use crate::lab::scenario::Scenario;
 use serde_json::Value;
 use std::path::{Path, PathBuf};

@@ -142,7 +142,7 @@ echo \"submitted: shards job array $array, merge job $merge; results in {}\"
         ];
         for (name, text) in files {
             let path = dir.join(name);
-            crate::lab::output::write_atomic(&path, text.as_bytes())?;
+            crate::files::write_atomic(&path, text.as_bytes())?;
             executable(&path)?;
         }
         Ok(dir.join("submit.sh"))
