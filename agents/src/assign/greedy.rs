@@ -161,9 +161,9 @@ fn by_table(grid: &Grid, rects: &[Rect], uavs: &[(u32, Pose)]) -> Vec<usize> {
     while let Some(Pair(_, i, p)) = next.iter().flatten().min().copied() {
         owner[p] = i;
         next[i] = None;
-        for k in 0..next.len() {
-            if next[k].is_some_and(|e| e.2 == p) {
-                next[k] = nearest(k, &owner);
+        for (k, e) in next.iter_mut().enumerate() {
+            if e.is_some_and(|e| e.2 == p) {
+                *e = nearest(k, &owner);
             }
         }
     }
