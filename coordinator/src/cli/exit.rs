@@ -12,7 +12,7 @@ macro_rules! error_kinds {
         /// an unknown name): the CLI exits with 2 for these, 1 for
         /// everything else.
         pub fn is_input_error(e: &anyhow::Error) -> bool {
-            e.chain().any(|c| false $(|| c.is::<$i>())* || refused(c))
+            e.chain().any(|c| false $(|| c.is::<$i>())*)
         }
         #[cfg(test)]
         const INPUT_ERRORS: &[&str] = &[$(stringify!($i)),*];
@@ -36,30 +36,17 @@ error_kinds! {
         crate::lab::trace::TraceRefused,
         crate::lab::trace::TraceError,
         crate::lab::report::ReportError,
+        // A world refused an agent (scenario hash, protocol version, UAV id).
+        crate::runtime::zenoh::JoinRefused,
     ],
     // The machine, a transport, a child process or a plot backend failed.
     other: [
         crate::runtime::RunError,
         crate::runtime::transport::TransportError,
         crate::lab::plot::PlotError,
+        crate::runtime::zenoh::AgentError,
     ],
 }
-
-/// A world refused an agent (scenario hash, protocol version, UAV id).
-#[cfg(feature = "zenoh")]
-fn refused(c: &(dyn std::error::Error + 'static)) -> bool {
-    c.is::<crate::runtime::zenoh::JoinRefused>()
-}
-
-#[cfg(not(feature = "zenoh"))]
-fn refused(_: &(dyn std::error::Error + 'static)) -> bool {
-    false
-}
-
-/// Names listed for the zenoh transport's errors, which exist only with
-/// the feature: `JoinRefused` is input ([`refused`]), `AgentError` not.
-#[cfg(test)]
-const ZENOH_ERRORS: &[&str] = &["JoinRefused", "AgentError"];
 
 #[cfg(test)]
 mod tests {
@@ -121,8 +108,7 @@ mod tests {
         let found = error_types();
         assert!(found.len() >= 10, "{found:?}");
         for name in &found {
-            let n = input.iter().chain(&other).filter(|x| *x == name).count()
-                + ZENOH_ERRORS.iter().filter(|x| **x == name).count();
+            let n = input.iter().chain(&other).filter(|x| *x == name).count();
             assert_eq!(
                 n, 1,
                 "{name}: listed {n} times in `error_kinds!` (input or other)"

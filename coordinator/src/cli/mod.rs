@@ -7,7 +7,6 @@ mod args;
 mod exit;
 mod flows;
 mod shards;
-#[cfg(feature = "zenoh")]
 mod zenoh;
 
 use crate::runtime::processes;
@@ -49,13 +48,10 @@ enum Command {
     #[command(hide = true)]
     Child(processes::ChildArgs),
     /// Host a scenario's world for agents on other machines (zenoh).
-    #[cfg(feature = "zenoh")]
     World(zenoh::WorldArgs),
     /// Fly one UAV of a world started with `surveil world` (zenoh).
-    #[cfg(feature = "zenoh")]
     Agent(zenoh::AgentArgs),
     /// The world process of a zenoh-mode trial (internal).
-    #[cfg(feature = "zenoh")]
     #[command(hide = true)]
     ZenohWorld(crate::runtime::zenoh::WorldChildArgs),
 }
@@ -78,7 +74,6 @@ pub fn main_with(registry: Registry) -> ExitCode {
     if let Command::Child(args) = &cli.command {
         return child(args);
     }
-    #[cfg(feature = "zenoh")]
     if let Command::ZenohWorld(args) = cli.command {
         return zenoh::world_child(args, one_line);
     }
@@ -163,12 +158,9 @@ fn dispatch(cli: Cli) -> anyhow::Result<()> {
             );
             Ok(())
         }
-        #[cfg(feature = "zenoh")]
         Command::World(args) => zenoh::world(args),
-        #[cfg(feature = "zenoh")]
         Command::Agent(args) => zenoh::agent(args, one_line),
         // Handled before dispatch; kept total for the match.
-        #[cfg(feature = "zenoh")]
         Command::ZenohWorld(args) => crate::runtime::zenoh::world_child_main(&args),
     }
 }

@@ -16,7 +16,6 @@ pub mod replay;
 pub mod report;
 pub mod reproduce;
 pub mod scenario;
-#[cfg(feature = "zenoh")]
 pub mod serve;
 pub mod sweep;
 pub mod trace;

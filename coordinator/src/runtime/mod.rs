@@ -16,7 +16,6 @@ pub mod lockstep;
 pub mod processes;
 pub mod threads;
 pub mod transport;
-#[cfg(feature = "zenoh")]
 pub mod zenoh;
 
 use serde::{Deserialize, Serialize};
@@ -48,10 +47,7 @@ pub fn run_trial(mode: RunMode, setup: &TrialSetup) -> Result<TrialOutcome, RunE
         RunMode::Inline => Ok(inline::try_run_trial(setup)?),
         RunMode::Threads => threads::run_trial(setup),
         RunMode::Processes => processes::run_trial(setup, &processes::ProcessOptions::default()),
-        #[cfg(feature = "zenoh")]
         RunMode::Zenoh => zenoh::run_trial(setup, &zenoh::ZenohOptions::default()),
-        #[cfg(not(feature = "zenoh"))]
-        RunMode::Zenoh => Err(RunError::NotBuilt("zenoh")),
     }
 }
 
@@ -359,7 +355,9 @@ pub enum RunError {
     #[error("agent thread {uav} panicked: {message}")]
     AgentPanic { uav: u32, message: String },
     /// The mode needs a cargo feature this build lacks.
-    #[error("this surveil was built without the `{0}` cargo feature")]
+    #[error(
+        "this surveil was built without the `{0}` cargo feature (build it with `--features {0}`)"
+    )]
     NotBuilt(&'static str),
     /// Something did not happen within its bound.
     #[error("timed out after {ms} ms waiting for {what}")]

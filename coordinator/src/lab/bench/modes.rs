@@ -9,13 +9,8 @@ use super::Work;
 use crate::runtime::{RunMode, TrialOutcome, inline, run_trial};
 use std::io::Write;
 
-/// The modes timed, in table order.
-pub const MODES: &[RunMode] = &[
-    RunMode::Threads,
-    RunMode::Processes,
-    #[cfg(feature = "zenoh")]
-    RunMode::Zenoh,
-];
+/// The modes timed, in table order (zenoh only in a binary built with it).
+pub const MODES: &[RunMode] = &[RunMode::Threads, RunMode::Processes, RunMode::Zenoh];
 
 /// The swarm sizes timed.
 pub const SIZES: [u32; 2] = [3, 10];
@@ -64,7 +59,11 @@ pub fn run(
         let mut setup = sc.trial(&sc.variants()[0], sc.seed, 0);
         setup.record_paths = Some(usize::MAX);
         let reference = inline::try_run_trial(&setup)?;
-        for &mode in MODES {
+        // Zenoh when built in (a binary without it says so elsewhere).
+        for &mode in MODES
+            .iter()
+            .filter(|&&m| m != RunMode::Zenoh || crate::runtime::zenoh::BUILT)
+        {
             let outcome = run_trial(mode, &setup)?;
             let row = ModeRow {
                 mode,

@@ -14,13 +14,13 @@ use surveil_world::messages::UavId;
 /// Generous bound for anything that should happen at once.
 const BOUND: Duration = Duration::from_secs(10);
 
-type AgentMaker<A> = Box<dyn FnOnce() -> A + Send>;
+pub(crate) type AgentMaker<A> = Box<dyn FnOnce() -> A + Send>;
 
 /// The world's end, one opener per agent, and whatever must outlive both.
-type Made<W, A> = (W, Vec<AgentMaker<A>>, Box<dyn std::any::Any>);
+pub(crate) type Made<W, A> = (W, Vec<AgentMaker<A>>, Box<dyn std::any::Any>);
 
 /// A backend under test: the world's end plus one opener per agent.
-trait Backend {
+pub(crate) trait Backend {
     type W: WorldLink;
     type A: AgentLink;
     fn make(n: usize) -> Made<Self::W, Self::A>;
@@ -69,72 +69,6 @@ fn iceoryx_make(run: IoxRun) -> Made<IoxWorld, IoxAgent> {
         })
         .collect();
     (world, makers, Box::new(services))
-}
-
-/// A world session listening on a free loopback port, agents connecting
-/// to it, every endpoint on a session of its own as on separate hosts.
-#[cfg(feature = "zenoh")]
-struct Zenoh;
-#[cfg(feature = "zenoh")]
-impl Backend for Zenoh {
-    type W = crate::runtime::zenoh::transport::ZenohWorld;
-    type A = crate::runtime::zenoh::transport::ZenohAgent;
-    fn make(n: usize) -> Made<Self::W, Self::A> {
-        let (session, endpoint) = zenoh_support::listening();
-        let run = crate::runtime::zenoh::transport::ZenohRun {
-            run_id: crate::runtime::zenoh::transport::run_id(),
-            trial: 0,
-            agents: n,
-        };
-        let world = crate::runtime::zenoh::transport::ZenohWorld::open(&session, &run, None)
-            .expect("world end");
-        let makers = (0..n)
-            .map(|k| {
-                let (run, endpoint) = (run.clone(), endpoint.clone());
-                Box::new(move || {
-                    let s = zenoh_support::connected(&endpoint);
-                    crate::runtime::zenoh::transport::ZenohAgent::open(&s, &run, k as UavId)
-                        .expect("agent end")
-                }) as AgentMaker<Self::A>
-            })
-            .collect();
-        (world, makers, Box::new(session))
-    }
-}
-
-#[cfg(feature = "zenoh")]
-pub(crate) mod zenoh_support {
-    use std::time::Duration;
-
-    /// A session listening on `tcp/127.0.0.1:<free port>`, and that endpoint.
-    pub fn listening() -> (zenoh::Session, String) {
-        let mut last = None;
-        for _ in 0..5 {
-            let port = std::net::TcpListener::bind("127.0.0.1:0")
-                .and_then(|l| l.local_addr())
-                .expect("a free port")
-                .port();
-            let endpoint = format!("tcp/127.0.0.1:{port}");
-            match crate::runtime::zenoh::transport::open(
-                std::slice::from_ref(&endpoint),
-                &[],
-                Duration::ZERO,
-            ) {
-                Ok(s) => return (s, endpoint),
-                Err(e) => last = Some(e),
-            }
-        }
-        panic!("cannot listen on a free port: {}", last.expect("tried"));
-    }
-
-    pub fn connected(endpoint: &str) -> zenoh::Session {
-        crate::runtime::zenoh::transport::open(
-            &[],
-            &[endpoint.to_string()],
-            Duration::from_secs(10),
-        )
-        .expect("connects")
-    }
 }
 
 /// Runs `agent(uav, link)` on one thread per agent and `world(link)` here.
@@ -222,7 +156,7 @@ fn commands<W: WorldLink>(w: &mut W, n: usize) -> BTreeSet<Vec<u8>> {
     got
 }
 
-fn tick_reaches_its_agent_and_command_returns<B: Backend>() {
+pub(crate) fn tick_reaches_its_agent_and_command_returns<B: Backend>() {
     let n = 3;
     run::<B>(
         n,
@@ -245,7 +179,7 @@ fn tick_reaches_its_agent_and_command_returns<B: Backend>() {
 
 /// The lockstep argument: updates sent before a command are all there
 /// when the next tick arrives.
-fn peer_updates_precede_the_next_tick<B: Backend>() {
+pub(crate) fn peer_updates_precede_the_next_tick<B: Backend>() {
     let n = 4;
     let seen = Mutex::new(vec![]);
     run::<B>(
@@ -272,7 +206,7 @@ fn peer_updates_precede_the_next_tick<B: Backend>() {
     }
 }
 
-fn receive_returns_none_at_the_deadline<B: Backend>() {
+pub(crate) fn receive_returns_none_at_the_deadline<B: Backend>() {
     // The test orders the two ends (not thread start): the agent answers
     // once the world's wait ended empty, leaves once it read the answer.
     let step = Step::default();
@@ -320,7 +254,7 @@ impl Step {
     }
 }
 
-fn an_agent_that_leaves_is_gone_and_others_are_not<B: Backend>() {
+pub(crate) fn an_agent_that_leaves_is_gone_and_others_are_not<B: Backend>() {
     run::<B>(
         2,
         |k, a| {
@@ -351,7 +285,7 @@ fn an_agent_that_leaves_is_gone_and_others_are_not<B: Backend>() {
     );
 }
 
-fn large_messages_pass_whole<B: Backend>() {
+pub(crate) fn large_messages_pass_whole<B: Backend>() {
     let big: Vec<u8> = (0..200_000u32).map(|i| (i % 251) as u8).collect();
     run::<B>(
         2,
@@ -383,23 +317,28 @@ macro_rules! conformance {
             use super::*;
             #[test]
             fn tick_reaches_its_agent_and_command_returns() {
-                super::tick_reaches_its_agent_and_command_returns::<$backend>();
+                crate::runtime::transport::tests::tick_reaches_its_agent_and_command_returns::<
+                    $backend,
+                >();
             }
             #[test]
             fn peer_updates_precede_the_next_tick() {
-                super::peer_updates_precede_the_next_tick::<$backend>();
+                crate::runtime::transport::tests::peer_updates_precede_the_next_tick::<$backend>();
             }
             #[test]
             fn receive_returns_none_at_the_deadline() {
-                super::receive_returns_none_at_the_deadline::<$backend>();
+                crate::runtime::transport::tests::receive_returns_none_at_the_deadline::<$backend>(
+                );
             }
             #[test]
             fn an_agent_that_leaves_is_gone_and_others_are_not() {
-                super::an_agent_that_leaves_is_gone_and_others_are_not::<$backend>();
+                crate::runtime::transport::tests::an_agent_that_leaves_is_gone_and_others_are_not::<
+                    $backend,
+                >();
             }
             #[test]
             fn large_messages_pass_whole() {
-                super::large_messages_pass_whole::<$backend>();
+                crate::runtime::transport::tests::large_messages_pass_whole::<$backend>();
             }
         }
     };
@@ -446,7 +385,9 @@ fn an_iceoryx_run_makes_three_connections_a_uav_not_one_a_pair() {
     assert_eq!(counted, Some(3 * n), "connections of {n} UAVs");
 }
 
+// For the zenoh backend (runtime/zenoh/transport/support.rs), when built.
+#[allow(unused_imports)]
+pub(crate) use conformance;
+
 conformance!(channels, Channels);
 conformance!(iceoryx, Iceoryx);
-#[cfg(feature = "zenoh")]
-conformance!(zenoh, Zenoh);

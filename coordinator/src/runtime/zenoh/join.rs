@@ -12,6 +12,7 @@
 
 use super::super::TrialSetup;
 use super::super::lockstep::{agent_idle_bound, drive_agent};
+use super::{AgentError, AgentOptions, JoinRefused};
 use crate::runtime::zenoh::transport::{self as net, ZenohAgent, ZenohRun};
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
@@ -71,38 +72,6 @@ pub enum Offer {
     Wait,
     /// The run is over.
     Done,
-}
-
-/// A world refused this agent, or speaks another protocol version: the
-/// user's input is wrong (exit code 2).
-#[derive(Debug, thiserror::Error)]
-#[error("{world}: {reason}")]
-pub struct JoinRefused {
-    pub world: String,
-    pub reason: String,
-}
-
-/// Why an agent could not run.
-#[derive(Debug, thiserror::Error)]
-pub enum AgentError {
-    /// No world answered within the bound.
-    #[error("no surveil world answered at {world} within {secs} s")]
-    NoWorld { world: String, secs: u64 },
-    /// A world answered with something unreadable.
-    #[error("{world}: unreadable answer: {detail}")]
-    Garbled { world: String, detail: String },
-}
-
-/// How `surveil agent` joins.
-#[derive(Clone, Debug)]
-pub struct AgentOptions {
-    /// The world's endpoints (`tcp/HOST:PORT`).
-    pub connect: Vec<String>,
-    pub uav: UavId,
-    /// Refuse any scenario but this one.
-    pub expect: Option<String>,
-    /// How long to wait for the world to answer and to open a trial.
-    pub wait: Duration,
 }
 
 /// Runs agent `opts.uav` for every trial the world offers, until the last.
@@ -220,19 +189,4 @@ pub(crate) fn ask(
     }
     let msg: OfferMsg = serde_json::from_value(v).map_err(|e| garbled(e.to_string()))?;
     Ok(Some(msg.offer))
-}
-
-/// The hash of a scenario as run: FNV-1a (64 bit) over the JSON of every
-/// trial's setup, in order. It names exactly what the agents will fly, and
-/// needs no hashing crate.
-pub fn scenario_hash<'a>(setups: impl IntoIterator<Item = &'a TrialSetup>) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for s in setups {
-        let json = serde_json::to_vec(s).expect("TrialSetup serialises");
-        for b in json.into_iter().chain([b'\n']) {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-    format!("{h:016x}")
 }

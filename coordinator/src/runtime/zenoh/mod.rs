@@ -13,26 +13,45 @@
 //! scenario, one trial after another, with a [`Host`] of this module, for
 //! agents started by hand ([`join::run_agent`]); see the README, "Running
 //! a swarm across machines".
+//!
+//! **The one place of the `zenoh` cargo feature.** What the rest of the
+//! crate names exists with or without it: the options, the arguments of
+//! the hidden `zenoh-world` command, the error a refused agent gets, the
+//! scenario hash and the entry points ([`run_trial`], [`world_child_main`],
+//! [`run_agent`], [`Host`]). Built without the feature, each entry point
+//! returns [`RunError::NotBuilt`] (`absent.rs`), so `surveil world`,
+//! `surveil agent` and `--mode zenoh` exist and say how to get them, as
+//! `--trace` does; the implementation (`local`, `host`, `join`,
+//! `transport`) is compiled only with it.
 
+#[cfg(not(feature = "zenoh"))]
+mod absent;
+#[cfg(feature = "zenoh")]
 mod host;
+#[cfg(feature = "zenoh")]
 pub mod join;
+#[cfg(feature = "zenoh")]
+mod local;
+#[cfg(feature = "zenoh")]
 pub mod transport;
 
-pub use host::{Host, HostOptions};
-pub use join::{AgentError, AgentOptions, JoinRefused, PROTOCOL, run_agent, scenario_hash};
+#[cfg(not(feature = "zenoh"))]
+pub use absent::{Host, host_on_loopback, run_agent, run_trial, world_child_main};
+#[cfg(feature = "zenoh")]
+pub use host::Host;
+#[cfg(feature = "zenoh")]
+pub use join::run_agent;
+#[cfg(feature = "zenoh")]
+pub use local::{host_on_loopback, run_trial, world_child_main};
 
-use super::lockstep::READY_TIMEOUT;
-use super::processes::{
-    Children, Kid, READY_FILE, error_file, io, report_agent_failures, wait_world,
-};
-use super::{RunError, TrialOutcome, TrialSetup};
+use super::TrialSetup;
+use super::processes::error_file;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::{Duration, Instant};
-use surveil_world::failure::FailurePlan;
+use std::time::Duration;
+use surveil_world::messages::UavId;
 
-/// The file in the run directory where the world writes its endpoint.
-const ENDPOINT_FILE: &str = "endpoint";
+/// Whether this binary was built with zenoh (the `zenoh` cargo feature).
+pub const BUILT: bool = cfg!(feature = "zenoh");
 
 /// Run folders of zenoh mode are `surveil-zenoh-<run id>` under
 /// [`ZenohOptions::run_root`].
@@ -73,80 +92,56 @@ pub struct WorldChildArgs {
     pub parent: u32,
 }
 
-/// Runs one trial in zenoh mode.
-pub fn run_trial(setup: &TrialSetup, opts: &ZenohOptions) -> Result<TrialOutcome, RunError> {
-    FailurePlan::new(&setup.failures, setup.uavs())?;
-    let dir = opts.run_root.join(format!(
-        "{RUN_DIR_PREFIX}{}",
-        crate::runtime::zenoh::transport::run_id()
-    ));
-    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-    let result = run_in(setup, opts, &dir);
-    let _ = std::fs::remove_dir_all(&dir);
-    result
+/// How the world is hosted.
+#[derive(Clone, Debug)]
+pub struct HostOptions {
+    /// Endpoints to listen on (`tcp/0.0.0.0:7447`).
+    pub listen: Vec<String>,
+    /// How long each trial waits for all its agents to join.
+    pub wait_agents: Duration,
+    /// The agents are this world's sibling processes (started by the same
+    /// coordinator), so a crash is a real `SIGKILL`; otherwise the world
+    /// tells the agent to stop.
+    pub local_agents: bool,
+    /// At most one tick per this (see [`ZenohWorld::set_pace`]).
+    pub pace: Option<Duration>,
+    /// Report agents joining, lost and back on stderr.
+    pub verbose: bool,
+    /// Created once every agent of a trial has joined, just before tick 0
+    /// (zenoh mode's coordinator watches it, as in processes mode).
+    pub ready_file: Option<std::path::PathBuf>,
 }
 
-fn run_in(setup: &TrialSetup, opts: &ZenohOptions, dir: &Path) -> Result<TrialOutcome, RunError> {
-    let setup_path = dir.join("setup.json");
-    let json = serde_json::to_vec(setup).expect("TrialSetup serialises");
-    std::fs::write(&setup_path, json).map_err(io(&setup_path))?;
-    let exe = match &opts.exe {
-        Some(e) => e.clone(),
-        None => std::env::current_exe().map_err(io(Path::new("current_exe")))?,
-    };
-    let me = std::process::id().to_string();
-    let run_dir = dir.display().to_string();
-    let spawn = |uav: Option<u32>, args: Vec<String>| -> Result<Kid, RunError> {
-        let mut cmd = Command::new(&exe);
-        cmd.args(args)
-            .args(["--parent", &me, "--run-dir", &run_dir]);
-        Kid::start(&mut cmd, uav)
-    };
-    let mut kids = Children {
-        world: None,
-        agents: vec![],
-    };
-    kids.world = Some(spawn(None, vec!["zenoh-world".into()])?);
-    let endpoint = wait_endpoint(dir, &mut kids)?;
-    for k in 0..setup.uavs() as u32 {
-        let args = ["agent", "--connect", &endpoint, "--uav", &k.to_string()];
-        kids.agents.push(spawn(
-            Some(k),
-            args.iter().map(|s| s.to_string()).collect(),
-        )?);
-    }
-    wait_world(setup, &mut kids, dir)?;
-    kids.wait_agents(opts.exit_grace);
-    report_agent_failures(setup, &kids, dir);
-    drop(kids); // kills and reaps any agent still there
-    let out_path = dir.join("outcome.json");
-    let bytes = std::fs::read(&out_path).map_err(io(&out_path))?;
-    serde_json::from_slice(&bytes).map_err(|e| RunError::Child {
-        role: "world".into(),
-        detail: format!("outcome.json: {e}"),
-    })
+/// How `surveil agent` joins.
+#[derive(Clone, Debug)]
+pub struct AgentOptions {
+    /// The world's endpoints (`tcp/HOST:PORT`).
+    pub connect: Vec<String>,
+    pub uav: UavId,
+    /// Refuse any scenario but this one.
+    pub expect: Option<String>,
+    /// How long to wait for the world to answer and to open a trial.
+    pub wait: Duration,
 }
 
-/// Waits (bounded) for the world to write its endpoint.
-fn wait_endpoint(dir: &Path, kids: &mut Children) -> Result<String, RunError> {
-    let path = dir.join(ENDPOINT_FILE);
-    let until = Instant::now() + READY_TIMEOUT;
-    loop {
-        if let Ok(s) = std::fs::read_to_string(&path) {
-            return Ok(s.trim().to_string());
-        }
-        let world = kids.world.as_mut().expect("world started");
-        if let Some(status) = world.reap() {
-            return Err(world.failure(dir, "ended before listening", status));
-        }
-        if Instant::now() >= until {
-            return Err(RunError::Timeout {
-                what: "the world's endpoint".into(),
-                ms: READY_TIMEOUT.as_millis() as u64,
-            });
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
+/// A world refused this agent, or speaks another protocol version: the
+/// user's input is wrong (exit code 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{world}: {reason}")]
+pub struct JoinRefused {
+    pub world: String,
+    pub reason: String,
+}
+
+/// Why an agent could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum AgentError {
+    /// No world answered within the bound.
+    #[error("no surveil world answered at {world} within {secs} s")]
+    NoWorld { world: String, secs: u64 },
+    /// A world answered with something unreadable.
+    #[error("{world}: unreadable answer: {detail}")]
+    Garbled { world: String, detail: String },
 }
 
 /// Hands a failed child's error line to its coordinator (as processes
@@ -169,54 +164,17 @@ pub fn die_with_parent(parent: u32) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Entry point of `surveil zenoh-world`: hosts the one trial of
-/// `args.run_dir` on a free loopback port, for agents of the same parent.
-pub fn world_child_main(args: &WorldChildArgs) -> anyhow::Result<()> {
-    use anyhow::Context;
-    die_with_parent(args.parent)?;
-    let setup_path = args.run_dir.join("setup.json");
-    let bytes = std::fs::read(&setup_path).with_context(|| setup_path.display().to_string())?;
-    let setup: TrialSetup = serde_json::from_slice(&bytes).context("setup.json")?;
-    let opts = HostOptions {
-        listen: vec![],
-        wait_agents: READY_TIMEOUT,
-        local_agents: true,
-        pace: None,
-        verbose: false,
-        ready_file: Some(args.run_dir.join(READY_FILE)),
-    };
-    let (host, endpoint) = host_on_loopback(opts, &scenario_hash([&setup]), setup.uavs(), 1)?;
-    let tmp = args.run_dir.join("endpoint.tmp");
-    std::fs::write(&tmp, &endpoint).context("endpoint.tmp")?;
-    std::fs::rename(&tmp, args.run_dir.join(ENDPOINT_FILE)).context("endpoint")?;
-    let outcome = host.run_trial(&setup)?;
-    let tmp = args.run_dir.join("outcome.json.tmp");
-    std::fs::write(&tmp, serde_json::to_vec(&outcome)?).context("outcome.json.tmp")?;
-    std::fs::rename(&tmp, args.run_dir.join("outcome.json")).context("outcome.json")?;
-    Ok(())
-}
-
-/// A host on `tcp/127.0.0.1:<free port>` (whatever `opts.listen` says),
-/// and that endpoint. The port is found by binding port 0 and letting go,
-/// so another process may take it first: then the next one is tried.
-pub fn host_on_loopback(
-    mut opts: HostOptions,
-    hash: &str,
-    uavs: usize,
-    total: u64,
-) -> Result<(Host, String), RunError> {
-    let mut last = None;
-    for _ in 0..5 {
-        let port = std::net::TcpListener::bind("127.0.0.1:0")
-            .and_then(|l| l.local_addr())
-            .map_err(io(Path::new("127.0.0.1:0")))?
-            .port();
-        let endpoint = format!("tcp/127.0.0.1:{port}");
-        opts.listen = vec![endpoint.clone()];
-        match Host::open(opts.clone(), hash.to_string(), uavs, total) {
-            Ok(h) => return Ok((h, endpoint)),
-            Err(e) => last = Some(e),
+/// The hash of a scenario as run: FNV-1a (64 bit) over the JSON of every
+/// trial's setup, in order. It names exactly what the agents will fly, and
+/// needs no hashing crate.
+pub fn scenario_hash<'a>(setups: impl IntoIterator<Item = &'a TrialSetup>) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for s in setups {
+        let json = serde_json::to_vec(s).expect("TrialSetup serialises");
+        for b in json.into_iter().chain([b'\n']) {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
         }
     }
-    Err(last.expect("tried at least once"))
+    format!("{h:016x}")
 }

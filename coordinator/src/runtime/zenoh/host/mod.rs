@@ -2,6 +2,7 @@
 //! queryable that admits agents, and the trials served one at a time, each
 //! under its own keys (`surveil/<run id>/<trial>/...`).
 
+use super::HostOptions;
 use super::join::{Join, Offer, OfferMsg, PROTOCOL};
 use crate::runtime::lockstep::drive_world;
 use crate::runtime::transport::{TransportError, WorldLink};
@@ -13,26 +14,6 @@ use std::time::Duration;
 use surveil_world::messages::UavId;
 use zenoh::Wait;
 use zenoh::query::{Query, Queryable};
-
-/// How the world is hosted.
-#[derive(Clone, Debug)]
-pub struct HostOptions {
-    /// Endpoints to listen on (`tcp/0.0.0.0:7447`).
-    pub listen: Vec<String>,
-    /// How long each trial waits for all its agents to join.
-    pub wait_agents: Duration,
-    /// The agents are this world's sibling processes (started by the same
-    /// coordinator), so a crash is a real `SIGKILL`; otherwise the world
-    /// tells the agent to stop.
-    pub local_agents: bool,
-    /// At most one tick per this (see [`ZenohWorld::set_pace`]).
-    pub pace: Option<Duration>,
-    /// Report agents joining, lost and back on stderr.
-    pub verbose: bool,
-    /// Created once every agent of a trial has joined, just before tick 0
-    /// (zenoh mode's coordinator watches it, as in processes mode).
-    pub ready_file: Option<std::path::PathBuf>,
-}
 
 /// The trial agents may join now.
 struct Open {

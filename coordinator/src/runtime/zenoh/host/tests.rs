@@ -1,7 +1,7 @@
 //! The admission rules of a world, and an agent's own version check.
 
 use super::*;
-use crate::runtime::transport::tests::zenoh_support::{connected, listening};
+use crate::runtime::zenoh::transport::support::zenoh_support::{connected, listening};
 
 fn join(protocol: u32, uav: UavId, expect: Option<&str>, after: Option<u64>) -> Vec<u8> {
     let mut v = serde_json::to_value(Join {

@@ -191,4 +191,6 @@ fn framed(tag: u8, msg: &[u8]) -> Vec<u8> {
 }
 
 #[cfg(test)]
+pub(crate) mod support;
+#[cfg(test)]
 mod tests;

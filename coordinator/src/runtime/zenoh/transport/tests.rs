@@ -4,8 +4,8 @@
 //! id.
 
 use super::{ZenohAgent, ZenohRun, ZenohWorld, run_id};
-use crate::runtime::transport::tests::zenoh_support::{connected, listening};
 use crate::runtime::transport::{AgentLink, TransportError, WorldLink};
+use crate::runtime::zenoh::transport::support::zenoh_support::{connected, listening};
 use std::collections::BTreeSet;
 use std::time::{Duration, Instant};
 use surveil_world::messages::UavId;
