@@ -16,6 +16,7 @@ Not part of the test suite (it runs for many minutes):
     cargo build --release
     nice -n 10 python3 tests/soak/soak.py                  # the README's figures
     python3 tests/soak/soak.py --ticks 5000 --agents 5      # a quick look
+    python3 tests/soak/soak.py --judge target/soak/samples.csv  # judge saved samples again
 
 Writes samples.csv, summary.txt and the run's output under --out
 (default target/soak). Exit 0 when the run succeeded, every series is flat
@@ -147,7 +148,11 @@ def main():
     ap.add_argument("--interval", type=float, default=2.0, help="seconds between samples")
     ap.add_argument("--surveil", default=str(ROOT / "target/release/surveil"))
     ap.add_argument("--out", default=str(ROOT / "target/soak"))
+    ap.add_argument("--judge", metavar="SAMPLES_CSV",
+                    help="run nothing: judge the samples of an earlier soak (give its --ticks)")
     args = ap.parse_args()
+    if args.judge:
+        sys.exit(judge(args))
     assert args.stall_max * 1000 < args.deadline_ms, "a stall must stay shorter than the deadline"
 
     rng = random.Random(args.seed)
@@ -246,11 +251,39 @@ def main():
 
 
 # Series that must stay flat after warm-up, and how much a series may rise
-# above its warm-up level and still count as flat: fds by nothing, memory
-# by what the run's per-tick records take (the world keeps each tick's max
-# and mean age and its latency: 24 bytes a tick) plus 5 %.
+# above its warm-up level and still count as flat: memory by what the run's
+# per-tick records take (the world keeps each tick's max and mean age and its
+# latency: 24 bytes a tick) plus 5 %; fds by nothing in their level, and by
+# PROBE_FDS in a single sample (below).
 FLAT = ["coordinator_fds_max", "world_fds_max", "agents_fds_max", "coordinator_rss_kib_max",
         "world_rss_kib_max", "agents_rss_kib_max", "shm_files", "iox_files"]
+
+
+# An agent that waits longer than 100 ms for its tick (the iceoryx2
+# transport's WORLD_CHECK) asks iceoryx2 whether the world's node is still
+# alive, and iceoryx2 opens that node's details file and its three monitor
+# files to tell, closing them at once (`strace -f -e trace=openat` of a
+# 5-agent, 6000-tick processes run: about 880 such opens per agent). A
+# sample taken inside such a probe sees up to 4 more fds than the agent
+# holds; a leak shows as the level rising instead. So an fd series is flat
+# when the median of its last tenth is at most its warm-up level and no
+# sample exceeds that level by more than PROBE_FDS.
+PROBE_FDS = 4
+
+
+def fds_flat(after, k, warm):
+    tail = sorted(r[k] for r in after[-max(1, len(after) // 10):])
+    return tail[len(tail) // 2] <= warm and max(r[k] for r in after) <= warm + PROBE_FDS
+
+
+def judge(args):
+    """Prints the flatness table of saved samples; 0 when every series is flat."""
+    with open(args.judge, newline="") as f:
+        rows = [{k: float(v) if "." in v else int(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    lines, flat = summary(rows, args, 0, rows[-1]["seconds"], [], {"stalls": "?", "world_stalls": "?"},
+                          [], [], [], "")
+    print("\n".join(l for l in lines if not l.startswith(("exit code", "left behind"))))
+    return 0 if flat else 1
 
 
 def summary(rows, args, rc, wall, killed, events, shm, iox, left_dirs, stderr):
@@ -279,7 +312,10 @@ def summary(rows, args, rc, wall, killed, events, shm, iox, left_dirs, stderr):
         if "rss" in k:
             allowance += warm[k] // 20
         # Agents and files fall as processes die; only a rise counts.
-        flat = top <= warm[k] + allowance
+        if "fds" in k:
+            flat = fds_flat(after, k, warm[k])
+        else:
+            flat = top <= warm[k] + allowance
         flat_all &= flat
         lines.append(f"| {k} | {warm[k]} | {top} | {last[k]} | {'yes' if flat else 'NO'} |")
     lines += [
