@@ -104,7 +104,8 @@ fn one_os_process_per_uav_plus_the_world() {
         .filter(|&k| cmdline(k).contains(&marker))
         .collect();
     assert!(left.is_empty(), "children left: {left:?}");
-    assert!(every_file_with_prefix(&prefix).is_empty());
+    let left = every_file_with_prefix(&prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
     assert!(run_folders(&root).is_empty());
     let _ = std::fs::remove_dir_all(root);
 }
@@ -257,7 +258,8 @@ fn a_stopped_and_continued_child_is_no_failure() {
         assert_eq!(deterministic(&out), reference, "round {round}");
         let _ = std::fs::remove_dir_all(root);
     }
-    assert!(every_file_with_prefix(&prefix).is_empty());
+    let left = every_file_with_prefix(&prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
 }
 
 /// Regression: an agent that died during start-up was noticed only when
@@ -287,7 +289,8 @@ fn an_agent_dying_at_start_up_fails_the_run_naming_it() {
         detail.contains("InterruptSignal (injected"),
         "its error: {err}"
     );
-    assert!(every_file_with_prefix(&prefix).is_empty());
+    let left = every_file_with_prefix(&prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
     assert!(run_folders(&root).is_empty());
     let _ = std::fs::remove_dir_all(root);
 }
