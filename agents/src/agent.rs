@@ -80,6 +80,10 @@ pub struct Agent {
     due: Vec<Arc<PeerUpdate>>,
     /// When to leave for a base and when to launch.
     endurance: Option<Endurance>,
+    /// Whether its peers counted it at the last tick (always, without an
+    /// energy model), and the members it plans with.
+    visible: bool,
+    heard_buf: Vec<UavId>,
 }
 
 impl Agent {
@@ -130,7 +134,9 @@ impl Agent {
             peer_buf: vec![],
             alive_buf: vec![],
             due: vec![],
+            visible: endurance.as_ref().is_none_or(|e| e.visible(0)),
             endurance,
+            heard_buf: vec![],
         }
     }
 
@@ -261,9 +267,20 @@ impl Agent {
             .map(|&(_, p)| p);
         let latest = now - 1 - self.radio.delay() as Tick;
         let first = 1 + self.radio.delay() as Tick;
+        // A UAV its peers do not count (on the ground, or on its silent
+        // way to relieve one of them) plans as they do: without itself.
+        let visible = self.endurance.as_ref().is_none_or(|e| e.visible(now));
+        let flipped = visible != self.visible;
+        self.visible = visible;
+        let changed = changed || flipped;
+        let joined = joined || (flipped && visible);
+        self.heard_buf.clear();
+        let me = self.uav;
+        self.heard_buf
+            .extend(self.alive_buf.iter().filter(|&&u| u != me || visible));
         let heard = self.poses.as_ref().map(|poses| Heard {
             poses,
-            alive: &self.alive_buf,
+            alive: &self.heard_buf,
             joined,
             latest,
             settled: latest - SETTLE,
@@ -295,8 +312,14 @@ impl Agent {
                 .filter(|&(&id, &(t, _))| m.is_alive(id) && t == latest)
                 .map(|(&id, &(_, pose))| (id, pose))
                 .collect();
-            let d = e.decide(now, obs, tick.pose, &speaking);
-            target = d.land_at.or(d.fly_to).unwrap_or(target);
+            let policy = &self.policy;
+            let reach = |leaver, from, speed| policy.relief(&ctx, leaver, from, speed).map(|r| r.0);
+            let d = e.decide(now, obs, tick.pose, &speaking, &reach);
+            let place = d.relieve.and_then(|l| {
+                let speed = self.speed;
+                policy.relief(&ctx, l, tick.pose.pos, speed).map(|r| r.1)
+            });
+            target = d.land_at.or(place).or(d.fly_to).unwrap_or(target);
             land = d.land_at.is_some();
             speak = d.speak;
         }

@@ -86,6 +86,22 @@ pub trait Policy: Send {
     fn gossip(&mut self) -> (ViewId, Option<View>) {
         (ViewId::NONE, None)
     }
+    /// Taking `leaver`'s place in the current plan, for a relief of
+    /// [`crate::endurance`]: the ticks a UAV at `from` flying `speed`
+    /// needs to be there, and the point a UAV at `ctx.pose` flies toward
+    /// now to get there (or, there, to stay in it). Every agent on the
+    /// plan computes the same ticks, so the leaver leaves when its relief
+    /// is in its place. `None`: no place of `leaver`'s in the plan (a
+    /// policy without one: the leaver leaves at the relief's launch).
+    fn relief(
+        &self,
+        _ctx: &Context,
+        _leaver: UavId,
+        _from: Point,
+        _speed: f64,
+    ) -> Option<(Tick, Point)> {
+        None
+    }
     /// Whether it is a replicated planner, which needs [`Heard`].
     fn replicated(&self) -> bool {
         false

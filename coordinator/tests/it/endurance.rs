@@ -15,6 +15,36 @@ fn endurance(policy: &str, ticks: i64) -> surveil_coordinator::runtime::TrialSet
     built(&scenario(4, ticks, &extra))
 }
 
+/// `experiments/endurance.toml`'s swarm (25 × 25 cells, 7 UAVs of which
+/// 2 spares, tanks of 600 filled in 200 at one base of 3 slots) for 1 500
+/// ticks under `policy`, with tanks of `capacity`.
+fn table1_swarm(policy: &str, capacity: f64) -> surveil_coordinator::runtime::TrialSetup {
+    let text = format!(
+        "seed = 2029\nticks = 1500\nwarmup = 500\n[sensing]\nrule = \"tick\"\n[area]\nr_sensor = 0.02\n[uav]\ncount = 7\nspeed = 0.04\nstart = \"random\"\nspares = 2\n[uav.energy]\ncapacity = {capacity:?}\nper_tick = 1.0\nreserve = 10.0\n[[bases]]\nat = [0.5, 0.5]\nslots = 3\nrecharge = 200\n[policy]\n{policy}\n"
+    );
+    let sc =
+        surveil_coordinator::lab::scenario::Scenario::parse(&text, std::path::Path::new("e.toml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+    built(&sc)
+}
+
+/// The hand-over: a relief meets the leaver's slot where the leaver is
+/// and takes it without a re-spacing, so the cyclic strategy keeps the
+/// worst age of the same five airborne UAVs with endless tanks, to the
+/// tick, while every UAV is relieved about every 570 ticks.
+#[test]
+fn a_hand_over_keeps_the_cyclic_worst_age_of_endless_tanks() {
+    let policy = "policy = \"cyclic\"";
+    let o = inline::run_trial(&table1_swarm(policy, 600.0));
+    let e = o.endurance.as_ref().unwrap();
+    assert!(e.landings.iter().sum::<u32>() >= 10, "{e:?}");
+    assert_eq!(e.energy_outs, vec![]);
+    let base = inline::run_trial(&table1_swarm(policy, 1e9))
+        .metrics
+        .worst_age;
+    assert_eq!(o.metrics.worst_age, base, "with endless tanks {base}");
+}
+
 /// The named done-when test: with tanks of 150 ticks over 1 500 ticks,
 /// every UAV must leave and land several times; none may run dry. (With
 /// the UAVs ignoring their energy every airborne UAV runs dry at tick

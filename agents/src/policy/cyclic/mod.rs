@@ -273,6 +273,23 @@ impl Policy for CyclicPolicy {
         self.plan.as_ref().map_or(0, Plan::hash)
     }
 
+    /// The leaver's slot: the ticks until a UAV at `from` meets it, and
+    /// where this UAV meets it from where it is (on the slot: its next
+    /// position).
+    fn relief(
+        &self,
+        ctx: &Context,
+        leaver: UavId,
+        from: Point,
+        speed: f64,
+    ) -> Option<(Tick, Point)> {
+        let (tour, p) = (self.tour.as_ref()?, self.plan.as_ref()?);
+        let s = p.arc(leaver, ctx.now)?;
+        let k = plan::intercept(tour, from, s, p.rate, speed, 1).0;
+        let to = plan::intercept(tour, ctx.pose.pos, s, p.rate, ctx.speed, 1).1;
+        Some((k, to))
+    }
+
     fn hear(&mut self, update: &PeerUpdate) {
         self.agreement.hear(update);
     }

@@ -320,6 +320,43 @@ impl Policy for SdPolicy {
         self.plan().map_or(0, Plan::hash)
     }
 
+    /// The leaver's rectangle: the ticks until a UAV at `from` reaches its
+    /// nearest cell, and where this UAV flies: toward that cell, or, once
+    /// in the rectangle, the in-rectangle choice on the true ages.
+    fn relief(
+        &self,
+        ctx: &Context,
+        leaver: UavId,
+        from: Point,
+        speed: f64,
+    ) -> Option<(surveil_world::Tick, Point)> {
+        let rect = self.plan()?.rect_of(leaver).filter(|r| !r.is_empty())?;
+        let near = |p: Point| rect.nearest_centre(ctx.grid, p).map(|c| (c, p.dist(c)));
+        // The leaver where every agent last heard it (itself included).
+        let at = match leaver == self.me {
+            true => ctx.pose_as_heard,
+            false => ctx.peers.iter().find(|p| p.0 == leaver).map(|p| p.1),
+        };
+        let at = at.map(|p| p.pos).filter(|&p| near(p).is_some_and(|n| n.1 <= ctx.grid.cell));
+        let goal = at.map_or_else(|| near(from).map(|n| n.0), Some)?;
+        let ticks = (from.dist(goal) / speed).ceil() as surveil_world::Tick;
+        let toward = at.map_or_else(|| near(ctx.pose.pos).map(|n| n.0), Some)?;
+        if ctx.pose.pos.dist(toward) > ctx.speed {
+            return Some((ticks, toward));
+        }
+        let (c, d) = near(ctx.pose.pos)?;
+        if d > ctx.speed {
+            return Some((ticks, c));
+        }
+        let w0 = self.estimator_of(ctx, self.me).w0;
+        let w = self.priorities.as_deref();
+        let age = |cell: surveil_world::CellId| {
+            w.map_or(1.0, |w| w[cell as usize]) * ctx.map.age(cell, ctx.now) as f64
+        };
+        let cell = choose_in_rect(ctx.grid, &rect, &ctx.pose, w0, age);
+        Some((ticks, ctx.grid.centre(cell)))
+    }
+
     fn hear(&mut self, update: &PeerUpdate) {
         self.agreement.hear(update);
     }

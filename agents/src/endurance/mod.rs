@@ -92,9 +92,30 @@ pub struct Decision {
     /// Fly here (on the way to relieve a peer), in place of the policy's
     /// target.
     pub fly_to: Option<Point>,
+    /// On its silent way to take this peer's place in the plan: fly where
+    /// the policy says that place is (`crate::decide::Policy::relief`),
+    /// else to `fly_to`.
+    pub relieve: Option<UavId>,
     /// Send a peer update this tick (flying its policy).
     pub speak: bool,
 }
+
+/// A launch paired with the member it relieves, as every agent records
+/// it: the leaver leaves at `leave_at`, when the relief can be in its
+/// place.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pair {
+    pub relief: UavId,
+    pub leaver: UavId,
+    pub launch: Tick,
+    pub leave_at: Tick,
+}
+
+/// How a relief reaches a leaver's place: `reach(leaver, from, speed)`,
+/// the ticks a UAV at `from` flying `speed` needs to be in `leaver`'s
+/// place in the agent's plan (`crate::decide::Policy::relief`); `None`
+/// when the plan has none (the leaver then leaves at the launch).
+pub type Reach<'a> = &'a dyn Fn(UavId, Point, f64) -> Option<Tick>;
 
 /// One agent's endurance state.
 #[derive(Clone, Debug)]
@@ -114,6 +135,8 @@ pub struct Endurance {
     quiet_until: Tick,
     /// Where the peer it relieves was, while on its silent way there.
     relieving: Option<Point>,
+    /// The peer it relieves, while on its silent way to its place.
+    relieves: Option<UavId>,
     /// The bases' roll call at the last tick.
     ground: Vec<UavId>,
     /// UAVs that took off and cannot have been heard yet, with the tick
@@ -121,6 +144,11 @@ pub struct Endurance {
     rising: Vec<(UavId, Tick)>,
     /// Its own last ticks: the pose it told its peers, if it spoke.
     said: std::collections::VecDeque<(Tick, Option<Pose>)>,
+    /// Its current run of updates sent: first and last tick.
+    run: Option<(Tick, Tick)>,
+    /// Launches paired with the member they relieve, until the relief
+    /// can have been heard.
+    pairs: Vec<Pair>,
 }
 
 /// Ticks to fly `d` at `speed`, arriving within one tick's reach.
@@ -165,9 +193,12 @@ impl Endurance {
             spacing: spacing.max(1),
             quiet_until: 0,
             relieving: None,
+            relieves: None,
             ground: vec![],
             rising: vec![],
             said: Default::default(),
+            run: None,
+            pairs: vec![],
         }
     }
 
@@ -194,13 +225,29 @@ impl Endurance {
     }
 
     /// A member was heard again (or first) in its update of tick `sent`:
-    /// it launched `hush` ticks before.
+    /// it launched at its pair's launch, or `hush` ticks before.
     pub fn launched(&mut self, uav: UavId, sent: Tick) {
-        let t0 = sent - self.cfg.hush;
+        let paired = self.pairs.iter().find(|p| p.relief == uav);
+        let t0 = paired.map_or(sent - self.cfg.hush, |p| p.launch);
         if let Some(l) = self.launched.get_mut(uav as usize) {
             *l = Some(t0);
         }
         self.last_launch = self.last_launch.max(t0);
+    }
+
+    /// Whether its peers believe it alive at `now`, as their detectors
+    /// see it with perfect links: heard from its first update of the
+    /// current run on, declared `suspect_after` ticks after its last.
+    /// (The spares start believed down; the others alive.) A replicated
+    /// planner of a UAV its peers do not count plans as they do, without
+    /// it ([`crate::decide::Heard`]).
+    pub fn visible(&self, now: Tick) -> bool {
+        let d = self.cfg.delay;
+        if now < 1 + d {
+            return (self.me as usize) < self.cfg.airborne;
+        }
+        self.run
+            .is_some_and(|(first, last)| first < now - d && now < last + 1 + d + self.cfg.hush + 1)
     }
 
     /// Energy of `uav` at `now` as every agent can know it: launched full.
@@ -224,23 +271,34 @@ impl Endurance {
         by(true).or_else(|| by(false)).unwrap_or(0) as u32
     }
 
-    /// Decides tick `now` from the own tank `obs` and pose, and the peers
+    /// Decides tick `now` from the own tank `obs` and pose, the peers
     /// that spoke at the latest tick it can have heard, with their poses
-    /// then (`speaking`, sorted).
+    /// then (`speaking`, sorted), and how a relief reaches a leaver's
+    /// place in the plan.
     pub fn decide(
         &mut self,
         now: Tick,
         obs: &EnergyObs,
         pose: Pose,
         speaking: &[(UavId, Pose)],
+        reach: Reach,
     ) -> Decision {
         let me = self.me as usize;
         let tank = self.cfg.tanks[me];
         let speed = self.cfg.speeds[me];
-        // Who took off since the last tick: silent for `hush` ticks, so
-        // counted as on their way until they can have been heard.
+        // Who took off since the last tick: silent until its pair's
+        // leaver leaves and `hush` ticks more, so counted as on its way
+        // until it can have been heard.
         let heard_by = self.cfg.hush + 2 + self.cfg.delay;
-        self.rising.retain(|&(_, t)| now < t + heard_by);
+        self.pairs.retain(|p| now < p.leave_at + heard_by + 1);
+        let pairs = &self.pairs;
+        self.rising.retain(|&(u, t)| {
+            let end = pairs
+                .iter()
+                .find(|p| p.relief == u)
+                .map_or(t, |p| p.leave_at);
+            now < end.max(t) + heard_by
+        });
         for &u in &self.ground {
             if u != self.me && !obs.ground.iter().any(|g| g.0 == u) {
                 self.rising.push((u, now));
@@ -259,16 +317,37 @@ impl Endurance {
         if !launch.is_empty() {
             self.last_launch = now;
         }
-        let d = self.choose(now, obs, pose, &tank, speed, &launch, &leave, &members);
+        for (&relief, &leaver) in launch.iter().zip(&leave) {
+            // The relief flies from the base the leaver would land at
+            // (exact with one base: the roll call does not say where each
+            // UAV on the ground is).
+            let at = members.iter().find(|m| m.0 == leaver).map(|m| m.1.pos);
+            let at = at.unwrap_or(pose.pos);
+            let from = self.cfg.bases[self.base_for(at, &obs.free) as usize];
+            let v = self.cfg.speeds[relief as usize];
+            let k = reach(leaver, from, v).unwrap_or(0);
+            self.pairs.push(Pair {
+                relief,
+                leaver,
+                launch: now,
+                leave_at: now + k,
+            });
+        }
+        let d = self.choose(now, obs, pose, &tank, speed, &launch, &members);
         self.said.push_back((now, d.speak.then_some(pose)));
         while self.said.len() > 2 + self.cfg.delay as usize {
             self.said.pop_front();
         }
+        if d.speak {
+            let first = self
+                .run
+                .map_or(now, |r| if r.1 + 1 == now { r.0 } else { now });
+            self.run = Some((first, now));
+        }
         d
     }
 
-    /// [`Endurance::decide`] once the tick's launches and leaves are
-    /// known.
+    /// [`Endurance::decide`] once the tick's launches and pairs are known.
     #[allow(clippy::too_many_arguments)]
     fn choose(
         &mut self,
@@ -278,27 +357,30 @@ impl Endurance {
         tank: &EnergySpec,
         speed: f64,
         launch: &[UavId],
-        leave: &[UavId],
         members: &[(UavId, Pose)],
     ) -> Decision {
+        let mine = self.pairs.iter().rev().find(|p| p.relief == self.me);
+        let mine = mine.copied().filter(|p| p.launch == now);
         if let Some(b) = obs.landed {
             self.phase = Phase::Landed;
-            if let Some(k) = launch.iter().position(|&u| u == self.me) {
+            if launch.contains(&self.me) {
                 self.phase = Phase::Patrol;
                 self.launched[self.me as usize] = Some(now);
-                self.quiet_until = now + self.cfg.hush;
-                // Toward the UAV it relieves, the one that leaves now (a
-                // launch into a hole has none: toward its rectangle or
-                // slot, as the policy says, once heard).
-                self.relieving = leave
-                    .get(k)
-                    .and_then(|u| members.iter().find(|m| m.0 == *u))
+                // Silent until its peers declare the UAV it relieves
+                // (which goes silent when the relief can be in its place),
+                // flying toward that place; a launch into a hole has none.
+                let until = mine.map_or(now, |p| p.leave_at);
+                self.quiet_until = until + self.cfg.hush;
+                self.relieves = mine.map(|p| p.leaver);
+                self.relieving = mine
+                    .and_then(|p| members.iter().find(|m| m.0 == p.leaver))
                     .map(|m| m.1.pos);
                 return self.flying(now);
             }
             return Decision {
                 land_at: Some(self.cfg.bases[b as usize]),
                 fly_to: None,
+                relieve: None,
                 speak: false,
             };
         }
@@ -313,7 +395,11 @@ impl Endurance {
                 self.phase = Phase::Patrol;
                 let b = self.base_for(pose.pos, &obs.free);
                 let d = pose.pos.dist(self.cfg.bases[b as usize]);
-                if must_leave(tank, obs.energy, d, speed) || leave.contains(&self.me) {
+                let relieved = self
+                    .pairs
+                    .iter()
+                    .any(|p| p.leaver == self.me && p.leave_at <= now);
+                if must_leave(tank, obs.energy, d, speed) || relieved {
                     self.phase = Phase::Leaving(b);
                 }
             }
@@ -321,121 +407,36 @@ impl Endurance {
         if now >= self.quiet_until {
             self.relieving = None;
         }
+        // Its peers make the hand-over when they first hear it, `1 +
+        // delay` ticks after it spoke: until then its plan still has the
+        // leaver's place, not its own.
+        if now >= self.quiet_until + 1 + self.cfg.delay {
+            self.relieves = None;
+        }
         match self.phase {
             Phase::Leaving(b) => Decision {
                 land_at: Some(self.cfg.bases[b as usize]),
                 fly_to: None,
+                relieve: None,
                 speak: false,
             },
             _ => self.flying(now),
         }
     }
 
-    /// Flying its policy, or on its silent way to relieve a peer.
+    /// Flying its policy, or on its (silent) way to relieve a peer.
     fn flying(&self, now: Tick) -> Decision {
         let quiet = now < self.quiet_until;
         Decision {
             land_at: None,
             fly_to: self.relieving.filter(|_| quiet),
+            relieve: self.relieves,
             speak: !quiet,
         }
     }
-
-    /// Who launches at `now` and who leaves with them, by id, as every
-    /// agent computes it from the bases' roll call and the `members`
-    /// heard at the latest tick (sorted, with their poses then):
-    ///
-    /// - `holes`: members missing from the airborne size (not counting
-    ///   UAVs just taken off); `soon`: members that will have to leave
-    ///   before the first full UAV on the ground could reach them from
-    ///   their base, soonest
-    ///   first (then the lower id);
-    /// - the full UAVs on the ground, lowest id first, launch for the
-    ///   holes and then for those soon to leave; each of the latter
-    ///   launches paired with one of them, which leaves at that tick, so
-    ///   that its peers lose it at the tick they first hear its relief: a
-    ///   hand-over (`crate::policy::agree`), not a leave and a join;
-    /// - with neither, a rotation when it is due: the lowest full UAV on
-    ///   the ground launches and the member with the least energy leaves.
-    ///
-    /// The `i`-th launcher relieves the `i`-th leaver; launchers beyond
-    /// the leavers fill holes.
-    fn exchanges(
-        &self,
-        now: Tick,
-        obs: &EnergyObs,
-        members: &[(UavId, Pose)],
-    ) -> (Vec<UavId>, Vec<UavId>) {
-        // Before the first updates can arrive nobody is known missing.
-        if now < 1 + self.cfg.delay {
-            return (vec![], vec![]);
-        }
-        let mut full: Vec<UavId> = obs
-            .ground
-            .iter()
-            .filter(|&&(u, e)| e >= self.cfg.tanks[u as usize].capacity)
-            .map(|g| g.0)
-            .collect();
-        full.sort_unstable();
-        let Some(&first) = full.first() else {
-            return (vec![], vec![]);
-        };
-        let first_speed = self.cfg.speeds[first as usize];
-        let airborne: Vec<&(UavId, Pose)> = members
-            .iter()
-            .filter(|m| !obs.ground.iter().any(|g| g.0 == m.0))
-            .collect();
-        let mut soon: Vec<(f64, UavId)> = airborne
-            .iter()
-            .filter_map(|&&(q, pose)| {
-                let energy = self.estimate(q, now)?;
-                let qi = q as usize;
-                let (tank, speed) = (self.cfg.tanks[qi], self.cfg.speeds[qi]);
-                let qb = self.base_for(pose.pos, &obs.free);
-                let d = pose.pos.dist(self.cfg.bases[qb as usize]);
-                // The relief is taken to fly from the base the member
-                // would land at (the roll call does not say which base
-                // each UAV on the ground is at; with one base, exact).
-                let lead = ticks_to(d, first_speed);
-                let left = ticks_until_leave(&tank, energy, d, speed);
-                (left <= lead).then_some((left, q))
-            })
-            .collect();
-        soon.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let rising = self
-            .rising
-            .iter()
-            .filter(|r| !members.iter().any(|m| m.0 == r.0))
-            .count();
-        let holes = self.cfg.airborne.saturating_sub(airborne.len() + rising);
-        let launches = (holes + soon.len()).min(full.len());
-        if launches > 0 {
-            let paired = launches.saturating_sub(holes).min(soon.len());
-            let leave: Vec<UavId> = soon[..paired].iter().map(|s| s.1).collect();
-            // Launchers paired with a leaver first, in the leavers' order.
-            let mut launch: Vec<UavId> = full[..launches].to_vec();
-            launch.rotate_left(launches - paired);
-            return (launch, leave);
-        }
-        if now >= self.last_launch + self.spacing
-            && let Some(u) = self.lowest(now, &airborne)
-        {
-            return (vec![first], vec![u]);
-        }
-        (vec![], vec![])
-    }
-
-    /// The member a rotation relieves: the one with the least energy
-    /// (ties: the lower id).
-    fn lowest(&self, now: Tick, members: &[&(UavId, Pose)]) -> Option<UavId> {
-        let key = |u: UavId| (self.estimate(u, now).unwrap_or(f64::INFINITY), u);
-        members.iter().map(|m| m.0).min_by(|&a, &b| {
-            let (ka, kb) = (key(a), key(b));
-            ka.0.total_cmp(&kb.0).then(ka.1.cmp(&kb.1))
-        })
-    }
 }
 
+mod exchange;
+
 #[cfg(test)]
-#[path = "endurance_tests.rs"]
 mod tests;

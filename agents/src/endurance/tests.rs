@@ -1,5 +1,10 @@
 use super::*;
 
+/// A plan without places: the leaver leaves at its relief's launch.
+fn none(_: UavId, _: Point, _: f64) -> Option<Tick> {
+    None
+}
+
 fn tank() -> EnergySpec {
     EnergySpec {
         capacity: 100.0,
@@ -15,7 +20,10 @@ fn cfg() -> EnduranceConfig {
         speeds: vec![1.0; 3],
         bases: vec![Point::new(0.0, 0.0)],
         airborne: 2,
-        transit: 20.0,
+        // No transit: a relief is asked for when the leaver's reserve is
+        // as far off as the flight to it (no margin for the relief's
+        // way to its place).
+        transit: 0.0,
         hush: 0,
         delay: 0,
     }
@@ -44,9 +52,9 @@ fn a_uav_leaves_when_one_more_step_would_eat_into_the_reserve() {
     assert!(!must_leave(&tank(), 17.0, 10.0, 1.0));
     assert!(must_leave(&tank(), 16.9, 10.0, 1.0));
     let mut e = Endurance::new(cfg(), 0);
-    let d = e.decide(50, &obs(17.0, None, vec![]), at(10.0), &[]);
+    let d = e.decide(50, &obs(17.0, None, vec![]), at(10.0), &[], &none);
     assert_eq!((d.land_at, d.speak), (None, true));
-    let d = e.decide(51, &obs(16.0, None, vec![]), at(10.0), &[]);
+    let d = e.decide(51, &obs(16.0, None, vec![]), at(10.0), &[], &none);
     assert_eq!((d.land_at, d.speak), (Some(Point::new(0.0, 0.0)), false));
     assert_eq!(e.phase(), Phase::Leaving(0));
 }
@@ -65,16 +73,34 @@ fn a_spare_launches_ahead_of_the_uav_it_relieves() {
     // the spare needs 5 to reach it.
     e.launched(0, 53);
     let ground = vec![(2, 100.0)];
-    let d = e.decide(60, &obs(100.0, Some(0), ground.clone()), at(0.0), &peers);
+    let d = e.decide(
+        60,
+        &obs(100.0, Some(0), ground.clone()),
+        at(0.0),
+        &peers,
+        &none,
+    );
     assert!(d.land_at.is_some(), "stays on the ground: {d:?}");
-    let d = e.decide(84, &obs(100.0, Some(0), ground.clone()), at(0.0), &peers);
+    let d = e.decide(
+        84,
+        &obs(100.0, Some(0), ground.clone()),
+        at(0.0),
+        &peers,
+        &none,
+    );
     // Launched, flying silently toward the UAV it relieves (UAV 1 at 5).
     assert_eq!(d.land_at, None, "{d:?}");
     assert_eq!(d.fly_to, Some(Point::new(5.0, 0.0)), "{d:?}");
     // Not full: it waits.
     let mut e = Endurance::new(cfg(), 2);
     e.launched(0, 50);
-    let d = e.decide(84, &obs(99.0, Some(0), vec![(2, 99.0)]), at(0.0), &peers);
+    let d = e.decide(
+        84,
+        &obs(99.0, Some(0), vec![(2, 99.0)]),
+        at(0.0),
+        &peers,
+        &none,
+    );
     assert!(d.land_at.is_some(), "{d:?}");
     // A lower id full on the ground takes the one launch needed.
     let mut c = cfg();
@@ -83,7 +109,7 @@ fn a_spare_launches_ahead_of_the_uav_it_relieves() {
     let mut e = Endurance::new(c, 3);
     e.launched(0, 50);
     let ground = vec![(2, 100.0), (3, 100.0)];
-    let d = e.decide(84, &obs(100.0, Some(0), ground), at(0.0), &peers);
+    let d = e.decide(84, &obs(100.0, Some(0), ground), at(0.0), &peers, &none);
     assert!(d.land_at.is_some(), "{d:?}");
 }
 
@@ -96,13 +122,25 @@ fn a_peer_heard_again_is_known_by_its_launch() {
     e.launched(0, 50);
     e.launched(1, 80);
     let ground = vec![(2, 100.0)];
-    let d = e.decide(84, &obs(100.0, Some(0), ground.clone()), at(0.0), &peers);
+    let d = e.decide(
+        84,
+        &obs(100.0, Some(0), ground.clone()),
+        at(0.0),
+        &peers,
+        &none,
+    );
     assert!(
         d.land_at.is_some(),
         "1 launched at 80 is nearly full: {d:?}"
     );
     e.gone(1);
-    let d = e.decide(84, &obs(100.0, Some(0), ground), at(0.0), &peers[..1]);
+    let d = e.decide(
+        84,
+        &obs(100.0, Some(0), ground),
+        at(0.0),
+        &peers[..1],
+        &none,
+    );
     assert_eq!(d.land_at, None, "one of two airborne is missing: {d:?}");
 }
 
@@ -118,10 +156,67 @@ fn the_relieved_uav_leaves_at_its_reliefs_launch() {
         e.launched(0, 50);
         let other = if me == 1 { (0, at(20.0)) } else { (1, at(5.0)) };
         let flying = obs(e0, None, ground.clone());
-        let d = e.decide(83, &flying, pose, &[other]);
+        let d = e.decide(83, &flying, pose, &[other], &none);
         assert_eq!(d.land_at, None, "UAV {me} flies at 83");
-        let d = e.decide(84, &obs(e0 - 1.0, None, ground.clone()), pose, &[other]);
+        let d = e.decide(
+            84,
+            &obs(e0 - 1.0, None, ground.clone()),
+            pose,
+            &[other],
+            &none,
+        );
         assert!(!must_leave(&tank(), e0 - 1.0, pose.pos.x, 1.0));
         assert_eq!(d.land_at.is_some(), leaves, "UAV {me} at 84: {d:?}");
+    }
+}
+
+/// With a plan whose place for the leaver a relief from the base reaches
+/// in 7 ticks, the leaver flies on until then, and the relief stays
+/// silent until its peers declare the leaver (`hush` ticks more), flying
+/// to the place; before its first update is heard, its peers do not count
+/// it (`visible`).
+#[test]
+fn the_leaver_stays_until_its_relief_is_in_its_place() {
+    let mut c = cfg();
+    c.hush = 3;
+    let seven = |_: UavId, _: Point, _: f64| Some(7);
+    let ground = vec![(2, 100.0)];
+    let peers = [(0, at(20.0)), (1, at(5.0))];
+    let mut spare = Endurance::new(c.clone(), 2);
+    spare.launched(0, 53);
+    assert!(!spare.visible(84));
+    let d = spare.decide(
+        84,
+        &obs(100.0, Some(0), ground.clone()),
+        at(0.0),
+        &peers,
+        &seven,
+    );
+    assert_eq!(
+        (d.land_at, d.relieve, d.speak),
+        (None, Some(1), false),
+        "{d:?}"
+    );
+    for t in 85..94 {
+        let d = spare.decide(t, &obs(100.0, None, vec![]), at(1.0), &peers, &seven);
+        assert_eq!((d.relieve, d.speak), (Some(1), t >= 94), "tick {t}");
+    }
+    let d = spare.decide(94, &obs(100.0, None, vec![]), at(1.0), &peers, &seven);
+    assert!(d.speak && !spare.visible(94) && spare.visible(95), "{d:?}");
+    let mut leaver = Endurance::new(c, 1);
+    leaver.launched(0, 53);
+    let other = [(0, at(20.0))];
+    leaver.decide(
+        83,
+        &obs(40.0, None, ground.clone()),
+        at(5.0),
+        &other,
+        &seven,
+    );
+    // (Its tank as the world has it, fuller than the peers' estimate,
+    // so that only the pairing can make it leave.)
+    for t in 84..=91 {
+        let d = leaver.decide(t, &obs(40.0, None, ground.clone()), at(5.0), &other, &seven);
+        assert_eq!(d.land_at.is_some(), t == 91, "tick {t}: {d:?}");
     }
 }
