@@ -2,8 +2,8 @@
 //! (12 × 8 cells, 4 UAVs, tick rule): within 3× the bound and better
 //! than the target policy on every UAV, which the analytic pair and a
 //! shared pair without its spread are not (the spread rule breaks the tie
-//! between UAVs that fly one pair: with it off, 187 against the target
-//! policy's 113).
+//! between UAVs that fly one pair: with it off, the default pair gives
+//! 214.3 against the target policy's 113.3, with it 63.0).
 
 use std::path::Path;
 use surveil_coordinator::lab::experiment::{RunOptions, run_scenario};

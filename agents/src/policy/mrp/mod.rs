@@ -15,7 +15,8 @@
 //!
 //! **The default is not the analytic pair** but [`spec::DEFAULT`], a pair
 //! in the scenario's own units ([`crate::scale`]) with a spread between
-//! UAVs, checked over a family of scenarios, because of what follows.
+//! UAVs, found by tuning over a family of scenarios, because of what
+//! follows.
 //!
 //! **The analytic weights are only a starting point.** On the unit
 //! square they do badly (worse than one UAV): once ages reach hundreds of

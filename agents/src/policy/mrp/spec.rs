@@ -45,17 +45,34 @@ pub struct MrpWeights {
 }
 
 /// `policy = "mrp"` with no weights: this pair in scaled units
-/// ([`crate::scale`]): the mean of Table 1's per-UAV tunings for 3, 5
-/// and 10 UAVs converted to these units, checked over a family of
-/// scenarios (`experiments/mrp-family/`; figures in
-/// `experiments/README.md`, *MRP's default*). The family tune's own pair
-/// (`experiments/weights/mrp-family.toml`, reduced budget) does better
-/// there and is meant to replace it.
-pub const DEFAULT: MrpWeights = MrpWeights { w0: -0.6, w1: 0.7 };
+/// ([`crate::scale`]) with [`DEFAULT_SPREAD`], found by `surveil tune`
+/// over a family (`experiments/weights/mrp-family.toml` records it and
+/// its checks; `experiments/README.md`, *MRP's default*):
+///
+/// - **family**: `experiments/mrp-family/train/*.toml` (6 rectangles of
+///   aspect 1–6, 3–12 UAVs, tick and dwell), objective the worst over
+///   them of mean worst age / lower bound; checked on those and on the 6
+///   of `experiments/mrp-family/held-out/`, on trials no evaluation saw;
+/// - **budget**: the rule's (`TuneOptions::budget`): population 8 (twice
+///   the 4 parameters, pair and spread), 50 generations, 16 trials an
+///   evaluation, ISIS seed 1; started from the pair a 20-generation,
+///   8-trial tune of the same family found from Table 1's mean tunings;
+/// - **found**: worst training ratio 3.11 in the last generation; on the
+///   scenarios' own 8 trials 2.38–3.05 (train) and 2.39–3.14 (held out),
+///   better than the target policy on every UAV in all 12; above 3× in 3
+///   of 12 (r18x12-10-dwell 3.05, r24x4-4-tick 3.14, r42x7-3-dwell 3.07).
+pub const DEFAULT: MrpWeights = MrpWeights {
+    w0: -1.7730294645000328,
+    w1: 2.0694428709787402,
+};
 
-/// The spread that goes with [`DEFAULT`] (a first guess checked on Table
-/// 1's 5 UAVs: 0.3, 0.5 and 0.8 within 3 % of each other).
-pub const DEFAULT_SPREAD: Spread = Spread { w0: 0.5, w1: 0.5 };
+/// The spread that goes with [`DEFAULT`], found with it: `w0` spread
+/// widely between UAVs, `w1` almost not (the family tune moved it from
+/// 0.67 to 0.05).
+pub const DEFAULT_SPREAD: Spread = Spread {
+    w0: 0.6288247538547606,
+    w1: 0.05125501568829556,
+};
 
 /// How far UAVs' weights spread around the pair (module doc, *Spread*):
 /// `σ0`, `σ1`, each in `[0, 1)`.
