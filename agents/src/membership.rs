@@ -297,7 +297,10 @@ impl Membership {
             if self.alive[i] {
                 let near_others = near - (age <= touch) as usize;
                 let in_touch = near_others > 0 || lone;
-                if (in_touch && age >= self.window(i)) || age >= self.suspect_max {
+                // (The window is never below `suspect_after`: younger ages
+                // skip reading it.)
+                let due = in_touch && age >= self.suspect_after && age >= self.window(i);
+                if due || age >= self.suspect_max {
                     self.alive[i] = false;
                     self.changes.declared.push(i as UavId);
                 }

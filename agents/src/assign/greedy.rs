@@ -140,9 +140,20 @@ fn by_table(grid: &Grid, rects: &[Rect], uavs: &[(u32, Pose)]) -> Vec<usize> {
     let m = rects.len();
     let mut d = Vec::with_capacity(m * uavs.len());
     for &(_, pose) in uavs {
+        // [`Rect::nearest_centre`] rounds the point to a cell and clamps
+        // that into the rectangle: the rounding is the UAV's, done once.
+        let p = pose.pos;
+        let (fx, fy) = (
+            (p.x / grid.cell - 0.5).round(),
+            (p.y / grid.cell - 0.5).round(),
+        );
         d.extend(rects.iter().map(|r| {
-            r.nearest_centre(grid, pose.pos)
-                .map_or(f64::INFINITY, |c| pose.pos.dist2(c))
+            if r.is_empty() {
+                return f64::INFINITY;
+            }
+            let ix = fx.clamp(r.x0 as f64, (r.x0 + r.w - 1) as f64) as u32;
+            let iy = fy.clamp(r.y0 as f64, (r.y0 + r.h - 1) as f64) as u32;
+            p.dist2(grid.centre_of(ix, iy))
         }));
     }
     let mut owner = vec![usize::MAX; m];
