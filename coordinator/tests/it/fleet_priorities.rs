@@ -84,7 +84,8 @@ fn summaries(sc: &Scenario, tag: &str) -> [String; 3] {
         run(&|s| Ok(threads::run_trial(s)?)),
         run(&|s| Ok(processes::run_trial(s, &options(&prefix))?)),
     ];
-    assert!(files_with_prefix(&prefix).is_empty());
+    let left = files_with_prefix(&prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
     out
 }
 

@@ -25,7 +25,8 @@ fn inline_threads_and_processes_agree_on_three_uavs() {
         p.timing.mode,
         surveil_coordinator::runtime::RunMode::Processes
     );
-    assert!(files_with_prefix(&prefix).is_empty());
+    let left = files_with_prefix(&prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
 }
 
 #[test]
@@ -94,7 +95,8 @@ fn silent_uav_flies_on_is_declared_and_modes_agree() {
     let prefix = test_prefix("silent");
     let p = processes::run_trial(&s, &options(&prefix)).unwrap();
     assert_eq!(deterministic(&p), reference);
-    assert!(files_with_prefix(&prefix).is_empty());
+    let left = files_with_prefix(&prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
 }
 
 #[test]
@@ -111,7 +113,8 @@ fn two_processes_runs_at_once_do_not_interfere() {
     });
     assert_eq!(deterministic(&ra), deterministic(&inline::run_trial(&a)));
     assert_eq!(deterministic(&rb), deterministic(&inline::run_trial(&b)));
-    assert!(files_with_prefix(&prefix).is_empty());
+    let left = files_with_prefix(&prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
 }
 
 /// Replicated planning across processes: every agent detects the crash
@@ -156,7 +159,8 @@ fn space_decomposition_replans_at_the_detection_tick_identically_in_every_mode()
     let prefix = test_prefix("sd");
     let p = processes::run_trial(&s, &options(&prefix)).unwrap();
     assert_eq!(deterministic(&p), reference);
-    assert!(files_with_prefix(&prefix).is_empty());
+    let left = files_with_prefix(&prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
 }
 
 /// The cyclic strategy's replicated slot plan, and its re-spacing when a
@@ -179,7 +183,8 @@ fn cyclic_respaces_identically_in_every_mode() {
     let prefix = test_prefix("cyclic");
     let p = processes::run_trial(&s, &options(&prefix)).unwrap();
     assert_eq!(deterministic(&p), reference);
-    assert!(files_with_prefix(&prefix).is_empty());
+    let left = files_with_prefix(&prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
 }
 
 /// After a crash the survivors re-space: on 12×12 cells (a 144-step

@@ -288,8 +288,20 @@ fn run_in(
         None,
         vec![format!("--agent-pids={}", pids.join(","))],
     )?);
+    finish(setup, kids, dir, opts.exit_grace)
+}
+
+/// The end of a run whose children are started: waits for the world
+/// ([`wait_world`]), gives the agents `grace` to exit, reports those that
+/// ended badly, kills and reaps the rest, and reads the world's outcome.
+pub(super) fn finish(
+    setup: &TrialSetup,
+    mut kids: Children,
+    dir: &Path,
+    grace: Duration,
+) -> Result<TrialOutcome, RunError> {
     wait_world(setup, &mut kids, dir)?;
-    kids.wait_agents(opts.exit_grace);
+    kids.wait_agents(grace);
     report_agent_failures(setup, &kids, dir);
     drop(kids); // kills and reaps any agent still there
     let out_path = dir.join("outcome.json");

@@ -8,7 +8,7 @@ use super::{
     HostOptions, RUN_DIR_PREFIX, WorldChildArgs, ZenohOptions, die_with_parent, scenario_hash,
 };
 use crate::runtime::lockstep::READY_TIMEOUT;
-use crate::runtime::processes::{Children, Kid, READY_FILE, io, report_agent_failures, wait_world};
+use crate::runtime::processes::{Children, Kid, READY_FILE, finish, io};
 use crate::runtime::{RunError, TrialOutcome, TrialSetup};
 use std::path::Path;
 use std::process::Command;
@@ -60,16 +60,7 @@ fn run_in(setup: &TrialSetup, opts: &ZenohOptions, dir: &Path) -> Result<TrialOu
             args.iter().map(|s| s.to_string()).collect(),
         )?);
     }
-    wait_world(setup, &mut kids, dir)?;
-    kids.wait_agents(opts.exit_grace);
-    report_agent_failures(setup, &kids, dir);
-    drop(kids); // kills and reaps any agent still there
-    let out_path = dir.join("outcome.json");
-    let bytes = std::fs::read(&out_path).map_err(io(&out_path))?;
-    serde_json::from_slice(&bytes).map_err(|e| RunError::Child {
-        role: "world".into(),
-        detail: format!("outcome.json: {e}"),
-    })
+    finish(setup, kids, dir, opts.exit_grace)
 }
 
 /// Waits (bounded) for the world to write its endpoint.
