@@ -62,13 +62,15 @@ pub fn options(prefix: &str) -> ProcessOptions {
     }
 }
 
-/// The prefix of one test: fixed, so that repeated runs share the one
-/// node-counter file iceoryx2 keeps per prefix instead of piling them up.
-/// Every module's tests run at once in one process, so a tag must be
-/// unique across the whole binary, not only its file (a test checking
-/// that its prefix left nothing would see another test's run).
+/// The prefix of one test in this test process. Every module's tests run
+/// at once in one process, so a tag must be unique across the whole
+/// binary, not only its file; and the process id keeps apart two test
+/// processes at once (two checkouts' suites on one machine): a test
+/// checking that its prefix left nothing would otherwise see the other
+/// process's live run. (Each run's node counter is removed with the run,
+/// so a prefix per process piles nothing up.)
 pub fn test_prefix(tag: &str) -> String {
-    format!("svt_{tag}_")
+    format!("svt_{tag}_{}_", std::process::id())
 }
 
 /// Files whose name starts with `prefix` in the shared-memory folder and
