@@ -73,6 +73,9 @@ impl Paths {
         }
     }
 
+    /// Records `p`. A tail grows to `2 keep` points and is then cut back
+    /// to the last `keep`, so a push costs O(1) amortized and a tail holds
+    /// at most `2 keep` points.
     pub fn push(&mut self, uav: usize, p: Point) {
         let t = &mut self.tails[uav];
         t.points.push(p);
@@ -104,6 +107,17 @@ mod tests {
 
     fn p(i: usize) -> Point {
         Point::new(i as f64, 0.0)
+    }
+
+    /// The cut goes back to `keep` points, not a few fewer: otherwise the
+    /// tail stays near `2 keep` and every push drains again (O(keep) each).
+    #[test]
+    fn a_full_tail_is_cut_back_to_keep_points() {
+        for keep in [3, 10, 64] {
+            let paths = record(2 * keep, keep);
+            assert_eq!(paths.tails[0].points.len(), keep, "keep {keep}");
+            assert_eq!(paths.tails[0].first, keep, "keep {keep}");
+        }
     }
 
     fn record(n: usize, keep: usize) -> Paths {
