@@ -128,6 +128,10 @@ pub const WEIGHTS: &[(&str, &str)] = &[
         "weights/table1-10-mrp.toml",
         include_str!("../../../experiments/weights/table1-10-mrp.toml"),
     ),
+    (
+        "weights/table1-10-shared.toml",
+        include_str!("../../../experiments/weights/table1-10-shared.toml"),
+    ),
 ];
 
 /// A shipped weights file, by the name a scenario gives it: the path it
