@@ -41,3 +41,26 @@ impl Forget {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `leave` is `trust` plus `trust` plus the longest chain's latency,
+    /// `(roster − 1)(1 + delay)`: with a delay, the chain term is the
+    /// product (with none, `× (1 + 0)` hides a wrong operator).
+    #[test]
+    fn a_member_is_left_out_a_chain_latency_after_absences_stop_counting() {
+        let comms = CommsSpec {
+            suspect_after: 10,
+            suspect_max: Some(40),
+            delay: 3,
+            ..CommsSpec::default()
+        };
+        let f = Forget::of(&comms, 5).expect("perfect links bound silence");
+        assert_eq!(f.trust, 40);
+        assert_eq!(f.leave, 2 * 40 + 4 * (1 + 3));
+        let alone = Forget::of(&comms, 1).unwrap();
+        assert_eq!(alone.leave, 80, "no chain in a swarm of one");
+    }
+}
