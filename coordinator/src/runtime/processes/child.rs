@@ -11,7 +11,7 @@
 //! (coordinator/tests/it/processes.rs) and
 //! `f_the_error_of_a_failing_child_is_printed_once` (coordinator/tests/it/runtime_cli.rs).
 
-use super::{READY_FILE, error_file};
+use super::READY_FILE;
 use crate::runtime::lockstep::{READY_TIMEOUT, agent_idle_bound, drive_agent, drive_world};
 use crate::runtime::transport::iceoryx::{self, IoxAgent, IoxRun, IoxWorld};
 use crate::runtime::transport::{TransportError, WorldLink};
@@ -62,23 +62,12 @@ impl ChildArgs {
             (ChildRole::Agent, None) => "agent".into(),
         }
     }
-
-    fn coordinator_alive(&self) -> bool {
-        nix::unistd::getppid().as_raw() as u32 == self.parent
-    }
 }
 
 /// Hands a failed child's error line to its coordinator, which reports
-/// it (see the module docs). `false` when no coordinator can hear it: it
-/// is gone, or the file cannot be written; the caller then prints it.
+/// it (see the module docs); `false` when none can hear it.
 pub fn hand_to_coordinator(args: &ChildArgs, line: &str) -> bool {
-    if !args.coordinator_alive() {
-        return false;
-    }
-    // Written whole, then renamed: the coordinator never reads half.
-    let path = error_file(&args.run_dir, &args.tag());
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, line).is_ok() && std::fs::rename(&tmp, &path).is_ok()
+    super::hand_over(args.parent, &args.run_dir, &args.tag(), line)
 }
 
 /// The injected start-up failure, if [`CHILD_EXIT_ENV`] names this child.
@@ -96,11 +85,7 @@ fn injected_failure(args: &ChildArgs) -> Result<(), RunError> {
 /// trial in `args.run_dir`.
 pub fn child_main(args: &ChildArgs) -> anyhow::Result<()> {
     use anyhow::Context;
-    // Die with the coordinator, and do not start if it is already gone.
-    nix::sys::prctl::set_pdeathsig(nix::sys::signal::Signal::SIGKILL)?;
-    if !args.coordinator_alive() {
-        anyhow::bail!("the coordinator (pid {}) is gone", args.parent);
-    }
+    super::die_with_parent(args.parent)?;
     iceoryx::quiet_logs();
     let setup_path = args.run_dir.join("setup.json");
     let bytes = std::fs::read(&setup_path).with_context(|| setup_path.display().to_string())?;

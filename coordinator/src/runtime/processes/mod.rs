@@ -80,6 +80,29 @@ impl Default for ProcessOptions {
     }
 }
 
+/// Hands a failed child's error line to its coordinator `parent`, which
+/// reports it: written whole, then renamed, so the coordinator never reads
+/// half. `false` when no coordinator can hear it (it is gone, or the file
+/// cannot be written); the caller then prints it.
+pub fn hand_over(parent: u32, run_dir: &Path, tag: &str, line: &str) -> bool {
+    if nix::unistd::getppid().as_raw() as u32 != parent {
+        return false;
+    }
+    let path = error_file(run_dir, tag);
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, line).is_ok() && std::fs::rename(&tmp, &path).is_ok()
+}
+
+/// Dies with the coordinator `parent`, and does not start if it is
+/// already gone.
+pub fn die_with_parent(parent: u32) -> anyhow::Result<()> {
+    nix::sys::prctl::set_pdeathsig(nix::sys::signal::Signal::SIGKILL)?;
+    if nix::unistd::getppid().as_raw() as u32 != parent {
+        anyhow::bail!("the coordinator (pid {parent}) is gone");
+    }
+    Ok(())
+}
+
 /// Where a child's error line is handed to the coordinator.
 pub(super) fn error_file(run_dir: &Path, tag: &str) -> PathBuf {
     run_dir.join(format!("error-{tag}"))

@@ -45,8 +45,7 @@ pub use join::run_agent;
 pub use local::{host_on_loopback, run_trial, world_child_main};
 
 use super::TrialSetup;
-use super::processes::error_file;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Duration;
 use surveil_world::messages::UavId;
 
@@ -144,25 +143,7 @@ pub enum AgentError {
     Garbled { world: String, detail: String },
 }
 
-/// Hands a failed child's error line to its coordinator (as processes
-/// mode does): `false` when none can hear it, and the caller prints it.
-pub fn hand_over(parent: u32, run_dir: &Path, tag: &str, line: &str) -> bool {
-    if nix::unistd::getppid().as_raw() as u32 != parent {
-        return false;
-    }
-    let path = error_file(run_dir, tag);
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, line).is_ok() && std::fs::rename(&tmp, &path).is_ok()
-}
-
-/// Dies with the coordinator, and does not start if it is already gone.
-pub fn die_with_parent(parent: u32) -> anyhow::Result<()> {
-    nix::sys::prctl::set_pdeathsig(nix::sys::signal::Signal::SIGKILL)?;
-    if nix::unistd::getppid().as_raw() as u32 != parent {
-        anyhow::bail!("the coordinator (pid {parent}) is gone");
-    }
-    Ok(())
-}
+pub use super::processes::{die_with_parent, hand_over};
 
 /// The hash of a scenario as run: FNV-1a (64 bit) over the JSON of every
 /// trial's setup, in order. It names exactly what the agents will fly, and
