@@ -76,6 +76,14 @@ impl PoseLog {
         r.get(i).map(|&(_, p)| p)
     }
 
+    /// The latest pose of `uav` heard for a tick at or before `t`, with
+    /// its tick.
+    pub fn last_by(&self, uav: UavId, t: Tick) -> Option<(Tick, Pose)> {
+        let r = self.recent.get(uav as usize)?;
+        let after = r.partition_point(|&(k, _)| k <= t);
+        r.get(after.checked_sub(1)?).copied()
+    }
+
     /// Whether the pose of `uav` at exactly `t` is held.
     pub fn has(&self, uav: UavId, t: Tick) -> bool {
         if t == 0 {

@@ -72,8 +72,8 @@ pub(super) struct ReportArgs {
 pub(super) struct ReproduceArgs {
     /// Experiment or study name (see `surveil list`), a group such as
     /// `table1`, `paper` (the paper's figures and tables), `beyond` (the
-    /// shipped experiments beyond the paper), `studies`, or `all` (every
-    /// experiment, then the studies).
+    /// shipped experiments beyond the paper, then the spares study),
+    /// `studies`, or `all` (every experiment, then the studies).
     #[arg(default_value = "all")]
     pub(super) name: String,
     /// Folder for the results (one sub-folder per experiment).

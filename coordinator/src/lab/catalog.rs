@@ -1,7 +1,7 @@
 //! The scenarios shipped inside the binary: the paper's experiments
 //! (`experiments/*.toml`) and those beyond it ([`BEYOND_PAPER`]: the
-//! cyclic strategy's `cyclic-*` beside Table 1, the heterogeneous `fleet`
-//! and the `priorities` map), and the default that `surveil run` uses
+//! cyclic strategy's `cyclic-*` beside Table 1, the heterogeneous `fleet`,
+//! `endurance` and the `priorities` map), and the default that `surveil run` uses
 //! when no file is given.
 
 /// `(name, TOML text)` of every shipped experiment, in reproduce order.
@@ -36,6 +36,10 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
         include_str!("../../../experiments/cyclic-crash.toml"),
     ),
     ("fleet", include_str!("../../../experiments/fleet.toml")),
+    (
+        "endurance",
+        include_str!("../../../experiments/endurance.toml"),
+    ),
     (
         "priorities",
         include_str!("../../../experiments/priorities.toml"),
@@ -91,10 +95,16 @@ pub const EXPERIMENTS: &[(&str, &str)] = &[
 ];
 
 /// The shipped experiments that go beyond the paper (their descriptions
-/// say so): the cyclic strategy's, the heterogeneous fleet and the
-/// priority map. `surveil reproduce paper` leaves them out, `beyond`
+/// say so): the cyclic strategy's, the heterogeneous fleet, endurance
+/// (tanks, a base and spares) and the priority map. `surveil reproduce paper` leaves them out, `beyond`
 /// runs them, `all` runs both.
-pub const BEYOND_PAPER: &[&str] = &["cyclic-table1", "cyclic-crash", "fleet", "priorities"];
+pub const BEYOND_PAPER: &[&str] = &[
+    "cyclic-table1",
+    "cyclic-crash",
+    "fleet",
+    "endurance",
+    "priorities",
+];
 
 /// True for one of the paper's own figures or tables.
 pub fn in_paper(name: &str) -> bool {

@@ -32,7 +32,8 @@ pub enum Reproducible {
 
 /// What `name` stands for: `all` (every shipped experiment, then the
 /// studies), `paper` (the paper's figures and tables), `beyond` (the
-/// experiments beyond the paper, [`catalog::BEYOND_PAPER`]), `studies`,
+/// experiments beyond the paper, [`catalog::BEYOND_PAPER`], then the
+/// studies of such settings, [`study::BEYOND_PAPER`]), `studies`,
 /// one experiment or study, or a group of experiments (`table1` is every
 /// `table1-*`).
 pub fn select(name: &str) -> Result<Vec<Reproducible>, UnknownExperiment> {
@@ -49,7 +50,10 @@ pub fn select(name: &str) -> Result<Vec<Reproducible>, UnknownExperiment> {
     match name {
         "all" => return Ok(shipped.chain(studies).collect()),
         "paper" => return Ok(of(true).collect()),
-        "beyond" => return Ok(of(false).collect()),
+        "beyond" => {
+            let studies = study::BEYOND_PAPER.iter().map(|n| Reproducible::Study(n));
+            return Ok(of(false).chain(studies).collect());
+        }
         "studies" => return Ok(studies.collect()),
         _ => {}
     }
@@ -212,12 +216,17 @@ mod tests {
         let paper = select("paper").unwrap();
         let beyond = select("beyond").unwrap();
         let studies = select("studies").unwrap();
+        let (beyond, beyond_studies): (Vec<_>, Vec<_>) = beyond
+            .into_iter()
+            .partition(|r| matches!(r, Reproducible::Experiment(_)));
         assert_eq!(
             paper.len() + beyond.len(),
             catalog::EXPERIMENTS.len(),
             "{paper:?} {beyond:?}"
         );
         assert_eq!(beyond.len(), catalog::BEYOND_PAPER.len());
+        assert_eq!(beyond_studies.len(), study::BEYOND_PAPER.len());
+        assert!(beyond_studies.iter().all(|r| studies.contains(r)));
         assert!(!studies.is_empty());
         assert!(studies.iter().all(|r| matches!(r, Reproducible::Study(_))));
         let experiments: Vec<_> = all
@@ -243,6 +252,7 @@ mod tests {
                 select("beyond")
                     .unwrap()
                     .into_iter()
+                    .filter(|r| matches!(r, Reproducible::Experiment(_)))
                     .map(|r| (r, "Beyond the paper")),
             )
         {

@@ -45,6 +45,23 @@ fn a_hand_over_keeps_the_cyclic_worst_age_of_endless_tanks() {
     assert_eq!(o.metrics.worst_age, base, "with endless tanks {base}");
 }
 
+/// The same with SD lapping its rectangles' tours: a relief intercepts
+/// the point of the leaver's tour where the leaver would be and rides it
+/// (`SdPolicy::tour_relief`), so the swap costs no cell a longer wait
+/// than with endless tanks.
+#[test]
+fn a_hand_over_keeps_the_sd_tour_worst_age_of_endless_tanks() {
+    let policy = "policy = \"sd\"\ninside = \"tour\"";
+    let o = inline::run_trial(&table1_swarm(policy, 600.0));
+    let e = o.endurance.as_ref().unwrap();
+    assert!(e.landings.iter().sum::<u32>() >= 10, "{e:?}");
+    assert_eq!(e.energy_outs, vec![]);
+    let base = inline::run_trial(&table1_swarm(policy, 1e9))
+        .metrics
+        .worst_age;
+    assert_eq!(o.metrics.worst_age, base, "with endless tanks {base}");
+}
+
 /// The named done-when test: with tanks of 150 ticks over 1 500 ticks,
 /// every UAV must leave and land several times; none may run dry. (With
 /// the UAVs ignoring their energy every airborne UAV runs dry at tick

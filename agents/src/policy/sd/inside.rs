@@ -18,7 +18,7 @@
 use crate::partition::Rect;
 use serde::{Deserialize, Serialize};
 use surveil_world::tour::Tour;
-use surveil_world::{CellId, Grid, Point};
+use surveil_world::{CellId, Grid, Point, Pose};
 
 /// How a UAV covers its own rectangle (see the module doc).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -71,6 +71,34 @@ impl TourFollower {
         }
     }
 
+    /// The tour of `rect` entered by a UAV taking it over from its owner
+    /// in a hand-over, at `pose` on the owner's track: at the tour cell
+    /// nearest to it, and where a cell is twice in the tour (both sides
+    /// odd), at the visit the owner was making, the one whose step into
+    /// the cell points along `pose`'s heading. The lowest index would
+    /// send the new owner back along a stretch the old one had just
+    /// flown, and the cells after it would wait that much longer.
+    pub fn entering(grid: &Grid, rect: Rect, pose: Pose) -> Self {
+        let mut t = Self::new(grid, rect);
+        t.next = Some(along(grid, &t.cells, pose));
+        t
+    }
+
+    /// The tour index of the visit a UAV at `pose` on this tour is making
+    /// ([`TourFollower::entering`]).
+    pub fn index_at(&self, grid: &Grid, pose: Pose) -> usize {
+        along(grid, &self.cells, pose)
+    }
+
+    /// The tour as the world's [`Tour`] type, for the arc arithmetic of
+    /// an intercept.
+    pub fn as_tour(&self, grid: &Grid) -> Tour {
+        Tour {
+            grid: *grid,
+            cells: self.cells.clone(),
+        }
+    }
+
     pub fn rect(&self) -> Rect {
         self.rect
     }
@@ -105,6 +133,25 @@ fn nearest(grid: &Grid, cells: &[CellId], pos: Point) -> usize {
         let d = grid.centre(c).dist(pos);
         if d < best.0 {
             best = (d, k);
+        }
+    }
+    best.1
+}
+
+/// The tour index of the cell nearest to `pose`'s position; among the
+/// visits of that cell, the one entered most nearly along its heading.
+fn along(grid: &Grid, cells: &[CellId], pose: Pose) -> usize {
+    let k = nearest(grid, cells, pose.pos);
+    let n = cells.len();
+    let dir = Point::new(pose.heading.cos(), pose.heading.sin());
+    let fit = |j: usize| {
+        let (a, b) = (grid.centre(cells[(j + n - 1) % n]), grid.centre(cells[j]));
+        (b.x - a.x) * dir.x + (b.y - a.y) * dir.y
+    };
+    let mut best = (fit(k), k);
+    for j in (0..n).filter(|&j| j != k && cells[j] == cells[k]) {
+        if fit(j) > best.0 {
+            best = (fit(j), j);
         }
     }
     best.1
@@ -172,5 +219,45 @@ mod tests {
         visited.sort_unstable();
         visited.dedup();
         assert_eq!(visited.len(), 16);
+    }
+
+    #[test]
+    fn a_uav_taking_over_goes_on_at_the_visit_its_heading_says() {
+        // 5 × 3, both odd: one cell is twice in the tour.
+        let g = grid();
+        let r = Rect {
+            x0: 0,
+            y0: 0,
+            w: 5,
+            h: 3,
+        };
+        let t = TourFollower::new(&g, r);
+        let cells = t.cells().to_vec();
+        let n = cells.len();
+        let (a, b) = (0..n)
+            .flat_map(|a| (a + 1..n).map(move |b| (a, b)))
+            .find(|&(a, b)| cells[a] == cells[b])
+            .expect("a cell visited twice");
+        let heading = |k: usize| {
+            let (p, q) = (g.centre(cells[(k + n - 1) % n]), g.centre(cells[k]));
+            (q.y - p.y).atan2(q.x - p.x)
+        };
+        for k in [a, b] {
+            let pose = Pose {
+                pos: g.centre(cells[k]),
+                heading: heading(k),
+            };
+            let want = g.centre(cells[(k + 1) % n]);
+            assert_eq!(t.index_at(&g, pose), k, "visit {k} of {a}, {b}");
+            let mut e = TourFollower::entering(&g, r, pose);
+            assert_eq!(e.waypoint(&g, pose.pos), want, "entering at visit {k}");
+        }
+        // Elsewhere the heading does not matter: the one visit.
+        let k = (0..n).find(|&k| cells[k] != cells[a]).unwrap();
+        let pose = Pose {
+            pos: g.centre(cells[k]),
+            heading: 0.0,
+        };
+        assert_eq!(t.index_at(&g, pose), k);
     }
 }

@@ -284,7 +284,11 @@ impl Policy for SdPolicy {
         let rect = own.unwrap_or_else(|| Rect::of_grid(ctx.grid));
         if self.spec.inside == inside::Inside::Tour {
             if self.tour.as_ref().is_none_or(|t| t.rect() != rect) {
-                self.tour = Some(inside::TourFollower::new(ctx.grid, rect));
+                // A rectangle taken over goes on along its owner's tour.
+                self.tour = Some(match self.handed {
+                    true => inside::TourFollower::entering(ctx.grid, rect, ctx.pose),
+                    false => inside::TourFollower::new(ctx.grid, rect),
+                });
             }
             let t = self.tour.as_mut().expect("set above");
             return t.waypoint(ctx.grid, ctx.pose.pos);
@@ -331,13 +335,20 @@ impl Policy for SdPolicy {
         speed: f64,
     ) -> Option<(surveil_world::Tick, Point)> {
         let rect = self.plan()?.rect_of(leaver).filter(|r| !r.is_empty())?;
+        if self.spec.inside == inside::Inside::Tour
+            && let Some(r) = self.tour_relief(ctx, leaver, rect, from, speed)
+        {
+            return Some(r);
+        }
         let near = |p: Point| rect.nearest_centre(ctx.grid, p).map(|c| (c, p.dist(c)));
         // The leaver where every agent last heard it (itself included).
         let at = match leaver == self.me {
             true => ctx.pose_as_heard,
             false => ctx.peers.iter().find(|p| p.0 == leaver).map(|p| p.1),
         };
-        let at = at.map(|p| p.pos).filter(|&p| near(p).is_some_and(|n| n.1 <= ctx.grid.cell));
+        let at = at
+            .map(|p| p.pos)
+            .filter(|&p| near(p).is_some_and(|n| n.1 <= ctx.grid.cell));
         let goal = at.map_or_else(|| near(from).map(|n| n.0), Some)?;
         let ticks = (from.dist(goal) / speed).ceil() as surveil_world::Tick;
         let toward = at.map_or_else(|| near(ctx.pose.pos).map(|n| n.0), Some)?;
@@ -367,6 +378,46 @@ impl Policy for SdPolicy {
 
     fn replicated(&self) -> bool {
         true
+    }
+}
+
+impl SdPolicy {
+    /// [`Policy::relief`] with `inside = "tour"`: the leaver, last heard
+    /// at tour visit `s` at tick `t`, is taken to go on along its tour at
+    /// its pace (`V / cell` steps a tick: exact when a tick's flight is a
+    /// cell, as under the tick rule's usual setting) whether or not it is
+    /// still heard; the relief intercepts that moving point (the cyclic
+    /// slot's [`crate::policy::cyclic::plan::intercept`]) and then rides
+    /// it, so that it is where the leaver would have been when the
+    /// leaver leaves and no cell ahead of it waits longer. Every agent
+    /// holds the same last pose and tick of the leaver, so every agent
+    /// computes the same ticks. `None` while the leaver is not on its
+    /// rectangle (it is still flying there).
+    fn tour_relief(
+        &self,
+        ctx: &Context,
+        leaver: UavId,
+        rect: Rect,
+        from: Point,
+        speed: f64,
+    ) -> Option<(surveil_world::Tick, Point)> {
+        use crate::policy::cyclic::plan::intercept;
+        let h = ctx.heard?;
+        let (t, pose) = h.poses.last_by(leaver, h.latest)?;
+        let on = rect
+            .nearest_centre(ctx.grid, pose.pos)
+            .is_some_and(|c| c.dist(pose.pos) <= 1e-6 * ctx.grid.cell);
+        if !on {
+            return None;
+        }
+        let follower = inside::TourFollower::new(ctx.grid, rect);
+        let tour = follower.as_tour(ctx.grid);
+        let pace = self.fleet.as_ref().map_or(ctx.speed, |f| f.speed(leaver, ctx.speed));
+        let rate = pace / ctx.grid.cell;
+        let s = follower.index_at(ctx.grid, pose) as f64 + rate * (ctx.now - t) as f64;
+        let ticks = intercept(&tour, from, s, rate, speed, 1).0;
+        let to = intercept(&tour, ctx.pose.pos, s, rate, ctx.speed, 1).1;
+        Some((ticks, to))
     }
 }
 

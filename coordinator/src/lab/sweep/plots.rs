@@ -20,7 +20,7 @@ fn add<T>(list: &mut Vec<plot::Series<T>>, label: String, item: T) {
 /// (variant, values of the other parameters), and the lower bound (one
 /// dashed curve per value of the others where it differs between them),
 /// beside it the bound of the UAVs alive where planned failures leave
-/// fewer. The x axis reads as the swept value ([`super::labels::axis`]):
+/// fewer, and the recharging bound where UAVs have tanks. The x axis reads as the swept value ([`super::labels::axis`]):
 /// numbers where each value is or holds one, else categories in `--set`
 /// order.
 pub fn write_plot(r: &SweepResults, dir: &Path) -> Result<(), plot::PlotError> {
@@ -74,6 +74,17 @@ pub fn write_plot(r: &SweepResults, dir: &Path) -> Result<(), plot::PlotError> {
         .collect();
     if !alive.is_empty() {
         bounds.push(("lower bound of the UAVs alive".into(), alive));
+    }
+    let recharge: Vec<(f64, f64)> = r
+        .points
+        .iter()
+        .filter_map(|p| {
+            let b = p.variants.first()?.recharge_bound?;
+            Some((x_of(&p.values.0[0].1), b))
+        })
+        .collect();
+    if !recharge.is_empty() {
+        bounds.push(("recharging bound".into(), recharge));
     }
     let (x_title, categories) = match &axis {
         Axis::Numbers { title, .. } => (title.clone(), None),

@@ -99,6 +99,10 @@ pub struct PointVariant {
     /// (`Scenario::cyclic_bound`); its ratio is the figure `cyclic_ratio`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cyclic_bound: Option<f64>,
+    /// With an energy model: the long-run bound with recharging
+    /// (`Scenario::recharge_bound`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub recharge_bound: Option<f64>,
     pub ratio: f64,
     /// Every other figure of the variant's summary (mean ages, plan
     /// agreement, failures, recovery, ...), by name.
@@ -136,6 +140,7 @@ impl PointResult {
         let bound = results.summary.lower_bound;
         let alive = results.summary.alive_lower_bound;
         let cyclic = results.summary.cyclic_bound;
+        let recharge = results.summary.recharge_bound;
         let variants = results
             .summary
             .variants
@@ -158,6 +163,7 @@ impl PointResult {
                     lower_bound: bound,
                     alive_lower_bound: alive,
                     cyclic_bound: cyclic,
+                    recharge_bound: recharge,
                     ratio: v.ratio,
                     figures,
                 }
@@ -207,6 +213,11 @@ fn cells(v: &PointVariant) -> Vec<(String, String)> {
     }
     if let Some(b) = v.cyclic_bound {
         out.push(("cyclic_bound".into(), b.to_string()));
+    }
+    if let Some(b) = v.recharge_bound {
+        out.push(("recharge_bound".into(), b.to_string()));
+        let r = v.worst_age_mean / b;
+        out.push(("recharge_ratio".into(), r.to_string()));
     }
     let scalar = |x: &Value| !matches!(x, Value::Array(_) | Value::Object(_));
     for (k, x) in &v.figures {

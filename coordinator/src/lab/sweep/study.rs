@@ -54,7 +54,16 @@ pub const STUDIES: &[(&str, &str)] = &[
         "detectors",
         include_str!("../../../../experiments/studies/detectors.sweep.toml"),
     ),
+    (
+        "spares",
+        include_str!("../../../../experiments/studies/spares.sweep.toml"),
+    ),
 ];
+
+/// The shipped studies of settings beyond the paper, which `surveil
+/// reproduce beyond` runs after the experiments beyond it: the spares a
+/// swarm that recharges needs.
+pub const BEYOND_PAPER: &[&str] = &["spares"];
 
 /// `(path relative to experiments/, text)` of the scenario files under
 /// `experiments/studies/` that shipped studies sweep (the paper's
@@ -75,6 +84,10 @@ pub const STUDY_SCENARIOS: &[(&str, &str)] = &[
     (
         "studies/detectors.toml",
         include_str!("../../../../experiments/studies/detectors.toml"),
+    ),
+    (
+        "studies/spares.toml",
+        include_str!("../../../../experiments/studies/spares.toml"),
     ),
 ];
 
