@@ -16,9 +16,9 @@ use base64::Engine;
 use serde::Serialize;
 use std::path::Path;
 
-/// The page, its script and its style.
+/// The page, its script (the data and maps, then the drawing) and its style.
 pub const PAGE: &str = include_str!("page.html");
-pub const SCRIPT: &str = include_str!("replay.js");
+pub const SCRIPT: &str = concat!(include_str!("maps.js"), include_str!("replay.js"));
 pub const STYLE: &str = include_str!("replay.css");
 
 /// Which trial to play back.
