@@ -233,13 +233,17 @@ impl Agreement {
 
     /// Proposes a view of `members` (sorted) planned from `poses` at
     /// `at`, under the next epoch; a member set some view was made for
-    /// before takes that view's poses and tick instead.
+    /// before takes that view's members, poses and tick instead. The
+    /// members too: a hand-over view lists them in substitution order
+    /// (the relief at its leaver's index), and its poses follow that
+    /// order, so the sorted set with the old poses would plan each UAV
+    /// from another's pose.
     pub fn propose(&mut self, members: Vec<UavId>, poses: Vec<Pose>, at: Tick) {
         let epoch = self.max_epoch + 1;
         let old = self.history.get(&members).filter(|_| self.reuse);
-        let (poses, at) = match old {
-            Some(old) => (old.poses.clone(), old.at),
-            None => (poses, at),
+        let (members, poses, at) = match old {
+            Some(old) => (old.members.clone(), old.poses.clone(), old.at),
+            None => (members, poses, at),
         };
         self.install(View {
             epoch,
@@ -402,5 +406,28 @@ mod reuse_tests {
         let v = g.current().unwrap();
         assert_eq!((v.epoch, v.at), (3, 0));
         assert_eq!(v.poses, vec![at(0.0), at(1.0), at(2.0)]);
+    }
+
+    /// A member set last planned by a hand-over (members in substitution
+    /// order) comes back with its members in that order, each with its
+    /// own pose, not sorted against the old poses.
+    #[test]
+    fn a_hand_over_view_comes_back_with_its_members_in_their_order() {
+        let mut g = Agreement::new(true, true);
+        g.genesis(vec![0, 1, 2], vec![at(0.0), at(1.0), at(2.0)], 0);
+        g.hand_over(vec![0, 3, 2]);
+        let handed = g.current().unwrap().clone();
+        g.propose(vec![0, 2], vec![at(7.0), at(8.0)], 50);
+        g.propose(vec![0, 2, 3], vec![at(9.0); 3], 60);
+        let v = g.current().unwrap();
+        let pairs = |v: &View| {
+            v.members
+                .iter()
+                .copied()
+                .zip(v.poses.clone())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(pairs(v), pairs(&handed));
+        assert_eq!(pairs(v), vec![(0, at(0.0)), (3, at(1.0)), (2, at(2.0))]);
     }
 }

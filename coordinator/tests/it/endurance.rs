@@ -45,7 +45,7 @@ fn a_hand_over_keeps_the_cyclic_worst_age_of_endless_tanks() {
     assert_eq!(o.metrics.worst_age, base, "with endless tanks {base}");
 }
 
-/// The named done-when test: with tanks of 150 ticks over 1 500 ticks,
+/// No UAV runs dry: with tanks of 150 ticks over 1 500 ticks,
 /// every UAV must leave and land several times; none may run dry. (With
 /// the UAVs ignoring their energy every airborne UAV runs dry at tick
 /// 150.)

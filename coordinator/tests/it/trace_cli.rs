@@ -1,6 +1,6 @@
 //! `surveil run --trace`, `surveil replay` and `surveil report` through
-//! the real binary (built with the `trace` feature): the run of the
-//! issue's example, the summary unchanged by tracing, pandas recomputing
+//! the real binary (built with the `trace` feature): the README's
+//! example run, the summary unchanged by tracing, pandas recomputing
 //! every trial's worst age from the trace, and bad trace options refused
 //! in one line with nothing written.
 

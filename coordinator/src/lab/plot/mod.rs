@@ -199,7 +199,10 @@ fn with_ext(stem: &Path, ext: &str) -> PathBuf {
     PathBuf::from(s)
 }
 
-/// Writes `fig` to `<stem>.png` and `<stem>.svg`, creating the folder.
+/// Writes `fig` to `<stem>.png` and `<stem>.svg`, creating the folder;
+/// each is drawn into a temporary file (the PNG) or a string (the SVG)
+/// and moved into place whole, so an interrupted run never leaves half a
+/// picture beside its results.
 fn render(stem: &Path, fig: &impl Figure) -> Result<(), PlotError> {
     ensure_font()?;
     if let Some(dir) = stem.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -209,15 +212,34 @@ fn render(stem: &Path, fig: &impl Figure) -> Result<(), PlotError> {
         })?;
     }
     let png = with_ext(stem, "png");
-    draw_on(
-        BitMapBackend::new(&png, fig.size()).into_drawing_area(),
+    // The bitmap backend picks the encoder by the file's extension.
+    let partial = with_ext(stem, "partial.png");
+    let drawn = draw_on(
+        BitMapBackend::new(&partial, fig.size()).into_drawing_area(),
         fig,
     )
-    .map_err(|e| render_error(&png, e))?;
+    .map_err(|e| render_error(&png, e))
+    .and_then(|()| {
+        std::fs::rename(&partial, &png).map_err(|e| PlotError::Render {
+            path: png.clone(),
+            message: e.to_string(),
+        })
+    });
+    if drawn.is_err() {
+        std::fs::remove_file(&partial).ok();
+    }
+    drawn?;
     let svg = with_ext(stem, "svg");
-    draw_on(SVGBackend::new(&svg, fig.size()).into_drawing_area(), fig)
-        .map_err(|e| render_error(&svg, e))?;
-    Ok(())
+    let mut text = String::new();
+    draw_on(
+        SVGBackend::with_string(&mut text, fig.size()).into_drawing_area(),
+        fig,
+    )
+    .map_err(|e| render_error(&svg, e))?;
+    crate::files::write_atomic(&svg, text.as_bytes()).map_err(|e| PlotError::Render {
+        path: svg.clone(),
+        message: format!("{e:#}"),
+    })
 }
 
 fn render_error<E: std::error::Error + Send + Sync>(

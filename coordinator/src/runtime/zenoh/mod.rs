@@ -24,7 +24,10 @@
 //! `--trace` does; the implementation (`local`, `host`, `join`,
 //! `transport`) is compiled only with it.
 
-#[cfg(not(feature = "zenoh"))]
+// Compiled in test builds with the feature too, so the suite (which runs
+// with every feature) tests what a build without it says.
+#[cfg(any(not(feature = "zenoh"), test))]
+#[cfg_attr(feature = "zenoh", allow(dead_code))]
 mod absent;
 #[cfg(feature = "zenoh")]
 mod host;
