@@ -97,3 +97,32 @@ fn an_agent_cut_off_alone_declares_nobody_before_suspect_max() {
     }];
     assert_eq!(suspicions(variant(&run(&sc), "sd")), (0, 2, 2));
 }
+
+/// The same mass crash, SD's worst age: the survivor's first pass over
+/// the whole area, entered where the ages it holds say (`first_sweep`),
+/// keeps it within 1.3 × the survivor's bound (625 ticks); the reactive
+/// policy sweeping from where it happens to be, blind to those ages
+/// (`first_sweep = false`), did not (848.2 over the file's 10 trials).
+#[test]
+fn a_lone_survivor_sweeps_the_area_first_by_the_ages_it_holds() {
+    let path = shipped("failures/mass-crash.toml");
+    let text = std::fs::read_to_string(&path).unwrap()
+        + "\n[[variants]]\nname = \"sd-blind\"\npolicy = { policy = \"sd\", first_sweep = false }\n";
+    let mut sc = Scenario::parse(&text, &path).unwrap_or_else(|e| panic!("{e}"));
+    sc.trials = 3;
+    sc.variants
+        .retain(|v| matches!(v.name.as_deref(), Some("sd" | "sd-blind")));
+    let r = run(&sc);
+    let (aware, blind) = (variant(&r, "sd"), variant(&r, "sd-blind"));
+    eprintln!("sd: {:?} against {:?}", aware.worst_ages, blind.worst_ages);
+    assert!(
+        aware.worst_age_mean <= 1.3 * 625.0,
+        "{}",
+        aware.worst_age_mean
+    );
+    assert!(
+        blind.worst_age_mean > 1.3 * 625.0,
+        "{}",
+        blind.worst_age_mean
+    );
+}

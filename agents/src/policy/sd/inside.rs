@@ -71,6 +71,16 @@ impl TourFollower {
         }
     }
 
+    /// The tour of `rect` laid out as `cells` (a rotation of its tour in
+    /// either direction, [`super::sweep::order`]), entered at the first.
+    pub fn with_order(rect: Rect, cells: Vec<CellId>) -> Self {
+        Self {
+            rect,
+            cells,
+            next: Some(0),
+        }
+    }
+
     pub fn rect(&self) -> Rect {
         self.rect
     }

@@ -21,7 +21,7 @@
 //! [`SdPolicy::plan_hash`] hashes the rectangles and the assignment, so
 //! the runtime can check that all agents agree. After a re-plan,
 //! [`restart`] says when a UAV forgets the ages the old plan left in its
-//! new rectangle.
+//! new rectangle, and [`sweep`] flies its first pass there by those ages.
 //!
 //! **Cheap re-plans.** A plan is kept per view content (members and
 //! poses, [`PLAN_CACHE`] of them), and a member set planned before is
@@ -53,6 +53,7 @@ pub mod inside;
 pub mod plan;
 pub mod restart;
 pub mod spec;
+pub mod sweep;
 
 pub use plan::{Plan, greedy, plan, plan_fleet};
 pub use spec::SdSpec;
@@ -93,6 +94,10 @@ pub struct SdPolicy {
     /// The current plan is the previous one's partition with other
     /// owners (a hand-over): a rectangle taken over keeps its true ages.
     handed: bool,
+    /// When a rectangle is newly taken, for [`sweep`].
+    taken: sweep::Taken,
+    /// The first pass over the rectangle taken last, while flown.
+    sweep: Option<(Rect, sweep::Sweep)>,
 }
 
 impl SdPolicy {
@@ -113,6 +118,8 @@ impl SdPolicy {
             priorities: None,
             tour: None,
             handed: false,
+            taken: Default::default(),
+            sweep: None,
         }
     }
 
@@ -282,20 +289,45 @@ impl Policy for SdPolicy {
             .filter(|r| !r.is_empty());
         // A UAV without cells of its own patrols the whole area.
         let rect = own.unwrap_or_else(|| Rect::of_grid(ctx.grid));
+        let est = self.estimator_of(ctx, self.me);
+        let first = self.spec.first_sweep
+            && self
+                .taken
+                .fly(rect, est.tour_ticks(&rect), ctx.now, self.handed);
+        let first = first.then(|| {
+            let tour = inside::TourFollower::new(ctx.grid, rect);
+            let step = ctx.grid.cell / est.speed;
+            let age = |c| ctx.map.age(c, ctx.now) as f64;
+            let (pos, per_unit) = (ctx.pose.pos, 1.0 / est.speed);
+            sweep::order(ctx.grid, tour.cells(), pos, step, per_unit, age)
+        });
         if self.spec.inside == inside::Inside::Tour {
+            if let Some(order) = first {
+                self.tour = Some(inside::TourFollower::with_order(rect, order));
+            }
             if self.tour.as_ref().is_none_or(|t| t.rect() != rect) {
                 self.tour = Some(inside::TourFollower::new(ctx.grid, rect));
             }
             let t = self.tour.as_mut().expect("set above");
             return t.waypoint(ctx.grid, ctx.pose.pos);
         }
-        let est = self.estimator_of(ctx, self.me);
+        if let Some(order) = first {
+            self.sweep = Some((rect, sweep::Sweep::new(order)));
+        }
         if self.spec.restart_ages {
             if std::mem::take(&mut self.handed) {
                 // The previous owner's ages are a settled cycle: go on.
                 self.restart.inherit(own, ctx.now);
             }
             self.restart.fly(own, est.tour_ticks(&rect), ctx.now);
+        }
+        if let Some((r, s)) = &mut self.sweep {
+            if *r == rect
+                && let Some(p) = s.waypoint(ctx.grid, ctx.pose.pos)
+            {
+                return p;
+            }
+            self.sweep = None;
         }
         // The pruned search reads the map's own ages; once the ages are
         // restarted (capped at the ticks since the rectangle was taken

@@ -29,6 +29,12 @@
 //! ticks for a quarter of 25×25 cells) is about as good as no wait with
 //! perfect links and as safe as a long one under heavy loss; detection
 //! tuned for the links is what `suspect_after` is for.
+//!
+//! Those figures were measured before the first pass of [`super::sweep`]:
+//! where that pass is flown whole, it has seen every cell of the new
+//! rectangle since the takeover, so the cap changes nothing after it (and
+//! the pass chooses its entry by the true ages). The restart still rates
+//! the rectangle while the pass waits, and where the next plan cuts a pass short.
 
 use crate::partition::Rect;
 use surveil_world::Tick;

@@ -36,6 +36,12 @@ pub struct SdSpec {
     /// reactive in-rectangle policy settles into much better cycles from
     /// uniform ages ([`restart`]). Off: always the true ages.
     pub restart_ages: bool,
+    /// A rectangle taken in a re-plan is first swept along its tour from
+    /// the entry and direction that minimise the worst age the pass leaves,
+    /// by the ages this UAV holds ([`super::sweep`]). Off: the in-rectangle policy
+    /// (or the tour from its nearest cell) at once.
+    #[serde(skip_serializing_if = "is_true")]
+    pub first_sweep: bool,
     /// How a UAV covers its rectangle: the paper's target policy or, beyond
     /// the paper, the rectangle's closed tour ([`inside`]).
     #[serde(skip_serializing_if = "inside::Inside::is_target")]
@@ -44,6 +50,10 @@ pub struct SdSpec {
     /// depend on it.
     #[serde(skip_serializing_if = "SearchMode::is_pruned")]
     pub search: SearchMode,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 impl Default for SdSpec {
@@ -57,6 +67,7 @@ impl Default for SdSpec {
             agree: true,
             reuse: true,
             restart_ages: true,
+            first_sweep: true,
             inside: Default::default(),
             search: Default::default(),
         }
