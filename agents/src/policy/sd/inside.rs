@@ -72,22 +72,33 @@ impl TourFollower {
     }
 
     /// The tour of `rect` entered by a UAV taking it over from its owner
-    /// in a hand-over, at `pose` on the owner's track: at the tour cell
-    /// nearest to it, and where a cell is twice in the tour (both sides
-    /// odd), at the visit the owner was making, the one whose step into
-    /// the cell points along `pose`'s heading. The lowest index would
-    /// send the new owner back along a stretch the old one had just
-    /// flown, and the cells after it would wait that much longer.
+    /// in a hand-over, at `pose` on the owner's track, laid out in the
+    /// direction the owner flew it and entered at the visit it was
+    /// making: the tour cell nearest to `pose`, the direction (the tour's
+    /// or its reverse, which a re-plan's first pass may have chosen,
+    /// [`super::sweep`]) whose step into that cell points more nearly
+    /// along `pose`'s heading, and where a cell is twice in the tour
+    /// (both sides odd) the visit entered along the heading. The lowest
+    /// index, or the wrong direction, would send the new owner back along
+    /// a stretch the old one had just flown, and the cells after it would
+    /// wait that much longer.
     pub fn entering(grid: &Grid, rect: Rect, pose: Pose) -> Self {
         let mut t = Self::new(grid, rect);
-        t.next = Some(along(grid, &t.cells, pose));
+        let (k, forward) = along(grid, &t.cells, pose);
+        let mut back = t.cells.clone();
+        back.reverse();
+        let (j, backward) = along(grid, &back, pose);
+        t.next = Some(k);
+        if backward > forward {
+            t.cells = back;
+            t.next = Some(j);
+        }
         t
     }
 
-    /// The tour index of the visit a UAV at `pose` on this tour is making
-    /// ([`TourFollower::entering`]).
-    pub fn index_at(&self, grid: &Grid, pose: Pose) -> usize {
-        along(grid, &self.cells, pose)
+    /// The tour index of the visit this follower makes next, once set.
+    pub fn next(&self) -> Option<usize> {
+        self.next
     }
 
     /// The tour as the world's [`Tour`] type, for the arc arithmetic of
@@ -96,6 +107,16 @@ impl TourFollower {
         Tour {
             grid: *grid,
             cells: self.cells.clone(),
+        }
+    }
+
+    /// The tour of `rect` laid out as `cells` (a rotation of its tour in
+    /// either direction, [`super::sweep::order`]), entered at the first.
+    pub fn with_order(rect: Rect, cells: Vec<CellId>) -> Self {
+        Self {
+            rect,
+            cells,
+            next: Some(0),
         }
     }
 
@@ -139,8 +160,9 @@ fn nearest(grid: &Grid, cells: &[CellId], pos: Point) -> usize {
 }
 
 /// The tour index of the cell nearest to `pose`'s position; among the
-/// visits of that cell, the one entered most nearly along its heading.
-fn along(grid: &Grid, cells: &[CellId], pose: Pose) -> usize {
+/// visits of that cell, the one entered most nearly along its heading;
+/// with how well that step fits the heading (the cosine times a step).
+fn along(grid: &Grid, cells: &[CellId], pose: Pose) -> (usize, f64) {
     let k = nearest(grid, cells, pose.pos);
     let n = cells.len();
     let dir = Point::new(pose.heading.cos(), pose.heading.sin());
@@ -148,13 +170,13 @@ fn along(grid: &Grid, cells: &[CellId], pose: Pose) -> usize {
         let (a, b) = (grid.centre(cells[(j + n - 1) % n]), grid.centre(cells[j]));
         (b.x - a.x) * dir.x + (b.y - a.y) * dir.y
     };
-    let mut best = (fit(k), k);
+    let mut best = (k, fit(k));
     for j in (0..n).filter(|&j| j != k && cells[j] == cells[k]) {
-        if fit(j) > best.0 {
-            best = (fit(j), j);
+        if fit(j) > best.1 {
+            best = (j, fit(j));
         }
     }
-    best.1
+    best
 }
 
 #[cfg(test)]
@@ -248,7 +270,9 @@ mod tests {
                 heading: heading(k),
             };
             let want = g.centre(cells[(k + 1) % n]);
-            assert_eq!(t.index_at(&g, pose), k, "visit {k} of {a}, {b}");
+            let e = TourFollower::entering(&g, r, pose);
+            assert_eq!(e.next(), Some(k), "visit {k} of {a}, {b}");
+            assert_eq!(e.cells(), t.cells(), "the tour's own direction");
             let mut e = TourFollower::entering(&g, r, pose);
             assert_eq!(e.waypoint(&g, pose.pos), want, "entering at visit {k}");
         }
@@ -258,6 +282,6 @@ mod tests {
             pos: g.centre(cells[k]),
             heading: 0.0,
         };
-        assert_eq!(t.index_at(&g, pose), k);
+        assert_eq!(TourFollower::entering(&g, r, pose).next(), Some(k));
     }
 }
