@@ -126,3 +126,23 @@ fn a_lone_survivor_sweeps_the_area_first_by_the_ages_it_holds() {
         blind.worst_age_mean
     );
 }
+
+/// The shipped strip (`links/strip-range.toml`, 60 × 10 cells, 12 UAVs,
+/// radio range 0.3), one SD trial of 2000 ticks: most peers are heard
+/// only over chains of hops, and the chains do break (declarations with
+/// no radio path, each taken back), but the gossip detector declares no
+/// peer while a path to it holds. The timeout detector (one link's own
+/// silence) made 394 false declarations in the same trial. (The hop
+/// rule alone is not what this checks: with chains of at most 11 hops
+/// and no delay, their latency stays inside the adaptive window here;
+/// the agents' long-chain test is where it shows.)
+#[test]
+fn peers_heard_over_chains_are_declared_only_where_no_path_holds() {
+    let mut sc = scenario("links/strip-range.toml", 1, &["sd"]);
+    sc.ticks = 2000;
+    sc.warmup = 1000;
+    let (wrong, unreachable, rejoins) = suspicions(variant(&run(&sc), "sd"));
+    eprintln!("false {wrong}, unreachable {unreachable}, rejoins {rejoins}");
+    assert_eq!(wrong, 0);
+    assert!(unreachable > 0 && rejoins > 0);
+}
