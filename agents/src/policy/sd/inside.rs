@@ -284,4 +284,31 @@ mod tests {
         };
         assert_eq!(TourFollower::entering(&g, r, pose).next(), Some(k));
     }
+
+    #[test]
+    fn a_uav_taking_over_a_reversed_tour_goes_on_in_its_direction() {
+        // A re-plan's first pass may fly the tour backwards: the heading
+        // into a cell says which way.
+        let g = grid();
+        let r = Rect {
+            x0: 1,
+            y0: 1,
+            w: 4,
+            h: 4,
+        };
+        let cells = TourFollower::new(&g, r).cells().to_vec();
+        let n = cells.len();
+        let k = 5;
+        let (from, at) = (g.centre(cells[(k + 1) % n]), g.centre(cells[k]));
+        let pose = Pose {
+            pos: at,
+            heading: (at.y - from.y).atan2(at.x - from.x),
+        };
+        let mut e = TourFollower::entering(&g, r, pose);
+        let back = g.centre(cells[(k + n - 1) % n]);
+        assert_eq!(e.waypoint(&g, at), back, "on backwards");
+        let mut rev = cells.clone();
+        rev.reverse();
+        assert_eq!(e.cells(), &rev[..]);
+    }
 }
