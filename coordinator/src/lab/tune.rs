@@ -20,17 +20,6 @@
 //! recorded value is the lower bound it stopped at. The chunk is fixed,
 //! so the trials run do not depend on the thread count either.
 //!
-//! **Worst part first.** Over a family the objective is the worst part,
-//! and a candidate is dropped once one part alone reaches the
-//! generation's best. The incumbent, evaluated first and in full, says
-//! which part is worst; the generation's candidates then run the parts
-//! in that order (the incumbent's ratios, worst first, ties by index), so
-//! a candidate that loses where the incumbent is weakest is dropped
-//! after that one part instead of after every part before it. The
-//! order is a function of the incumbent's values only, so it is the same
-//! in every run; the maximum does not depend on the order it is taken
-//! in, so a candidate evaluated in full has the same value.
-//!
 //! The tuner knows nothing of the policy it tunes: the policy hands out its
 //! weights as a parameter vector with a search box
 //! (`surveil_agents::Tunable`) and takes new ones back.
@@ -73,27 +62,20 @@ pub struct Part<'a> {
 }
 
 /// The worst over `parts` of each part's mean worst age over `trials`
-/// over its scale, the parts taken in `order`, evaluated in chunks of
-/// [`CHUNK`] and stopped, with the lower bound reached, once that bound
-/// is at least `stop_at`; adds the trials run to `ran`. When no part
-/// stopped, `each[i]` is part `i`'s value.
+/// over its scale, evaluated in chunks of [`CHUNK`] and stopped, with the
+/// lower bound reached, once that bound is at least `stop_at`; adds the
+/// trials run to `ran`.
 pub fn worst_part(
     parts: &[Part],
-    order: &[usize],
     x: &[f64],
     trials: std::ops::Range<u64>,
     stop_at: f64,
     ran: &AtomicU64,
-    each: &mut Vec<f64>,
 ) -> f64 {
     let n = trials.end.saturating_sub(trials.start);
     assert!(n > 0, "no trials to average");
-    debug_assert_eq!(order.len(), parts.len());
-    each.clear();
-    each.resize(parts.len(), f64::NAN);
     let mut worst = 0.0f64;
-    for &i in order {
-        let p = &parts[i];
+    for p in parts {
         let mut sum = 0i64;
         let mut from = trials.start;
         while from < trials.end {
@@ -110,20 +92,12 @@ pub fn worst_part(
                 return so_far;
             }
         }
-        each[i] = sum as f64 / n as f64 / p.scale;
-        worst = worst.max(each[i]);
+        worst = worst.max(sum as f64 / n as f64 / p.scale);
         if worst >= stop_at {
             return worst;
         }
     }
     worst
-}
-
-/// The parts by `values` (one per part), greatest first, ties by index.
-pub fn worst_first(values: &[f64]) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..values.len()).collect();
-    order.sort_by(|&a, &b| values[b].total_cmp(&values[a]).then(a.cmp(&b)));
-    order
 }
 
 /// Tunes `params` in the box `bounds` by ISIS, minimising the mean worst
@@ -177,31 +151,13 @@ pub fn tune_parts(
     // The generation being evaluated and its best value so far (at its
     // end, the value of the incumbent the next generation starts from).
     let mut current = (u64::MAX, f64::INFINITY);
-    // The order the parts run in: by index for a generation's first
-    // evaluation (its incumbent, never stopped), then worst first by the
-    // incumbent's values (module doc).
-    let mut order: Vec<usize> = (0..parts.len()).collect();
-    let mut each = Vec::with_capacity(parts.len());
     minimise(
         |x, g| {
-            let first = current.0 != g;
-            if first {
+            if current.0 != g {
                 on_generation(g, current.1);
                 current = (g, f64::INFINITY);
-                order = (0..parts.len()).collect();
             }
-            let v = worst_part(
-                parts,
-                &order,
-                x,
-                g * k..(g + 1) * k,
-                current.1,
-                ran,
-                &mut each,
-            );
-            if first {
-                order = worst_first(&each);
-            }
+            let v = worst_part(parts, x, g * k..(g + 1) * k, current.1, ran);
             current.1 = current.1.min(v);
             v
         },

@@ -72,43 +72,6 @@ fn early_stop_runs_fewer_trials_and_finds_the_same_weights() {
     assert!(ran < 16 * stopped.evaluations as u64, "{ran} trials");
 }
 
-/// Worst part first: listing the family's worst part last runs exactly
-/// the trials, and finds exactly the weights, of listing it first (the
-/// candidates run the incumbent's worst part first either way), and the
-/// same weights as ISIS on the full objective.
-#[test]
-fn the_worst_part_runs_first_whatever_the_order_given() {
-    let cfg = IsisConfig {
-        population: 4,
-        generations: 4,
-        ..IsisConfig::default()
-    };
-    // Part "half" is the first at half its ratio: never the worst.
-    let part = |scale: f64| Part {
-        build: Box::new(build),
-        scale,
-    };
-    let bounds = [(-30.0, 0.0)];
-    let run = |parts: &[Part]| {
-        let ran = AtomicU64::new(0);
-        let r = tune_parts(parts, 8, &bounds, None, &cfg, 9, &|_, _| {}, &ran);
-        (r, ran.into_inner())
-    };
-    let (worst_first, ran_first) = run(&[part(1.0), part(2.0)]);
-    let (worst_last, ran_last) = run(&[part(2.0), part(1.0)]);
-    assert_eq!(worst_first.best, worst_last.best);
-    assert_eq!(worst_first.best_value, worst_last.best_value);
-    assert_eq!(ran_first, ran_last, "trials run");
-    let full = minimise(
-        |x, g| mean_worst_age(&build, x, g * 8..(g + 1) * 8),
-        &bounds,
-        None,
-        &cfg,
-        9,
-    );
-    assert_eq!(worst_last.best, full.best);
-}
-
 #[test]
 fn generation_g_uses_trials_g_k_to_g_k_plus_k() {
     let x = [-8.0];
