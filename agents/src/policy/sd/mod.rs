@@ -51,6 +51,7 @@
 pub mod estimate;
 pub mod inside;
 pub mod plan;
+mod relief;
 pub mod restart;
 pub mod spec;
 pub mod sweep;
@@ -306,7 +307,11 @@ impl Policy for SdPolicy {
                 self.tour = Some(inside::TourFollower::with_order(rect, order));
             }
             if self.tour.as_ref().is_none_or(|t| t.rect() != rect) {
-                self.tour = Some(inside::TourFollower::new(ctx.grid, rect));
+                // A rectangle taken over goes on along its owner's tour.
+                self.tour = Some(match self.handed {
+                    true => inside::TourFollower::entering(ctx.grid, rect, ctx.pose),
+                    false => inside::TourFollower::new(ctx.grid, rect),
+                });
             }
             let t = self.tour.as_mut().expect("set above");
             return t.waypoint(ctx.grid, ctx.pose.pos);
@@ -363,13 +368,20 @@ impl Policy for SdPolicy {
         speed: f64,
     ) -> Option<(surveil_world::Tick, Point)> {
         let rect = self.plan()?.rect_of(leaver).filter(|r| !r.is_empty())?;
+        if self.spec.inside == inside::Inside::Tour
+            && let Some(r) = self.tour_relief(ctx, leaver, rect, from, speed)
+        {
+            return Some(r);
+        }
         let near = |p: Point| rect.nearest_centre(ctx.grid, p).map(|c| (c, p.dist(c)));
         // The leaver where every agent last heard it (itself included).
         let at = match leaver == self.me {
             true => ctx.pose_as_heard,
             false => ctx.peers.iter().find(|p| p.0 == leaver).map(|p| p.1),
         };
-        let at = at.map(|p| p.pos).filter(|&p| near(p).is_some_and(|n| n.1 <= ctx.grid.cell));
+        let at = at
+            .map(|p| p.pos)
+            .filter(|&p| near(p).is_some_and(|n| n.1 <= ctx.grid.cell));
         let goal = at.map_or_else(|| near(from).map(|n| n.0), Some)?;
         let ticks = (from.dist(goal) / speed).ceil() as surveil_world::Tick;
         let toward = at.map_or_else(|| near(ctx.pose.pos).map(|n| n.0), Some)?;
