@@ -1,12 +1,12 @@
 //! How replicated planners (SD's partition, the cyclic spacing) come to
 //! fly one plan without a leader.
 //!
-//! A plan is a pure function of its [`View`]: the sorted members it is
-//! made for, the pose each is planned from and the tick the plan counts
-//! from (plus, for SD, the one shared planning stream). Agreeing on the
-//! view is therefore agreeing on the plan, and the poses are agreed by
-//! handing the view around instead of each agent using the poses *it*
-//! last heard, which differ under loss.
+//! A plan is a pure function of its [`View`]: the members it is made for
+//! (sorted, but for a hand-over's: see below), the pose each is planned
+//! from and the tick the plan counts from (plus, for SD, the one shared
+//! planning stream). Agreeing on the view is therefore agreeing on the
+//! plan, and the poses are agreed by handing the view around instead of
+//! each agent using the poses *it* last heard, which differ under loss.
 //!
 //! **The first view** is every member the agent believes alive (with the
 //! gossip detector: the whole roster) planned from its start pose, the

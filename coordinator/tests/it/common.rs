@@ -73,6 +73,20 @@ pub fn test_prefix(tag: &str) -> String {
     format!("svt_{tag}_{}_", std::process::id())
 }
 
+/// Fails the test, naming them, if [`files_with_prefix`] finds any.
+#[track_caller]
+pub fn assert_nothing_left(prefix: &str) {
+    let left = files_with_prefix(prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
+}
+
+/// Fails the test, naming them, if [`every_file_with_prefix`] finds any.
+#[track_caller]
+pub fn assert_nothing_of_any_run_left(prefix: &str) {
+    let left = every_file_with_prefix(prefix);
+    assert!(left.is_empty(), "left behind: {left:?}");
+}
+
 /// Files whose name starts with `prefix` in the shared-memory folder and
 /// anywhere under iceoryx2's root folder, except the one node-counter
 /// segment (`<prefix>…_node.<version>.global_mgmt`) that iceoryx2 keeps

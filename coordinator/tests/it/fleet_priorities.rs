@@ -84,8 +84,7 @@ fn summaries(sc: &Scenario, tag: &str) -> [String; 3] {
         run(&|s| Ok(threads::run_trial(s)?)),
         run(&|s| Ok(processes::run_trial(s, &options(&prefix))?)),
     ];
-    let left = files_with_prefix(&prefix);
-    assert!(left.is_empty(), "left behind: {left:?}");
+    assert_nothing_left(&prefix);
     out
 }
 

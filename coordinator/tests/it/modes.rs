@@ -25,8 +25,7 @@ fn inline_threads_and_processes_agree_on_three_uavs() {
         p.timing.mode,
         surveil_coordinator::runtime::RunMode::Processes
     );
-    let left = files_with_prefix(&prefix);
-    assert!(left.is_empty(), "left behind: {left:?}");
+    assert_nothing_left(&prefix);
 }
 
 #[test]
@@ -60,8 +59,7 @@ fn agent_killed_at_200_of_1000_is_detected_and_nothing_remains() {
         "a planned crash is no deadline miss"
     );
     assert_eq!(p.timing.detection_ms.len(), 1);
-    let leftovers = files_with_prefix(&prefix);
-    assert!(leftovers.is_empty(), "left behind: {leftovers:?}");
+    assert_nothing_left(&prefix);
     // The crashed UAV's path stops at the crash; the others fly on.
     let paths = p.paths.as_ref().unwrap();
     assert_eq!(paths[1].end(), 201);
@@ -95,8 +93,7 @@ fn silent_uav_flies_on_is_declared_and_modes_agree() {
     let prefix = test_prefix("silent");
     let p = processes::run_trial(&s, &options(&prefix)).unwrap();
     assert_eq!(deterministic(&p), reference);
-    let left = files_with_prefix(&prefix);
-    assert!(left.is_empty(), "left behind: {left:?}");
+    assert_nothing_left(&prefix);
 }
 
 #[test]
@@ -113,8 +110,7 @@ fn two_processes_runs_at_once_do_not_interfere() {
     });
     assert_eq!(deterministic(&ra), deterministic(&inline::run_trial(&a)));
     assert_eq!(deterministic(&rb), deterministic(&inline::run_trial(&b)));
-    let left = files_with_prefix(&prefix);
-    assert!(left.is_empty(), "left behind: {left:?}");
+    assert_nothing_left(&prefix);
 }
 
 /// Replicated planning across processes: every agent detects the crash
@@ -159,8 +155,7 @@ fn space_decomposition_replans_at_the_detection_tick_identically_in_every_mode()
     let prefix = test_prefix("sd");
     let p = processes::run_trial(&s, &options(&prefix)).unwrap();
     assert_eq!(deterministic(&p), reference);
-    let left = files_with_prefix(&prefix);
-    assert!(left.is_empty(), "left behind: {left:?}");
+    assert_nothing_left(&prefix);
 }
 
 /// The cyclic strategy's replicated slot plan, and its re-spacing when a
@@ -183,8 +178,7 @@ fn cyclic_respaces_identically_in_every_mode() {
     let prefix = test_prefix("cyclic");
     let p = processes::run_trial(&s, &options(&prefix)).unwrap();
     assert_eq!(deterministic(&p), reference);
-    let left = files_with_prefix(&prefix);
-    assert!(left.is_empty(), "left behind: {left:?}");
+    assert_nothing_left(&prefix);
 }
 
 /// After a crash the survivors re-space: on 12×12 cells (a 144-step

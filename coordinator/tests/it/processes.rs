@@ -104,8 +104,7 @@ fn one_os_process_per_uav_plus_the_world() {
         .filter(|&k| cmdline(k).contains(&marker))
         .collect();
     assert!(left.is_empty(), "children left: {left:?}");
-    let left = every_file_with_prefix(&prefix);
-    assert!(left.is_empty(), "left behind: {left:?}");
+    assert_nothing_of_any_run_left(&prefix);
     assert!(run_folders(&root).is_empty());
     let _ = std::fs::remove_dir_all(root);
 }
@@ -258,8 +257,7 @@ fn a_stopped_and_continued_child_is_no_failure() {
         assert_eq!(deterministic(&out), reference, "round {round}");
         let _ = std::fs::remove_dir_all(root);
     }
-    let left = every_file_with_prefix(&prefix);
-    assert!(left.is_empty(), "left behind: {left:?}");
+    assert_nothing_of_any_run_left(&prefix);
 }
 
 /// Regression: an agent that died during start-up was noticed only when
@@ -289,8 +287,7 @@ fn an_agent_dying_at_start_up_fails_the_run_naming_it() {
         detail.contains("InterruptSignal (injected"),
         "its error: {err}"
     );
-    let left = every_file_with_prefix(&prefix);
-    assert!(left.is_empty(), "left behind: {left:?}");
+    assert_nothing_of_any_run_left(&prefix);
     assert!(run_folders(&root).is_empty());
     let _ = std::fs::remove_dir_all(root);
 }

@@ -45,7 +45,8 @@ pub struct Plan {
     pub from: Tick,
     /// Steps per tick the slots advance.
     pub rate: f64,
-    /// The members, sorted by id, each with its slot's arc position
+    /// The members in the view's order (sorted by id but for a
+    /// hand-over's), each with its slot's arc position
     /// (steps along the tour) at tick `from`.
     pub slots: Vec<(UavId, u64)>,
     /// Ticks after `from` by which the last UAV reaches its slot, as
@@ -180,7 +181,7 @@ pub fn reach_at(tour: &Tour, pose: &Pose, speed: f64, r: f64) -> Vec<Tick> {
         .collect()
 }
 
-/// The plan for `members` (sorted by id) at `poses` (one each, where
+/// The plan for `members` (in the view's order) at `poses` (one each, where
 /// they are at tick `from`, the tick the slots start), flying `speed`:
 /// see the module text. A pure function:
 /// every agent that calls it with the same inputs gets the same plan.

@@ -103,9 +103,8 @@ pub fn child_main(args: &ChildArgs) -> anyhow::Result<()> {
             let ready = args.run_dir.join(READY_FILE);
             std::fs::write(&ready, b"").with_context(|| ready.display().to_string())?;
             let outcome = drive_world(&setup, &mut link, RunMode::Processes)?;
-            let tmp = args.run_dir.join("outcome.json.tmp");
-            std::fs::write(&tmp, serde_json::to_vec(&outcome)?).context("outcome.json.tmp")?;
-            std::fs::rename(&tmp, args.run_dir.join("outcome.json")).context("outcome.json")?;
+            let bytes = serde_json::to_vec(&outcome)?;
+            crate::files::write_atomic(&args.run_dir.join("outcome.json"), &bytes)?;
         }
         ChildRole::Agent => {
             let uav = args.uav.context("--uav is required for an agent")?;

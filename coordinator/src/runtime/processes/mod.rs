@@ -88,9 +88,7 @@ pub fn hand_over(parent: u32, run_dir: &Path, tag: &str, line: &str) -> bool {
     if nix::unistd::getppid().as_raw() as u32 != parent {
         return false;
     }
-    let path = error_file(run_dir, tag);
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, line).is_ok() && std::fs::rename(&tmp, &path).is_ok()
+    crate::files::write_atomic(&error_file(run_dir, tag), line.as_bytes()).is_ok()
 }
 
 /// Dies with the coordinator `parent`, and does not start if it is

@@ -7,6 +7,7 @@ use super::host::Host;
 use super::{
     HostOptions, RUN_DIR_PREFIX, WorldChildArgs, ZenohOptions, die_with_parent, scenario_hash,
 };
+use crate::files::write_atomic;
 use crate::runtime::lockstep::READY_TIMEOUT;
 use crate::runtime::processes::{Children, Kid, READY_FILE, finish, io};
 use crate::runtime::{RunError, TrialOutcome, TrialSetup};
@@ -102,13 +103,12 @@ pub fn world_child_main(args: &WorldChildArgs) -> anyhow::Result<()> {
         ready_file: Some(args.run_dir.join(READY_FILE)),
     };
     let (host, endpoint) = host_on_loopback(opts, &scenario_hash([&setup]), setup.uavs(), 1)?;
-    let tmp = args.run_dir.join("endpoint.tmp");
-    std::fs::write(&tmp, &endpoint).context("endpoint.tmp")?;
-    std::fs::rename(&tmp, args.run_dir.join(ENDPOINT_FILE)).context("endpoint")?;
+    write_atomic(&args.run_dir.join(ENDPOINT_FILE), endpoint.as_bytes())?;
     let outcome = host.run_trial(&setup)?;
-    let tmp = args.run_dir.join("outcome.json.tmp");
-    std::fs::write(&tmp, serde_json::to_vec(&outcome)?).context("outcome.json.tmp")?;
-    std::fs::rename(&tmp, args.run_dir.join("outcome.json")).context("outcome.json")?;
+    write_atomic(
+        &args.run_dir.join("outcome.json"),
+        &serde_json::to_vec(&outcome)?,
+    )?;
     Ok(())
 }
 
