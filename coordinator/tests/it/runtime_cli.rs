@@ -10,6 +10,13 @@ use std::time::{Duration, Instant};
 
 const BOUND: Duration = Duration::from_secs(120);
 
+/// The iceoryx2 prefix of one test, unique to this test process too: two
+/// suites at once on one machine (two checkouts) must not see each
+/// other's live runs as files left behind.
+fn pfx(tag: &str) -> String {
+    format!("svit_{tag}_{}_", std::process::id())
+}
+
 fn command(scenario: &Path, mode: &str, out: &Path, prefix: &str, tmp: &Path) -> Command {
     let mut c = Command::new(surveil_bin());
     c.arg("run")
@@ -58,11 +65,11 @@ fn wait_until(what: &str, mut ok: impl FnMut() -> bool) {
 fn a_summary_json_is_identical_in_every_mode() {
     let dir = scratch("modes");
     let sc = scenario(&dir, 600, "");
-    let inline = run(&sc, "inline", &dir, "svit_a_");
-    assert_eq!(run(&sc, "threads", &dir, "svit_a_"), inline);
-    assert_eq!(run(&sc, "processes", &dir, "svit_a_"), inline);
+    let inline = run(&sc, "inline", &dir, &pfx("a"));
+    assert_eq!(run(&sc, "threads", &dir, &pfx("a")), inline);
+    assert_eq!(run(&sc, "processes", &dir, &pfx("a")), inline);
     assert_eq!(
-        run(&sc, "processes", &dir, "svit_a_"),
+        run(&sc, "processes", &dir, &pfx("a")),
         inline,
         "a second run"
     );
@@ -72,7 +79,7 @@ fn a_summary_json_is_identical_in_every_mode() {
 fn b_one_os_process_per_uav_plus_the_world() {
     let dir = scratch("procs");
     let sc = stalled(&dir, 3000);
-    let mut child = spawn(&sc, "processes", &dir, "svit_b_");
+    let mut child = spawn(&sc, "processes", &dir, &pfx("b"));
     // Count roles, not children: a child caught between fork and exec
     // still shows the coordinator's command line.
     let roles = |kids: &[(u32, String)]| {
@@ -96,15 +103,15 @@ fn c_agent_killed_at_200_of_1000_is_recorded_and_nothing_remains() {
         1000,
         "[[failures]]\nuav = 1\ntick = 200\nkind = \"crash\"\n",
     );
-    let summary = run(&sc, "processes", &dir, "svit_c_");
+    let summary = run(&sc, "processes", &dir, &pfx("c"));
     let v: serde_json::Value = serde_json::from_slice(&summary).unwrap();
     let record = [("uav", 1.into()), ("detected", 200.into())];
     assert!(has_object(&v, &record), "no failure record in {v}");
-    assert_eq!(run(&sc, "inline", &dir, "svit_c_"), summary);
+    assert_eq!(run(&sc, "inline", &dir, &pfx("c")), summary);
     assert!(
-        iox_files("svit_c_").is_empty(),
+        iox_files(&pfx("c")).is_empty(),
         "{:?}",
-        iox_files("svit_c_")
+        iox_files(&pfx("c"))
     );
 }
 
@@ -112,14 +119,14 @@ fn c_agent_killed_at_200_of_1000_is_recorded_and_nothing_remains() {
 fn d_two_runs_at_once_do_not_interfere() {
     let dir = scratch("pair");
     let sc = scenario(&dir, 800, "");
-    let inline = run(&sc, "inline", &dir, "svit_d_");
+    let inline = run(&sc, "inline", &dir, &pfx("d"));
     let (x, y) = std::thread::scope(|s| {
-        let a = s.spawn(|| run(&sc, "processes", &dir.join("x"), "svit_d_"));
-        let b = s.spawn(|| run(&sc, "processes", &dir.join("y"), "svit_d_"));
+        let a = s.spawn(|| run(&sc, "processes", &dir.join("x"), &pfx("d")));
+        let b = s.spawn(|| run(&sc, "processes", &dir.join("y"), &pfx("d")));
         (a.join().unwrap(), b.join().unwrap())
     });
     assert_eq!((x == inline, y == inline), (true, true));
-    assert!(iox_files("svit_d_").is_empty());
+    assert!(iox_files(&pfx("d")).is_empty());
 }
 
 /// Regression: after a `kill -9` the next run removed the iceoryx2 files
@@ -128,7 +135,7 @@ fn d_two_runs_at_once_do_not_interfere() {
 fn e_after_a_killed_coordinator_the_next_run_starts_and_cleans() {
     let dir = scratch("killed");
     let sc = stalled(&dir, 60_000);
-    let mut child = spawn(&sc, "processes", &dir, "svit_e_");
+    let mut child = spawn(&sc, "processes", &dir, &pfx("e"));
     // Once the world has every agent connected (its ready marker).
     wait_until("the run to start", || {
         std::fs::read_dir(&dir)
@@ -142,13 +149,13 @@ fn e_after_a_killed_coordinator_the_next_run_starts_and_cleans() {
     child.wait().unwrap();
     wait_until("the children to die", || kids.iter().all(|&k| is_dead(k)));
     assert!(
-        !iox_files("svit_e_").is_empty(),
+        !iox_files(&pfx("e")).is_empty(),
         "a killed run leaves files"
     );
     assert_eq!(run_folders(&dir).len(), 1, "and its run folder");
     let sc2 = scenario(&dir, 100, "");
-    run(&sc2, "processes", &dir, "svit_e_");
-    assert_eq!(run_files("svit_e_"), Vec::<PathBuf>::new());
+    run(&sc2, "processes", &dir, &pfx("e"));
+    assert_eq!(run_files(&pfx("e")), Vec::<PathBuf>::new());
     assert_eq!(run_folders(&dir), Vec::<PathBuf>::new());
 }
 
@@ -165,7 +172,7 @@ fn f_the_error_of_a_failing_child_is_printed_once() {
         ("world", "world process"),
         ("agent-1", "UAV 1 agent process"),
     ] {
-        let out = command(&sc, "processes", &dir.join("out"), "svit_f_", &dir)
+        let out = command(&sc, "processes", &dir.join("out"), &pfx("f"), &dir)
             .env("SURVEIL_TEST_CHILD_EXIT", who)
             .stderr(Stdio::piped())
             .output()
@@ -181,7 +188,7 @@ fn f_the_error_of_a_failing_child_is_printed_once() {
             "{who}: not by the coordinator:\n{err}"
         );
     }
-    assert_eq!(run_files("svit_f_"), Vec::<PathBuf>::new());
+    assert_eq!(run_files(&pfx("f")), Vec::<PathBuf>::new());
     assert_eq!(run_folders(&dir), Vec::<PathBuf>::new());
 }
 
@@ -207,7 +214,7 @@ fn g_after_a_kill_at_an_early_moment_the_next_run_removes_everything() {
     for (i, moment) in moments.into_iter().enumerate() {
         let dir = scratch(&format!("early{i}"));
         let sc = stalled(&dir, 60_000);
-        let mut child = spawn(&sc, "processes", &dir, "svit_g_");
+        let mut child = spawn(&sc, "processes", &dir, &pfx("g"));
         match moment {
             Some(ms) => std::thread::sleep(Duration::from_millis(ms)),
             None => wait_until("a run folder", || !run_folders(&dir).is_empty()),
@@ -220,8 +227,8 @@ fn g_after_a_kill_at_an_early_moment_the_next_run_removes_everything() {
             processes_mentioning(&marker).into_iter().all(is_dead)
         });
         let sc2 = scenario(&dir, 100, "");
-        run(&sc2, "processes", &dir, "svit_g_");
-        assert_eq!(run_files("svit_g_"), Vec::<PathBuf>::new(), "kill at {at}");
+        run(&sc2, "processes", &dir, &pfx("g"));
+        assert_eq!(run_files(&pfx("g")), Vec::<PathBuf>::new(), "kill at {at}");
         assert_eq!(run_folders(&dir), Vec::<PathBuf>::new(), "kill at {at}");
     }
 }
@@ -235,7 +242,7 @@ fn g_after_a_kill_at_an_early_moment_the_next_run_removes_everything() {
 fn h_an_agent_killed_by_a_signal_is_reported_as_killed_not_late() {
     let dir = scratch("signal");
     let sc = stalled(&dir, 300);
-    let mut cmd = command(&sc, "processes", &dir.join("out"), "svit_h_", &dir);
+    let mut cmd = command(&sc, "processes", &dir.join("out"), &pfx("h"), &dir);
     let mut child = cmd.stderr(Stdio::piped()).spawn().unwrap();
     wait_until("the world to be ready", || {
         run_folders(&dir).iter().any(|f| f.join("ready").exists())
