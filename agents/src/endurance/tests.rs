@@ -45,6 +45,18 @@ fn at(x: f64) -> Pose {
     }
 }
 
+/// What `e`, landed at base 0 at x = 0 with `energy`, decides at `now`
+/// with `ground` on the ground and `peers` speaking.
+fn at_base(
+    e: &mut Endurance,
+    now: Tick,
+    energy: f64,
+    ground: Vec<(UavId, f64)>,
+    peers: &[(UavId, Pose)],
+) -> Decision {
+    e.decide(now, &obs(energy, Some(0), ground), at(0.0), peers, &none)
+}
+
 /// 10 away, 100 − 1 − 11 = 88 ≥ 5 keeps flying at 17; at 16 it leaves:
 /// after one more step it could not fly the 11 ticks home and keep 5.
 #[test]
@@ -73,34 +85,16 @@ fn a_spare_launches_ahead_of_the_uav_it_relieves() {
     // the spare needs 5 to reach it.
     e.launched(0, 53);
     let ground = vec![(2, 100.0)];
-    let d = e.decide(
-        60,
-        &obs(100.0, Some(0), ground.clone()),
-        at(0.0),
-        &peers,
-        &none,
-    );
+    let d = at_base(&mut e, 60, 100.0, ground.clone(), &peers);
     assert!(d.land_at.is_some(), "stays on the ground: {d:?}");
-    let d = e.decide(
-        84,
-        &obs(100.0, Some(0), ground.clone()),
-        at(0.0),
-        &peers,
-        &none,
-    );
+    let d = at_base(&mut e, 84, 100.0, ground.clone(), &peers);
     // Launched, flying silently toward the UAV it relieves (UAV 1 at 5).
     assert_eq!(d.land_at, None, "{d:?}");
     assert_eq!(d.fly_to, Some(Point::new(5.0, 0.0)), "{d:?}");
     // Not full: it waits.
     let mut e = Endurance::new(cfg(), 2);
     e.launched(0, 50);
-    let d = e.decide(
-        84,
-        &obs(99.0, Some(0), vec![(2, 99.0)]),
-        at(0.0),
-        &peers,
-        &none,
-    );
+    let d = at_base(&mut e, 84, 99.0, vec![(2, 99.0)], &peers);
     assert!(d.land_at.is_some(), "{d:?}");
     // A lower id full on the ground takes the one launch needed.
     let mut c = cfg();
@@ -109,7 +103,7 @@ fn a_spare_launches_ahead_of_the_uav_it_relieves() {
     let mut e = Endurance::new(c, 3);
     e.launched(0, 50);
     let ground = vec![(2, 100.0), (3, 100.0)];
-    let d = e.decide(84, &obs(100.0, Some(0), ground), at(0.0), &peers, &none);
+    let d = at_base(&mut e, 84, 100.0, ground, &peers);
     assert!(d.land_at.is_some(), "{d:?}");
 }
 
@@ -122,13 +116,7 @@ fn a_peer_heard_again_is_known_by_its_launch() {
     e.launched(0, 50);
     e.launched(1, 80);
     let ground = vec![(2, 100.0)];
-    let d = e.decide(
-        84,
-        &obs(100.0, Some(0), ground.clone()),
-        at(0.0),
-        &peers,
-        &none,
-    );
+    let d = at_base(&mut e, 84, 100.0, ground.clone(), &peers);
     assert!(
         d.land_at.is_some(),
         "1 launched at 80 is nearly full: {d:?}"

@@ -34,15 +34,7 @@ fn table1_swarm(policy: &str, capacity: f64) -> surveil_coordinator::runtime::Tr
 /// tick, while every UAV is relieved about every 570 ticks.
 #[test]
 fn a_hand_over_keeps_the_cyclic_worst_age_of_endless_tanks() {
-    let policy = "policy = \"cyclic\"";
-    let o = inline::run_trial(&table1_swarm(policy, 600.0));
-    let e = o.endurance.as_ref().unwrap();
-    assert!(e.landings.iter().sum::<u32>() >= 10, "{e:?}");
-    assert_eq!(e.energy_outs, vec![]);
-    let base = inline::run_trial(&table1_swarm(policy, 1e9))
-        .metrics
-        .worst_age;
-    assert_eq!(o.metrics.worst_age, base, "with endless tanks {base}");
+    keeps_the_worst_age_of_endless_tanks("policy = \"cyclic\"");
 }
 
 /// The same with SD lapping its rectangles' tours: a relief intercepts
@@ -51,7 +43,12 @@ fn a_hand_over_keeps_the_cyclic_worst_age_of_endless_tanks() {
 /// than with endless tanks.
 #[test]
 fn a_hand_over_keeps_the_sd_tour_worst_age_of_endless_tanks() {
-    let policy = "policy = \"sd\"\ninside = \"tour\"";
+    keeps_the_worst_age_of_endless_tanks("policy = \"sd\"\ninside = \"tour\"");
+}
+
+/// `policy` on [`table1_swarm`]'s tanks of 600: at least 10 landings, no
+/// energy-out, and the worst age of the same swarm with endless tanks.
+fn keeps_the_worst_age_of_endless_tanks(policy: &str) {
     let o = inline::run_trial(&table1_swarm(policy, 600.0));
     let e = o.endurance.as_ref().unwrap();
     assert!(e.landings.iter().sum::<u32>() >= 10, "{e:?}");

@@ -2,7 +2,7 @@
 //! per variant.
 
 use super::labels::cell;
-use super::results::SweepResults;
+use super::results::{PointVariant, SweepResults};
 use crate::lab::plot;
 use serde_json::Value;
 use std::path::Path;
@@ -64,27 +64,20 @@ pub fn write_plot(r: &SweepResults, dir: &Path) -> Result<(), plot::PlotError> {
             b.0 = "lower bound".into();
         }
     }
-    let alive: Vec<(f64, f64)> = r
-        .points
-        .iter()
-        .filter_map(|p| {
-            let b = p.variants.first()?.alive_lower_bound?;
-            Some((x_of(&p.values.0[0].1), b))
-        })
-        .collect();
-    if !alive.is_empty() {
-        bounds.push(("lower bound of the UAVs alive".into(), alive));
-    }
-    let recharge: Vec<(f64, f64)> = r
-        .points
-        .iter()
-        .filter_map(|p| {
-            let b = p.variants.first()?.recharge_bound?;
-            Some((x_of(&p.values.0[0].1), b))
-        })
-        .collect();
-    if !recharge.is_empty() {
-        bounds.push(("recharging bound".into(), recharge));
+    // A bound some points have (the first variant's), as one more curve.
+    let optional: [(&str, fn(&PointVariant) -> Option<f64>); 2] = [
+        ("lower bound of the UAVs alive", |v| v.alive_lower_bound),
+        ("recharging bound", |v| v.recharge_bound),
+    ];
+    for (name, bound) in optional {
+        let curve: Vec<(f64, f64)> = r
+            .points
+            .iter()
+            .filter_map(|p| Some((x_of(&p.values.0[0].1), bound(p.variants.first()?)?)))
+            .collect();
+        if !curve.is_empty() {
+            bounds.push((name.into(), curve));
+        }
     }
     let (x_title, categories) = match &axis {
         Axis::Numbers { title, .. } => (title.clone(), None),
