@@ -65,7 +65,8 @@ pub fn write_plot(r: &SweepResults, dir: &Path) -> Result<(), plot::PlotError> {
         }
     }
     // A bound some points have (the first variant's), as one more curve.
-    let optional: [(&str, fn(&PointVariant) -> Option<f64>); 2] = [
+    type Bound = fn(&PointVariant) -> Option<f64>;
+    let optional: [(&str, Bound); 2] = [
         ("lower bound of the UAVs alive", |v| v.alive_lower_bound),
         ("recharging bound", |v| v.recharge_bound),
     ];
