@@ -135,6 +135,8 @@ pub struct Gossip {
     /// digest heard, so one tick's digests fit), and the asks outside
     /// those ticks (updates heard late), as `(origin, tick)`.
     wanted: Wanted,
+    /// The asks of this tick listed, a buffer kept between ticks.
+    asks: Vec<(UavId, Tick)>,
     /// Per member, for the digests of one tick of sending: how many heard
     /// updates listed it, and the best news they gave (tick, hops).
     listed: Vec<(u32, Tick, u8)>,
@@ -163,6 +165,7 @@ impl Gossip {
             hops: vec![roster.saturating_sub(1).clamp(1, u8::MAX as usize) as u8; roster],
             held: vec![Ring::new(ring); if relay { roster } else { 0 }],
             wanted: Wanted::new(if relay { roster } else { 0 }),
+            asks: vec![],
             listed: vec![(0, Tick::MIN, u8::MAX); roster],
         }
     }
@@ -316,14 +319,25 @@ impl Gossip {
             return;
         }
         let slot = ring.slot(t);
-        if slot.as_ref().is_none_or(|h| h.t < t) {
-            *slot = Some(Held {
-                t,
-                pose,
-                seen: seen.to_vec(),
-                passed: passed.to_vec(),
-                sent: Tick::MIN,
-            });
+        match slot {
+            // An older tick's slot: its buffers are reused.
+            Some(h) if h.t < t => {
+                (h.t, h.pose, h.sent) = (t, pose, Tick::MIN);
+                h.seen.clear();
+                h.seen.extend_from_slice(seen);
+                h.passed.clear();
+                h.passed.extend_from_slice(passed);
+            }
+            Some(_) => {}
+            None => {
+                *slot = Some(Held {
+                    t,
+                    pose,
+                    seen: seen.to_vec(),
+                    passed: passed.to_vec(),
+                    sent: Tick::MIN,
+                })
+            }
         }
     }
 
@@ -348,6 +362,7 @@ impl Gossip {
         if !self.digests {
             return out;
         }
+        out.stale.reserve(self.fresh.len());
         let due = now - 1 - self.delay;
         for (x, &f) in self.fresh.iter().enumerate() {
             if x == self.me as usize {
@@ -381,10 +396,13 @@ impl Gossip {
             let draw = (hash_key(0x004E_1A75, &key) >> 11) as f64 / (1u64 << 53) as f64;
             draw < share
         };
-        for (o, t) in self.wanted.asks() {
-            if t < oldest {
-                continue;
-            }
+        // Records kept are of the window and no fresher than the news of
+        // their origin: other asks find nothing here.
+        let fresh = &self.fresh;
+        let mut asks = std::mem::take(&mut self.asks);
+        self.wanted
+            .asks_within(|o| (oldest, fresh.get(o as usize).map_or(Tick::MIN, |&f| f)), &mut asks);
+        for &(o, t) in &asks {
             let Some(ring) = self.held.get_mut(o as usize) else {
                 continue;
             };
@@ -404,6 +422,7 @@ impl Gossip {
             });
         }
         self.wanted.clear();
+        self.asks = asks;
         out
     }
 

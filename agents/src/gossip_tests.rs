@@ -231,7 +231,8 @@ fn freshness_knows_the_hops_its_news_travelled() {
 
 /// The records asked for come out once each, by origin then tick, as a
 /// sorted list of every ask would give them: one tick's asks in the bit
-/// masks, asks about other ticks (updates heard late) in the list beside.
+/// masks, asks about other ticks (updates heard late) in the list beside;
+/// and, limited to a span of ticks per origin, that list filtered.
 #[test]
 fn wanted_records_come_out_once_each_in_order() {
     use rand::{RngExt, SeedableRng};
@@ -265,6 +266,22 @@ fn wanted_records_come_out_once_each_in_order() {
         naive.sort_unstable();
         naive.dedup();
         assert_eq!(w.asks(), naive, "case {case}");
+        // Within bounds per origin: the same list, filtered.
+        let bounds: Vec<(Tick, Tick)> = (0..4)
+            .map(|_| {
+                let lo = due0 + rng.random_range(-150..150);
+                (lo, lo + rng.random_range(-5..200))
+            })
+            .collect();
+        let within = |o: UavId| bounds[o as usize];
+        let mut got = vec![(9, 9)];
+        w.asks_within(within, &mut got);
+        let kept: Vec<_> = naive
+            .iter()
+            .copied()
+            .filter(|&(o, t)| (within(o).0..=within(o).1).contains(&t))
+            .collect();
+        assert_eq!(got, kept, "case {case}, within {bounds:?}");
         w.clear();
         assert!(w.asks().is_empty());
     }

@@ -15,6 +15,7 @@ pub mod distance;
 pub mod endurance;
 pub mod gossip;
 pub mod membership;
+pub mod memo;
 pub mod optimize;
 pub mod partition;
 pub mod policy;

@@ -64,11 +64,41 @@ impl Wanted {
     }
 
     /// Every ask, once, by origin then tick.
+    #[cfg(test)]
     pub(super) fn asks(&self) -> Vec<(UavId, Tick)> {
+        let mut out = vec![];
+        self.asks_within(|_| (Tick::MIN, Tick::MAX), &mut out);
+        out
+    }
+
+    /// Into `out` (emptied first), every ask of a tick in `within(origin)`
+    /// (both ends included), once, by origin then tick: the records an
+    /// agent can hold are those of its window and no fresher than its news
+    /// of the origin, so the rest need not even be listed.
+    pub(super) fn asks_within(
+        &self,
+        within: impl Fn(UavId) -> (Tick, Tick),
+        out: &mut Vec<(UavId, Tick)>,
+    ) {
+        out.clear();
         let base = self.base.unwrap_or(0);
-        let mut out: Vec<(UavId, Tick)> = vec![];
         for (o, &m) in self.masks.iter().enumerate() {
-            let mut bits = m;
+            if m == 0 {
+                continue;
+            }
+            let (lo, hi) = within(o as UavId);
+            if hi < lo || hi < base || lo > base + 127 {
+                continue;
+            }
+            // Bits `k` of ticks `base + k` in `lo..=hi`.
+            let k0 = lo.saturating_sub(base).max(0) as u32;
+            let k1 = hi.saturating_sub(base).min(127) as u32;
+            let upto = if k1 == 127 {
+                u128::MAX
+            } else {
+                (1u128 << (k1 + 1)) - 1
+            };
+            let mut bits = m & upto & !((1u128 << k0) - 1);
             while bits != 0 {
                 let k = bits.trailing_zeros();
                 bits &= bits - 1;
@@ -76,11 +106,13 @@ impl Wanted {
             }
         }
         if !self.other.is_empty() {
-            out.extend_from_slice(&self.other);
+            out.extend(self.other.iter().copied().filter(|&(o, t)| {
+                let (lo, hi) = within(o);
+                (lo..=hi).contains(&t)
+            }));
             out.sort_unstable();
             out.dedup();
         }
-        out
     }
 
     pub(super) fn clear(&mut self) {

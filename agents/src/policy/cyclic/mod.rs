@@ -100,6 +100,8 @@ pub struct CyclicPolicy {
     /// Own pose at the previous tick (`None` before tick 0 was handled).
     prev: Option<Pose>,
     plan: Option<Plan>,
+    /// [`Plan::hash`] of `plan` (0 without one), asked for at every tick.
+    plan_hash: u64,
     /// The view the plan was made from (inside an agent).
     planned: ViewId,
     /// Plans made lately, by view content ([`content_key`]): a member set
@@ -118,6 +120,7 @@ impl CyclicPolicy {
             tour: None,
             prev: None,
             plan: None,
+            plan_hash: 0,
             planned: ViewId::NONE,
             cache: vec![],
             agreement: Agreement::new(settings.agree, true),
@@ -174,7 +177,8 @@ impl CyclicPolicy {
             })
             .collect();
         let speeds = self.speeds(&members, ctx.speed);
-        self.plan = Some(plan::plan_fleet(tour, &members, &poses, ctx.now, &speeds));
+        self.plan = Some(spaced(tour, &members, &poses, ctx.now, &speeds));
+        self.plan_hash = self.plan.as_ref().map_or(0, Plan::hash);
     }
 
     /// Inside an agent: the first view, a re-spacing view on a change of
@@ -219,7 +223,7 @@ impl CyclicPolicy {
             Some((_, p)) => p.clone(),
             None => {
                 let speeds = self.speeds(&v.members, ctx.speed);
-                let p = plan::plan_fleet(tour, &v.members, &v.poses, v.at, &speeds);
+                let p = spaced(tour, &v.members, &v.poses, v.at, &speeds);
                 if self.cache.len() >= crate::policy::agree::HISTORY {
                     self.cache.remove(0);
                 }
@@ -227,9 +231,21 @@ impl CyclicPolicy {
                 p
             }
         };
+        self.plan_hash = plan.hash();
         self.plan = Some(plan);
         self.planned = id;
     }
+}
+
+/// Cyclic plans by their whole input, shared by the agents of a process
+/// ([`crate::memo`]): 256, several trials' worth of views.
+static PLANS: crate::memo::Memo<Plan> = crate::memo::Memo::new(256);
+
+/// [`plan::plan_fleet`] through [`PLANS`].
+fn spaced(tour: &Tour, members: &[UavId], poses: &[Pose], from: Tick, speeds: &[f64]) -> Plan {
+    PLANS.get_or(&(tour, members, poses, from, speeds), || {
+        plan::plan_fleet(tour, members, poses, from, speeds)
+    })
 }
 
 /// What a cyclic plan is made from, hashed: the view's members, poses and
@@ -270,7 +286,7 @@ impl Policy for CyclicPolicy {
     }
 
     fn plan_hash(&self) -> u64 {
-        self.plan.as_ref().map_or(0, Plan::hash)
+        self.plan_hash
     }
 
     /// The leaver's slot: the ticks until a UAV at `from` meets it, and

@@ -72,6 +72,10 @@ use surveil_world::{Point, Pose};
 /// rejoin, and a partition's two sides need four).
 pub const PLAN_CACHE: usize = 8;
 
+/// SD plans by their whole input, shared by the agents of a process
+/// ([`crate::memo`]): 256, several trials' worth of views.
+static PLANS: crate::memo::Memo<Plan> = crate::memo::Memo::new(256);
+
 /// The SD policy of one UAV.
 pub struct SdPolicy {
     me: UavId,
@@ -81,6 +85,9 @@ pub struct SdPolicy {
     agreement: Agreement,
     /// The view the current plan was made from, and the plan.
     plan: Option<(ViewId, Plan)>,
+    /// [`Plan::hash`] of the current plan (0 before the first), asked for
+    /// at every tick.
+    plan_hash: u64,
     /// Plans made, by the hash of their view's members and poses, oldest
     /// first.
     cache: Vec<(u64, Plan)>,
@@ -111,6 +118,7 @@ impl SdPolicy {
             agreement: Agreement::new(spec.agree, spec.reuse),
             spec,
             plan: None,
+            plan_hash: 0,
             cache: vec![],
             ga_runs: 0,
             restart: Default::default(),
@@ -231,6 +239,7 @@ impl SdPolicy {
         let old_rects = self.plan.as_ref().map(|(_, p)| p.rects.clone());
         if let Some((_, p)) = self.cache.iter().find(|(k, _)| *k == key) {
             self.handed = old_rects.as_ref() == Some(&p.rects);
+            self.plan_hash = p.hash();
             self.plan = Some((id, p.clone()));
             return;
         }
@@ -244,14 +253,18 @@ impl SdPolicy {
             .iter()
             .map(|&(u, _)| self.estimator_of(ctx, u))
             .collect();
-        let mut rng = rng::stream(self.seed, self.trial, 0, Purpose::Plan);
-        let p = plan_fleet(&ests, &self.spec.ga, &uavs, &mut rng);
+        let (seed, trial, ga) = (self.seed, self.trial, &self.spec.ga);
+        let p = PLANS.get_or(&(seed, trial, &ests, ga, &uavs), || {
+            let mut rng = rng::stream(seed, trial, 0, Purpose::Plan);
+            plan_fleet(&ests, ga, &uavs, &mut rng)
+        });
         self.ga_runs += 1;
         if self.cache.len() >= PLAN_CACHE {
             self.cache.remove(0);
         }
         self.cache.push((key, p.clone()));
         self.handed = old_rects.as_ref() == Some(&p.rects);
+        self.plan_hash = p.hash();
         self.plan = Some((id, p));
     }
 }
@@ -336,8 +349,13 @@ impl Policy for SdPolicy {
         }
         // The pruned search reads the map's own ages; once the ages are
         // restarted (capped at the ticks since the rectangle was taken
-        // over) the plain scan rates them.
-        let cell = if self.restart.caps() || self.priorities.is_some() {
+        // over) the plain scan rates them, until every cell there has been
+        // seen since and the cap changes nothing.
+        let capped = self.restart.caps()
+            && !(self
+                .restart
+                .moot_in(ctx.grid, &rect, ctx.now, |c| ctx.map.age(c, ctx.now)));
+        let cell = if capped || self.priorities.is_some() {
             let restart = &self.restart;
             let caps = restart.caps();
             let w = self.priorities.as_deref();
@@ -354,7 +372,7 @@ impl Policy for SdPolicy {
     }
 
     fn plan_hash(&self) -> u64 {
-        self.plan().map_or(0, Plan::hash)
+        self.plan_hash
     }
 
     /// The leaver's rectangle: the ticks until a UAV at `from` reaches its

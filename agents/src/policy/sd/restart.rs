@@ -37,7 +37,8 @@
 //! the rectangle while the pass waits, and where the next plan cuts a pass short.
 
 use crate::partition::Rect;
-use surveil_world::Tick;
+use surveil_world::grid::CellId;
+use surveil_world::{Grid, Tick};
 
 /// A UAV restarts the ages of a new rectangle after flying it for
 /// `tour / WAIT_PARTS` ticks: 16 (see the module documentation).
@@ -53,6 +54,9 @@ pub struct Restart {
     settled: Option<Option<Rect>>,
     /// Ages count from this tick at most.
     from: Option<Tick>,
+    /// A rectangle and `from` for which the cap was found to change no
+    /// age ([`Restart::moot_in`]).
+    moot: Option<(Rect, Tick)>,
 }
 
 impl Restart {
@@ -89,6 +93,28 @@ impl Restart {
     /// Whether ages are capped now (else [`Restart::age`] is the identity).
     pub fn caps(&self) -> bool {
         self.from.is_some()
+    }
+
+    /// Whether the cap changes no age in `rect` at `now`: every cell's age
+    /// (`age(c)`, on a map whose sightings only ever get newer) at most the
+    /// ticks since ages count from, i.e. every cell seen since. Then the
+    /// capped ages are the true ones and the pruned search may rate them.
+    /// Once true it stays true for the same rectangle and restart (an age
+    /// grows by one a tick at most, as the ticks since the restart do), so
+    /// it is checked until it holds, then remembered.
+    pub fn moot_in(&mut self, grid: &Grid, rect: &Rect, now: Tick, age: impl Fn(CellId) -> Tick) -> bool {
+        let Some(from) = self.from else {
+            return true;
+        };
+        if self.moot == Some((*rect, from)) {
+            return true;
+        }
+        let cap = now - from;
+        let moot = rect.cells(grid).all(|c| age(c) <= cap);
+        if moot {
+            self.moot = Some((*rect, from));
+        }
+        moot
     }
 
     /// The age a cell of true age `age` is rated at, at `now`.
