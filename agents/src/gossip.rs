@@ -400,8 +400,10 @@ impl Gossip {
         // their origin: other asks find nothing here.
         let fresh = &self.fresh;
         let mut asks = std::mem::take(&mut self.asks);
-        self.wanted
-            .asks_within(|o| (oldest, fresh.get(o as usize).map_or(Tick::MIN, |&f| f)), &mut asks);
+        self.wanted.asks_within(
+            |o| (oldest, fresh.get(o as usize).map_or(Tick::MIN, |&f| f)),
+            &mut asks,
+        );
         for &(o, t) in &asks {
             let Some(ring) = self.held.get_mut(o as usize) else {
                 continue;

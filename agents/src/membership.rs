@@ -126,10 +126,47 @@ pub struct Membership {
     ever_heard: Vec<bool>,
     /// Per member, its age at the last settle (the gossip detector).
     age: Vec<Tick>,
-    /// Per member, silences of it that ended lately: `(end, length)`.
-    refuted: Vec<Vec<(Tick, Tick)>>,
+    /// Per member, silences of it that ended lately, `(end, length)`: of
+    /// those ended in the last `ADAPT_MEMORY_FACTOR × suspect_max` ticks,
+    /// each one no later one is as long as (a sliding maximum: the front is
+    /// the longest, read in O(1) where the list can hold hundreds on a
+    /// flapping chain).
+    refuted: Vec<Refuted>,
     /// What changed at the tick being handled.
     changes: Changes,
+}
+
+/// Silences of one member that ended lately, `(end, length)`, as a
+/// sliding maximum: only entries no later one is as long as are kept, so
+/// the front is the longest of those not expired, read in O(1) (a peer
+/// flapping on a chain ends hundreds of silences in the memory's span).
+#[derive(Clone, Debug, Default)]
+struct Refuted(std::collections::VecDeque<(Tick, Tick)>);
+
+impl Refuted {
+    /// A silence of `length` ended at `end` (ends come in order).
+    fn push(&mut self, end: Tick, length: Tick) {
+        while self.0.back().is_some_and(|&(_, s)| s <= length) {
+            self.0.pop_back();
+        }
+        self.0.push_back((end, length));
+    }
+
+    /// Forgets the silences ended `memory` or more ticks before `now`.
+    fn expire(&mut self, now: Tick, memory: Tick) {
+        while self.0.front().is_some_and(|&(end, _)| now - end >= memory) {
+            self.0.pop_front();
+        }
+    }
+
+    /// The longest silence remembered (0: none).
+    fn longest(&self) -> Tick {
+        self.0.front().map_or(0, |&(_, s)| s)
+    }
+
+    fn clear(&mut self) {
+        self.0.clear();
+    }
 }
 
 /// What changed in one tick.
@@ -169,7 +206,7 @@ impl Membership {
             alive: vec![true; roster],
             ever_heard,
             age: vec![0; roster],
-            refuted: vec![vec![]; roster],
+            refuted: vec![Default::default(); roster],
             changes: Changes::default(),
         }
     }
@@ -266,11 +303,9 @@ impl Membership {
             let before = std::mem::replace(&mut self.age[i], age);
             let r = &mut self.refuted[i];
             if age < before && before >= touch {
-                r.push((now, before));
+                r.push(now, before);
             }
-            if r.first().is_some_and(|&(end, _)| now - end >= memory) {
-                r.retain(|&(end, _)| now - end < memory);
-            }
+            r.expire(now, memory);
             if f >= 0 && !std::mem::replace(&mut self.ever_heard[i], true) {
                 self.changes.first_heard.push(i as UavId);
             }
@@ -315,7 +350,7 @@ impl Membership {
 
     /// The gossip detector's window for member `i` (see the module notes).
     fn window(&self, i: usize) -> Tick {
-        let longest = self.refuted[i].iter().map(|&(_, s)| s).max().unwrap_or(0);
+        let longest = self.refuted[i].longest();
         let adaptive = (self.adapt * longest as f64).ceil() as Tick;
         adaptive.clamp(self.suspect_after, self.suspect_max)
     }

@@ -322,3 +322,27 @@ fn a_peer_heard_over_a_chain_is_neither_declared_nor_flapping() {
         }
     }
 }
+
+/// The sliding maximum of refuted silences equals the longest of every
+/// silence kept for the memory's span, as first written (a list, expired
+/// by `retain`, its maximum taken at each read).
+#[test]
+fn the_longest_refuted_silence_is_the_maximum_of_those_remembered() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(29);
+    for case in 0..200 {
+        let memory: Tick = rng.random_range(1..60);
+        let (mut fast, mut list) = (super::Refuted::default(), Vec::<(Tick, Tick)>::new());
+        for now in 0..400 {
+            if rng.random_bool(0.3) {
+                let length = rng.random_range(0..50);
+                fast.push(now, length);
+                list.push((now, length));
+            }
+            fast.expire(now, memory);
+            list.retain(|&(end, _)| now - end < memory);
+            let naive = list.iter().map(|&(_, s)| s).max().unwrap_or(0);
+            assert_eq!(fast.longest(), naive, "case {case}, tick {now}");
+        }
+    }
+}
