@@ -40,9 +40,11 @@
 //! links can lose something and relaying is on.
 
 mod forget;
+mod ring;
 mod wanted;
 
 use forget::Forget;
+use ring::{Held, Ring};
 use surveil_world::comms::{CommsSpec, Detector};
 use surveil_world::grid::CellId;
 use surveil_world::messages::{Gossip as GossipMsg, PeerUpdate, Record, Stale, UavId};
@@ -55,58 +57,6 @@ use wanted::Wanted;
 /// `4 / (m − 1)` of them in a larger one. With 30 % loss on every link
 /// one of them reaches a given peer with probability `1 − 0.3⁴ ≈ 0.99`.
 pub const RELAYS: usize = 4;
-
-/// One update's own part, kept to re-send or relay.
-#[derive(Clone, Debug, PartialEq)]
-struct Held {
-    t: Tick,
-    pose: Pose,
-    seen: Vec<CellId>,
-    passed: Vec<CellId>,
-    /// When this agent last sent it (`Tick::MIN`: never).
-    sent: Tick,
-}
-
-/// One origin's records kept, slot `t mod len` for tick `t`. Slots are
-/// allocated as ticks reach them, so memory follows the ticks a run has
-/// had (its traffic), not the span a long `delay` asks for: a 100-tick run
-/// with `delay = 999999` holds 100 slots an origin, not two million.
-#[derive(Clone, Debug)]
-struct Ring {
-    len: usize,
-    slots: Vec<Option<Held>>,
-}
-
-impl Ring {
-    fn new(len: usize) -> Self {
-        Self { len, slots: vec![] }
-    }
-
-    fn index(&self, t: Tick) -> usize {
-        t.rem_euclid(self.len as Tick) as usize
-    }
-
-    #[cfg(test)]
-    fn get(&self, t: Tick) -> Option<&Held> {
-        let slot = self.slots.get(self.index(t))?;
-        slot.as_ref().filter(|h| h.t == t)
-    }
-
-    fn get_mut(&mut self, t: Tick) -> Option<&mut Held> {
-        let i = self.index(t);
-        let slot = self.slots.get_mut(i)?;
-        slot.as_mut().filter(|h| h.t == t)
-    }
-
-    /// The slot of tick `t`, allocated (empty) if no tick reached it yet.
-    fn slot(&mut self, t: Tick) -> &mut Option<Held> {
-        let i = self.index(t);
-        if i >= self.slots.len() {
-            self.slots.resize(i + 1, None);
-        }
-        &mut self.slots[i]
-    }
-}
 
 /// One agent's gossip state.
 #[derive(Clone, Debug)]
@@ -328,7 +278,7 @@ impl Gossip {
                 h.passed.clear();
                 h.passed.extend_from_slice(passed);
             }
-            Some(_) => {}
+            Some(_) => return,
             None => {
                 *slot = Some(Held {
                     t,
@@ -339,6 +289,7 @@ impl Gossip {
                 })
             }
         }
+        ring.mark(t);
     }
 
     /// Keeps the agent's own update of `t`, to re-send.
@@ -434,24 +385,13 @@ impl Gossip {
         let Some(ring) = self.held.get(x) else {
             return 0;
         };
-        let mut gaps = 0;
         // Ticks after `fresh` are not missing (not known to exist).
         let first = (due - fresh).max(0);
         let last = self.window.min(64).min(due + 1);
         if first >= last {
             return 0;
         }
-        // Slot of `due − i`, stepped down instead of divided for each tick.
-        let mut slot = ring.index(due - first);
-        for i in first..last {
-            let t = due - i;
-            let held = ring.slots.get(slot).and_then(Option::as_ref);
-            if held.is_none_or(|h| h.t != t) {
-                gaps |= 1 << i;
-            }
-            slot = slot.checked_sub(1).unwrap_or(ring.len - 1);
-        }
-        gaps
+        ring.missing(due, first, last)
     }
 }
 

@@ -357,3 +357,38 @@ fn a_long_delay_holds_slots_for_the_ticks_heard_not_for_its_span() {
     assert!(short.held(1, last).is_some());
     assert!(short.held(1, last - len as Tick).is_none());
 }
+
+/// A digest's gaps read from the ring's bit of each tick kept are those a
+/// look at every slot finds, whatever order records came in (late ones,
+/// repeats, ticks far apart) and at any due tick from the latest kept on.
+#[test]
+fn gaps_from_the_ticks_kept_are_those_the_slots_hold() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    for case in 0..300 {
+        let comms = CommsSpec {
+            delay: rng.random_range(0..3),
+            window: rng.random_range(1..=64),
+            ..lossy()
+        };
+        let mut g = Gossip::new(0, 2, &comms);
+        let mut front: Tick = rng.random_range(0..5);
+        for _ in 0..rng.random_range(1..120) {
+            front += rng.random_range(0..4);
+            let t = front - rng.random_range(0..40).min(front);
+            g.keep(1, t, Pose::default(), &[], &[]);
+            let ring = &g.held[1];
+            for due in [ring.top, ring.top + 1, ring.top + rng.random_range(2..90)] {
+                let fresh = due - rng.random_range(0..10);
+                let got = g.gaps(1, due, fresh);
+                let first = (due - fresh).max(0);
+                let last = g.window.min(64).min(due + 1);
+                let want = match first < last {
+                    true => ring.missing_by_slots(due, first, last),
+                    false => 0,
+                };
+                assert_eq!(got, want, "case {case}, due {due}, fresh {fresh}, top {}", ring.top);
+            }
+        }
+    }
+}
