@@ -278,6 +278,7 @@ impl Agent {
         let me = self.uav;
         self.heard_buf
             .extend(self.alive_buf.iter().filter(|&&u| u != me || visible));
+        let pairs = self.endurance.as_ref().map_or(vec![], |e| e.pairs());
         let heard = self.poses.as_ref().map(|poses| Heard {
             poses,
             alive: &self.heard_buf,
@@ -287,6 +288,7 @@ impl Agent {
             first,
             patience: first + self.suspect_after,
             hand_over: self.endurance.is_some(),
+            pairs: &pairs,
         });
         let ctx = Context {
             grid: &self.grid,

@@ -68,6 +68,10 @@ pub struct Heard<'a> {
     /// model, where such a change is a spare relieving a UAV that left
     /// for its base.
     pub hand_over: bool,
+    /// With a hand-over, the reliefs on their way and the member each
+    /// relieves, `(relief, leaver)`: each leaver's place goes to its own
+    /// relief.
+    pub pairs: &'a [(UavId, UavId)],
 }
 
 /// A decision rule, called once per tick.

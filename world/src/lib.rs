@@ -14,6 +14,7 @@ pub mod energy;
 pub mod failure;
 pub mod geometry;
 pub mod grid;
+pub mod health;
 pub mod initial;
 pub mod link;
 pub mod messages;

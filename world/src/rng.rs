@@ -26,6 +26,8 @@ pub enum Purpose {
     Plan = 5,
     /// Link loss decisions.
     Link = 6,
+    /// When each UAV's wear shows ([`crate::health`]).
+    Health = 7,
 }
 
 /// SplitMix64 finaliser: a bijective mix of one word.

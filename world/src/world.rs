@@ -184,19 +184,21 @@ impl World {
         self.power.as_ref()
     }
 
-    /// The UAVs whose tank ran dry since the last call, by id: the world
-    /// has already taken them out (see [`crate::energy`]); the referee
-    /// records them and the runtime stops their agents.
-    pub fn take_energy_outs(&mut self) -> Vec<UavId> {
+    /// The UAVs lost in the air since the last call (a tank run dry, a
+    /// worn part failed), by id with their kind: the world has already
+    /// taken them out (see [`crate::energy`], [`crate::health`]); the
+    /// referee records them and the runtime stops their agents.
+    pub fn take_losses(&mut self) -> Vec<(UavId, crate::failure::FailureKind)> {
         self.power
             .as_mut()
-            .map(Power::take_energy_outs)
+            .map(Power::take_losses)
             .unwrap_or_default()
     }
 
     /// What endurance recorded, with an energy model.
     pub fn endurance(&self) -> Option<EnduranceRecord> {
-        self.power.as_ref().map(Power::record)
+        let max_age = &self.series.max_age;
+        self.power.as_ref().map(|p| p.record(max_age))
     }
 
     /// Keeps every UAV's end-of-tick positions, the last `keep` of each
@@ -308,6 +310,13 @@ impl World {
                 && v.alive
             {
                 v.target = self.cfg.grid.clamp(c.target);
+                if let Some(w) = &mut self.power
+                    && c.land
+                    && !v.land
+                    && w.landed(c.uav).is_none()
+                {
+                    w.depart(c.uav, self.now);
+                }
                 v.land = c.land;
             }
         }
@@ -321,7 +330,7 @@ impl World {
             if let Some(w) = &mut self.power
                 && let Some(b) = w.landed(i as UavId)
             {
-                if v.land {
+                if v.land || w.retired(i as UavId) {
                     w.charge(i as UavId);
                     v.credits.clear();
                     if let Some(paths) = &mut self.paths {
@@ -350,7 +359,7 @@ impl World {
                 let land_at = v.land.then_some(v.target);
                 let reach = self.cfg.r_sensor;
                 match w.fly(i as UavId, &self.scratch, land_at, reach, next) {
-                    Flight::EnergyOut => v.alive = false,
+                    Flight::EnergyOut | Flight::Worn => v.alive = false,
                     Flight::Landed(b) => {
                         let pose = Pose {
                             pos: w.base_pos(b),

@@ -20,8 +20,9 @@ impl Endurance {
     ///   first (then the lower id);
     /// - the full UAVs on the ground, lowest id first, launch for the
     ///   holes and then for those soon to leave; each of the latter
-    ///   launches paired with one of them, which leaves at that tick, so
-    ///   that its peers lose it at the tick they first hear its relief: a
+    ///   launches paired with one of them, which leaves at the pair's
+    ///   `leave_at` (when its relief can be in its place), so that its
+    ///   peers lose it at the tick they first hear its relief: a
     ///   hand-over (`crate::policy::agree`), not a leave and a join;
     /// - with neither, a rotation when it is due: the lowest full UAV on
     ///   the ground launches and the member with the least energy leaves.
@@ -72,10 +73,14 @@ impl Endurance {
                 // each UAV on the ground is at; with one base, exact).
                 // It stays until its relief is in its place, which may
                 // take the relief longer than flying to it (a cyclic slot
-                // moves on): ask for the relief a crossing of the area
-                // earlier.
+                // moves on): ask for the relief twice the longest transit
+                // (base to the farthest corner) earlier.
                 let lead = ticks_to(d, first_speed) + 2.0 * self.cfg.transit.ceil();
-                let left = ticks_until_leave(&tank, energy, d, speed);
+                let mut left = ticks_until_leave(&tank, energy, d, speed);
+                // A worn member is relieved before its part fails too.
+                if let Some(&(_, f)) = obs.worn.iter().find(|w| w.0 == q) {
+                    left = left.min(super::health::ticks_until_retire(f, d, speed).max(0.0));
+                }
                 (left <= lead).then_some((left, q))
             })
             .collect();

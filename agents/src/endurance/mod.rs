@@ -24,18 +24,20 @@
 //!   who leaves at each tick alike, from the bases' roll call and the
 //!   members heard at the latest tick ([`Endurance::exchanges`]): the
 //!   full UAVs on the ground, by id, launch for the members missing
-//!   (holes) and for the members that will have to leave (by the rule
-//!   above, from their last heard pose) before a relief could reach
-//!   them. Each launch for such a member is paired with it, and it
-//!   leaves at the tick its relief launches, earlier than its tank needs:
-//!   the leaver goes silent at the tick the relief takes off, and the
-//!   relief stays silent for `hush` ticks, flying toward it, so that its
-//!   peers declare the leaver at the tick they first hear the relief, a
-//!   change that takes one member out and brings one in, which SD and
-//!   cyclic make a hand-over (the relief inherits the leaver's rectangle
-//!   or slot, `crate::policy::agree`), not a re-plan. Two spares never
-//!   launch for one hole: a UAV just taken off counts as on its way
-//!   until it can have been heard.
+//!   (holes) and for the
+//!   members that will have to leave (by the rule above, or before a
+//!   worn part fails, `health`) before a relief could reach them. Each
+//!   launch for such a member is a [`Pair`]: the leaver flies on until
+//!   `leave_at`, the launch plus the ticks the relief needs to be in its
+//!   place (`crate::decide::Policy::relief`; at the launch for a policy
+//!   without places), and the relief stays silent until `leave_at +
+//!   hush`, flying there, so that its peers declare the leaver at the
+//!   tick they first hear the relief: a change that takes one member
+//!   out and brings one in, which SD and cyclic make a hand-over (the
+//!   relief inherits the leaver's rectangle or slot,
+//!   `crate::policy::agree`), not a re-plan. Two spares never launch for
+//!   one hole: a UAV just taken off counts as on its way until it can
+//!   have been heard.
 //! - **Rotation.** UAVs that all start full would all have to leave at
 //!   once, more than the bases hold. So the swarm rotates: every `Δ`
 //!   ticks after the latest launch, when no launch is needed, the lowest
@@ -65,9 +67,10 @@ pub struct EnduranceConfig {
     /// Ticks of the longest flight from a base to a corner of the area,
     /// at the slowest speed.
     pub transit: f64,
-    /// Ticks a UAV stays silent after its launch: `suspect_after − 1`, so
-    /// that its peers hear it first at the tick they declare the UAV it
-    /// relieves (which went silent at the launch tick), and re-plan once.
+    /// Ticks a relief stays silent after its leaver's `leave_at` (when
+    /// the leaver goes silent): `suspect_after − 1`, so that its peers
+    /// hear it first at the tick they declare the leaver, and make one
+    /// change of it.
     pub hush: Tick,
     /// `[comms] delay`: an update of tick `t` is heard at `t + 1 + delay`.
     pub delay: Tick,
@@ -84,38 +87,8 @@ pub enum Phase {
     Landed,
 }
 
-/// What endurance makes of one tick.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Decision {
-    /// Fly here and land, in place of the policy's target.
-    pub land_at: Option<Point>,
-    /// Fly here (on the way to relieve a peer), in place of the policy's
-    /// target.
-    pub fly_to: Option<Point>,
-    /// On its silent way to take this peer's place in the plan: fly where
-    /// the policy says that place is (`crate::decide::Policy::relief`),
-    /// else to `fly_to`.
-    pub relieve: Option<UavId>,
-    /// Send a peer update this tick (flying its policy).
-    pub speak: bool,
-}
-
-/// A launch paired with the member it relieves, as every agent records
-/// it: the leaver leaves at `leave_at`, when the relief can be in its
-/// place.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Pair {
-    pub relief: UavId,
-    pub leaver: UavId,
-    pub launch: Tick,
-    pub leave_at: Tick,
-}
-
-/// How a relief reaches a leaver's place: `reach(leaver, from, speed)`,
-/// the ticks a UAV at `from` flying `speed` needs to be in `leaver`'s
-/// place in the agent's plan (`crate::decide::Policy::relief`); `None`
-/// when the plan has none (the leaver then leaves at the launch).
-pub type Reach<'a> = &'a dyn Fn(UavId, Point, f64) -> Option<Tick>;
+mod decision;
+pub use decision::{Decision, Pair, Reach};
 
 /// One agent's endurance state.
 #[derive(Clone, Debug)]
@@ -200,6 +173,12 @@ impl Endurance {
             run: None,
             pairs: vec![],
         }
+    }
+
+    /// The launches paired with the member they relieve, `(relief,
+    /// leaver)`, until the relief can have been heard.
+    pub fn pairs(&self) -> Vec<(UavId, UavId)> {
+        self.pairs.iter().map(|p| (p.relief, p.leaver)).collect()
     }
 
     /// Ticks between rotations.
@@ -377,12 +356,7 @@ impl Endurance {
                     .map(|m| m.1.pos);
                 return self.flying(now);
             }
-            return Decision {
-                land_at: Some(self.cfg.bases[b as usize]),
-                fly_to: None,
-                relieve: None,
-                speak: false,
-            };
+            return Decision::land(self.cfg.bases[b as usize]);
         }
         match self.phase {
             Phase::Leaving(b) if obs.free.get(b as usize).copied().unwrap_or(0) == 0 => {
@@ -399,7 +373,10 @@ impl Endurance {
                     .pairs
                     .iter()
                     .any(|p| p.leaver == self.me && p.leave_at <= now);
-                if must_leave(tank, obs.energy, d, speed) || relieved {
+                let worn = obs
+                    .fails_in
+                    .is_some_and(|f| health::must_retire(f, d, speed));
+                if must_leave(tank, obs.energy, d, speed) || relieved || worn {
                     self.phase = Phase::Leaving(b);
                 }
             }
@@ -414,12 +391,7 @@ impl Endurance {
             self.relieves = None;
         }
         match self.phase {
-            Phase::Leaving(b) => Decision {
-                land_at: Some(self.cfg.bases[b as usize]),
-                fly_to: None,
-                relieve: None,
-                speak: false,
-            },
+            Phase::Leaving(b) => Decision::land(self.cfg.bases[b as usize]),
             _ => self.flying(now),
         }
     }
@@ -437,6 +409,7 @@ impl Endurance {
 }
 
 mod exchange;
+mod health;
 
 #[cfg(test)]
 mod tests;

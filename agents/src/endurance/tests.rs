@@ -35,6 +35,8 @@ fn obs(energy: f64, landed: Option<u32>, ground: Vec<(UavId, f64)>) -> EnergyObs
         landed,
         free: vec![1],
         ground,
+        fails_in: None,
+        worn: vec![],
     }
 }
 
@@ -207,4 +209,27 @@ fn the_leaver_stays_until_its_relief_is_in_its_place() {
         let d = leaver.decide(t, &obs(40.0, None, ground.clone()), at(5.0), &other, &seven);
         assert_eq!(d.land_at.is_some(), t == 91, "tick {t}: {d:?}");
     }
+}
+
+/// The relief is asked for twice the longest transit earlier than the
+/// flight to the leaver needs (the leaver waits for its relief to be in
+/// its place, which can move on): with no transit the spare launches at
+/// 83 (UAV 1, launched at 0 and 5 away, must leave at 88 and the spare
+/// needs 5 ticks); with a transit of 2.5 (⌈2.5⌉ = 3), 6 ticks earlier.
+#[test]
+fn a_relief_is_asked_for_twice_the_transit_early() {
+    let first_launch = |transit: f64| {
+        let mut c = cfg();
+        c.transit = transit;
+        let mut e = Endurance::new(c, 2);
+        e.launched(0, 53);
+        let peers = [(0, at(20.0)), (1, at(5.0))];
+        (60..90).find(|&t| {
+            at_base(&mut e, t, 100.0, vec![(2, 100.0)], &peers)
+                .land_at
+                .is_none()
+        })
+    };
+    assert_eq!(first_launch(0.0), Some(83));
+    assert_eq!(first_launch(2.5), Some(77));
 }

@@ -47,6 +47,7 @@ fn run(policy: &mut dyn Policy, hand_over: bool, last: Tick) {
             first: 1,
             patience: 11,
             hand_over,
+            pairs: &[],
         };
         let peers: Vec<(UavId, Pose)> = alive[1..].iter().map(|&u| (u, start(u))).collect();
         let ctx = Context {

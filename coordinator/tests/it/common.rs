@@ -32,6 +32,7 @@ pub fn setup(uavs: u32, ticks: i64, failures: Vec<FailureSpec>) -> TrialSetup {
             FailureKind::Crash => "crash",
             FailureKind::Silent => "silent",
             FailureKind::EnergyOut => "energy-out",
+            FailureKind::Worn => "worn",
         };
         extra.push_str(&format!(
             "[[failures]]\nuav = {}\ntick = {}\nkind = \"{kind}\"\n",

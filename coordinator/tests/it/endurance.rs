@@ -114,3 +114,37 @@ fn endurance_is_identical_in_every_mode() {
             .unwrap();
     assert_eq!(key(&a), key(&c), "processes");
 }
+
+/// `experiments/endurance.toml` itself, every variant (the SD tour
+/// variant's relief and its taking over the leaver's tour included),
+/// cut to its first 1 500 ticks (two rotations of every UAV's place):
+/// the outcome and endurance record are the same in inline, threads and
+/// processes mode, to the byte.
+#[test]
+fn the_shipped_endurance_swarm_is_identical_in_every_mode() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments/endurance.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let sc = surveil_coordinator::lab::scenario::Scenario::parse(&text, &path)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let key = |o: &surveil_coordinator::runtime::TrialOutcome| {
+        format!(
+            "{}{}",
+            deterministic(o),
+            serde_json::to_string(&o.endurance).unwrap()
+        )
+    };
+    let prefix = test_prefix("endure_shipped");
+    for v in sc.variants() {
+        let mut s = sc.trial(&v, sc.seed, 0);
+        s.world.ticks = 1500;
+        let a = inline::run_trial(&s);
+        assert!(a.endurance.as_ref().unwrap().landings.iter().sum::<u32>() >= 5);
+        let b = run_trial(RunMode::Threads, &s).unwrap();
+        assert_eq!(key(&a), key(&b), "{}: threads", v.name);
+        s.deadline_ms = 5000;
+        let c = surveil_coordinator::runtime::processes::run_trial(&s, &options(&prefix)).unwrap();
+        assert_eq!(key(&a), key(&c), "{}: processes", v.name);
+    }
+    assert_nothing_left(&prefix);
+}

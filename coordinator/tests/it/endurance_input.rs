@@ -1,5 +1,5 @@
 //! Bad endurance input (`[uav.energy]`, a fleet group's `energy`,
-//! `[uav] spares`, `[[bases]]`): the rows `bad_input` runs through the
+//! `[uav] spares`, `[[bases]]`, `[uav.health]`): the rows `bad_input` runs through the
 //! real binary (exit 2, one line naming file, field and value), and the
 //! loader's own view of the same mistakes.
 
@@ -22,6 +22,7 @@ const BASE: &str = "[[bases]]\nat = [0.5, 0.5]\nslots = 1\nrecharge = 20\n";
 pub fn cases(good: &str) -> Vec<(&'static str, String, Vec<&'static str>)> {
     let tank = |t: &str| with(good, t, BASE);
     let base = |b: &str| with(good, TANK, b);
+    let health = |h: &str| with(good, &format!("spares = 1\n{TANK}{h}"), BASE);
     vec![
         (
             "negative capacity",
@@ -124,8 +125,64 @@ pub fn cases(good: &str) -> Vec<(&'static str, String, Vec<&'static str>)> {
             ),
             vec!["failures", "energy-out"],
         ),
+        (
+            "planned worn failure",
+            format!(
+                "{}[[failures]]\nuav = 0\ntick = 5\nkind = \"worn\"\n",
+                tank(TANK)
+            ),
+            vec!["failures", "worn"],
+        ),
+        (
+            "more uavs than slots without spares",
+            tank(TANK),
+            vec!["uav.count", "= 2", "1 slots without spares"],
+        ),
+        (
+            "health without energy",
+            good.replace("speed = 0.2\n", &format!("speed = 0.2\n{HEALTH}")),
+            vec!["uav.health.wear", "[5, 9]", "energy model"],
+        ),
+        (
+            "wear not a pair",
+            health(&HEALTH.replace("[5, 9]", "[5]")),
+            vec!["uav.health.wear", "[5]", "[lo, hi] pair"],
+        ),
+        (
+            "wear from tick 0",
+            health(&HEALTH.replace("[5, 9]", "[0, 9]")),
+            vec!["uav.health.wear", "= 0"],
+        ),
+        (
+            "wear reversed",
+            health(&HEALTH.replace("[5, 9]", "[9, 5]")),
+            vec!["uav.health.wear", "[9, 5]", "lo <= hi"],
+        ),
+        (
+            "failure at the wear",
+            health(&HEALTH.replace("fails_after = 10", "fails_after = 0")),
+            vec!["uav.health.fails_after", "= 0"],
+        ),
+        (
+            "unknown health field",
+            health(&format!("{HEALTH}age = 3\n")),
+            vec!["uav.health.age", "unknown field"],
+        ),
+        (
+            "fleet group with a bad health",
+            with(
+                good,
+                &format!(
+                    "spares = 1\n{TANK}[[uav.fleet]]\ncount = 2\nhealth = {{ wear = [5, 9], fails_after = -1 }}\n"
+                ),
+                BASE,
+            ),
+            vec!["uav.fleet[0].health.fails_after", "-1"],
+        ),
     ]
 }
+
+const HEALTH: &str = "[uav.health]\nwear = [5, 9]\nfails_after = 10\n";
 
 /// The loader rejects each row too, and a well-formed endurance scenario
 /// turns into the world's config: tanks by id (a group's own first),

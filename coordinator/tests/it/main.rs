@@ -19,6 +19,7 @@ mod endurance_input;
 mod every_nan;
 mod fleet_priorities;
 mod fuzz_regressions;
+mod health;
 mod modes;
 mod mrp_default;
 mod path_memory;

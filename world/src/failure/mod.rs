@@ -122,8 +122,9 @@ pub struct Referee {
     events: RunEvents,
     /// What happened each tick, when asked ([`Referee::record_trace`]).
     recorder: Option<Box<Recorder>>,
-    /// `(uav, tick)` of the energy-outs the world reported, as crashes.
-    energy_outs: Vec<(UavId, Tick)>,
+    /// `(uav, tick, kind)` of the losses in the air the world reported
+    /// (energy-outs, worn failures), as crashes.
+    energy_outs: Vec<(UavId, Tick, FailureKind)>,
 }
 
 impl Referee {
@@ -189,8 +190,8 @@ impl Referee {
         for &u in &crashes {
             world.fail(u);
         }
-        for u in world.take_energy_outs() {
-            self.energy_outs.push((u, now));
+        for (u, kind) in world.take_losses() {
+            self.energy_outs.push((u, now, kind));
             if !crashes.contains(&u) {
                 crashes.push(u);
             }
@@ -199,7 +200,9 @@ impl Referee {
         if let Some(r) = &mut self.recorder {
             for s in self.plan.specs().iter().filter(|s| s.tick == now) {
                 let kind = match s.kind {
-                    FailureKind::Crash | FailureKind::EnergyOut => EventKind::Crash,
+                    FailureKind::Crash | FailureKind::EnergyOut | FailureKind::Worn => {
+                        EventKind::Crash
+                    }
                     FailureKind::Silent => EventKind::Silent,
                 };
                 r.event(now, kind, Some(s.uav), None);
@@ -256,11 +259,7 @@ impl Referee {
                 .plan
                 .of(u)
                 .filter(|s| s.tick <= now)
-                .or(out.map(|&(uav, tick)| FailureSpec {
-                    uav,
-                    tick,
-                    kind: FailureKind::EnergyOut,
-                }));
+                .or(out.map(|&(uav, tick, kind)| FailureSpec { uav, tick, kind }));
             ev.failures.push(FailureRecord {
                 uav: u,
                 kind: planned.map(|s| s.kind),

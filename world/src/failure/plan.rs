@@ -14,6 +14,9 @@ pub enum FailureKind {
     /// The tank ran dry in the air ([`crate::energy`]): a crash the world
     /// causes, recorded with the tick it ran dry; never planned.
     EnergyOut,
+    /// A worn part failed in the air ([`crate::health`]): a crash the
+    /// world causes; never planned.
+    Worn,
 }
 
 /// One planned failure, as a scenario's `[[failures]]` entry names it.
@@ -39,9 +42,10 @@ pub enum FailurePlanError {
     /// at tick 1 or later.
     #[error("failure of uav {uav} at tick {tick}: failures start at tick 1")]
     TooEarly { uav: UavId, tick: Tick },
-    /// An energy-out is what the world records, not a plan.
-    #[error("failure of uav {uav}: kind energy-out cannot be planned (the world records it)")]
-    Unplannable { uav: UavId },
+    /// An energy-out or a worn failure is what the world records, not a
+    /// plan.
+    #[error("failure of uav {uav}: kind {kind} cannot be planned (the world records it)")]
+    Unplannable { uav: UavId, kind: &'static str },
 }
 
 /// A validated failure plan: at most one failure per UAV, sorted by
@@ -68,8 +72,13 @@ impl FailurePlan {
                     tick: s.tick,
                 });
             }
-            if s.kind == FailureKind::EnergyOut {
-                return Err(FailurePlanError::Unplannable { uav: s.uav });
+            let world_made = match s.kind {
+                FailureKind::EnergyOut => Some("energy-out"),
+                FailureKind::Worn => Some("worn"),
+                FailureKind::Crash | FailureKind::Silent => None,
+            };
+            if let Some(kind) = world_made {
+                return Err(FailurePlanError::Unplannable { uav: s.uav, kind });
             }
             if sorted[..i].iter().any(|o| o.uav == s.uav) {
                 return Err(FailurePlanError::Twice { uav: s.uav });

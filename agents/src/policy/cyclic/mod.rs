@@ -190,7 +190,7 @@ impl CyclicPolicy {
             }
             Some(v) if ctx.membership_changed || !v.members.contains(&self.me) => {
                 let members = agree::members(h);
-                let handed = agree::substitution(&v.members, &members).filter(|_| h.hand_over);
+                let handed = agree::substitution(&v.members, &members, h.pairs).filter(|_| h.hand_over);
                 if let Some(handed) = handed {
                     self.agreement.hand_over(handed);
                 } else if !agree::same_members(&v.members, &members) {

@@ -206,7 +206,7 @@ impl SdPolicy {
             return;
         }
         if h.hand_over
-            && let Some(handed) = agree::substitution(&current.members, &members)
+            && let Some(handed) = agree::substitution(&current.members, &members, h.pairs)
         {
             return self.agreement.hand_over(handed);
         }
@@ -374,11 +374,16 @@ impl Policy for SdPolicy {
             return Some(r);
         }
         let near = |p: Point| rect.nearest_centre(ctx.grid, p).map(|c| (c, p.dist(c)));
-        // The leaver where every agent last heard it (itself included).
-        let at = match leaver == self.me {
+        // The leaver where every agent heard it at the latest tick, from
+        // the agreed pose log (relays fill it in), itself included; else
+        // where this agent last heard it. (Its own latest update may be
+        // older than the latest tick under loss: then the agents' ticks,
+        // and the pair's `leave_at`, would differ.)
+        let logged = ctx.heard.and_then(|h| h.poses.at(leaver, h.latest));
+        let at = logged.or(match leaver == self.me {
             true => ctx.pose_as_heard,
             false => ctx.peers.iter().find(|p| p.0 == leaver).map(|p| p.1),
-        };
+        });
         let at = at
             .map(|p| p.pos)
             .filter(|&p| near(p).is_some_and(|n| n.1 <= ctx.grid.cell));

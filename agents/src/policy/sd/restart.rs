@@ -126,4 +126,24 @@ mod tests {
         r.fly(rect(8), tour, 304);
         assert_eq!((r.age(90, 310), r.age(5, 310)), (10, 5), "restarted at 300");
     }
+
+    /// A rectangle taken over in a hand-over keeps its true ages: no cap
+    /// then, and flying it on past the wait does not restart it either;
+    /// it also drops a cap the UAV's previous rectangle had.
+    #[test]
+    fn a_rectangle_inherited_in_a_hand_over_keeps_its_true_ages() {
+        let tour = 4 * WAIT_PARTS;
+        let mut r = Restart::default();
+        r.fly(rect(0), tour, 1);
+        r.fly(rect(8), tour, 300);
+        r.fly(rect(8), tour, 304);
+        assert!(r.caps(), "a re-plan's new rectangle restarts");
+        r.inherit(rect(4), 400);
+        assert!(!r.caps());
+        for now in 401..420 {
+            r.fly(rect(4), tour, now);
+        }
+        assert!(!r.caps(), "flown on past the wait");
+        assert_eq!(r.age(90, 420), 90);
+    }
 }

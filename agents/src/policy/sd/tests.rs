@@ -201,6 +201,7 @@ fn a_member_set_planned_before_costs_no_ga() {
                 first: 1,
                 patience: 11,
                 hand_over: false,
+                pairs: &[],
             };
             let peers: Vec<(UavId, Pose)> = alive[1..]
                 .iter()

@@ -86,6 +86,7 @@ impl Event {
                     FailureKind::Crash => "crash",
                     FailureKind::Silent => "goes silent",
                     FailureKind::EnergyOut => "runs out of energy",
+                    FailureKind::Worn => "fails worn",
                 };
                 format!("{} {what}", crate::lab::plot::uav_label(uav))
             }

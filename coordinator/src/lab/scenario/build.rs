@@ -292,7 +292,7 @@ impl Scenario {
                 ticks: self.ticks,
                 fleet,
                 priorities: self.priorities.clone().filter(|p| !p.is_empty()),
-                energy: self.energy(),
+                energy: self.energy_of(seed, trial),
             },
             starts: self.starts(seed, trial),
             initial: self.initial_ages(),

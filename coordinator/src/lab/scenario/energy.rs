@@ -6,6 +6,7 @@
 use super::Scenario;
 use surveil_world::check::{Checked, FieldError, each};
 use surveil_world::energy::{EnergyConfig, EnergySpec};
+use surveil_world::health::HealthSpec;
 
 impl Scenario {
     /// Whether any UAV has a tank.
@@ -25,7 +26,26 @@ impl Scenario {
             .collect()
     }
 
-    /// The world's endurance config; `None` without an energy model.
+    /// Whether any UAV wears.
+    pub fn has_health(&self) -> bool {
+        self.uav.health.is_some() || self.uav.fleet.iter().any(|g| g.health.is_some())
+    }
+
+    /// How every UAV wears by id: its fleet group's, else `[uav.health]`.
+    fn healths(&self) -> Vec<Option<&HealthSpec>> {
+        let all = self.uav.health.as_ref();
+        if self.uav.fleet.is_empty() {
+            return vec![all; self.uav.count as usize];
+        }
+        self.uav
+            .fleet
+            .iter()
+            .flat_map(|g| std::iter::repeat_n(g.health.as_ref().or(all), g.count as usize))
+            .collect()
+    }
+
+    /// The world's endurance config; `None` without an energy model. No
+    /// UAV wears in it: the wear is drawn per trial ([`Self::energy_of`]).
     pub fn energy(&self) -> Option<EnergyConfig> {
         if !self.has_energy() {
             return None;
@@ -34,7 +54,20 @@ impl Scenario {
             uavs: self.tanks().into_iter().flatten().collect(),
             bases: self.bases.clone(),
             spares: self.uav.spares,
+            wear: vec![],
         })
+    }
+
+    /// The world's endurance config of trial `trial` of seed `seed`: with
+    /// each wearing UAV's wear drawn ([`HealthSpec::draw`]).
+    pub fn energy_of(&self, seed: u64, trial: u64) -> Option<EnergyConfig> {
+        let mut e = self.energy()?;
+        if self.has_health() {
+            e.wear = (self.healths().into_iter().enumerate())
+                .map(|(i, h)| h.map(|h| h.draw(seed, trial, i as u64)))
+                .collect();
+        }
+        Some(e)
     }
 
     /// The long-run bound with recharging: a UAV is airborne at most
@@ -65,7 +98,17 @@ impl Scenario {
         Some(self.lower_bound() * all / air)
     }
 
-    /// Tanks, bases and spares: each checks itself; bases and spares need
+    /// Every health table given, with its path.
+    fn health_specs(&self) -> impl Iterator<Item = (String, &HealthSpec)> {
+        let all = self.uav.health.iter().map(|h| ("uav.health".to_owned(), h));
+        let groups = self.uav.fleet.iter().enumerate();
+        all.chain(
+            groups
+                .filter_map(|(i, g)| Some((format!("uav.fleet[{i}].health"), g.health.as_ref()?))),
+        )
+    }
+
+    /// Tanks, bases, spares and health: each checks itself; bases and spares need
     /// an energy model, and with one every UAV needs a tank.
     pub(super) fn check_energy(&self) -> Checked {
         if !self.has_energy() {
@@ -83,7 +126,17 @@ impl Scenario {
                     "spares need an energy model: give [uav.energy]",
                 ));
             }
+            if let Some((at, h)) = self.health_specs().next() {
+                return Err(FieldError::new(
+                    format!("{at}.wear"),
+                    format!("{:?}", h.wear),
+                    "health needs an energy model (a base to retire to): give [uav.energy]",
+                ));
+            }
             return Ok(());
+        }
+        for (at, h) in self.health_specs() {
+            h.check().map_err(|e| e.within(&at))?;
         }
         if let Some(e) = &self.uav.energy {
             e.check().map_err(|e| e.within("uav.energy"))?;

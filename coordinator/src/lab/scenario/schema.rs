@@ -8,6 +8,7 @@ use surveil_agents::PolicySpec;
 use surveil_world::comms::CommsSpec;
 use surveil_world::energy::{BaseSpec, EnergySpec};
 use surveil_world::failure::FailureSpec;
+use surveil_world::health::HealthSpec;
 use surveil_world::motion::MotionSpec;
 use surveil_world::priority::PrioritySpec;
 use surveil_world::sensor::SensingSpec;
@@ -86,6 +87,11 @@ pub struct Uav {
     /// energy model.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub spares: u32,
+    /// `[uav.health]`: how every UAV wears (a fleet group's own `health`
+    /// replaces it for its UAVs); none: UAVs never wear. Needs an energy
+    /// model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub health: Option<HealthSpec>,
 }
 
 /// `[[uav.fleet]]`: `count` UAVs sharing one airframe. Each field left
@@ -110,6 +116,9 @@ pub struct FleetGroup {
     /// This group's tank, in place of `[uav.energy]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub energy: Option<EnergySpec>,
+    /// How this group wears, in place of `[uav.health]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub health: Option<HealthSpec>,
 }
 
 /// `[ages]`: the cells' ages at tick 0.

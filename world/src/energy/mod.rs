@@ -28,8 +28,9 @@
 
 use crate::age_map::Tick;
 use crate::check::{Checked, FieldError, in_range, int_in, num, positive};
-use crate::geometry::{Point, TimedPoint, dist_point_segment};
+use crate::geometry::Point;
 use crate::grid::Grid;
+use crate::health::Wear;
 use crate::messages::UavId;
 use serde::{Deserialize, Serialize};
 
@@ -134,6 +135,10 @@ pub struct EnergyConfig {
     pub bases: Vec<BaseSpec>,
     /// The last `spares` ids start landed, full.
     pub spares: u32,
+    /// `wear[i]`: UAV `i`'s wear in this trial ([`crate::health`]), drawn
+    /// per trial; empty or `None`: it never wears.
+    #[serde(default)]
+    pub wear: Vec<Option<Wear>>,
 }
 
 impl EnergyConfig {
@@ -180,6 +185,17 @@ impl EnergyConfig {
                 format!("must be less than uav.count = {n} (at least one UAV starts in the air)"),
             ));
         }
+        if self.spares == 0 && u64::from(n) > self.slots() {
+            return Err(FieldError::new(
+                "uav.count",
+                n,
+                format!(
+                    "must be at most the bases' {} slots without spares (all start full and \
+                     come home together): give uav.spares or more slots",
+                    self.slots()
+                ),
+            ));
+        }
         if u64::from(self.spares) > self.slots() {
             return Err(FieldError::new(
                 "uav.spares",
@@ -207,17 +223,13 @@ pub struct EnergyObs {
     /// The UAVs on the ground at any base with their energy, by id (the
     /// bases' roll call, which a launch decision needs).
     pub ground: Vec<(UavId, f64)>,
-}
-
-/// One UAV's tank as the world integrates it.
-#[derive(Clone, Debug)]
-struct Tank {
-    spec: EnergySpec,
-    energy: f64,
-    landed: Option<u32>,
-    /// Ticks flown.
-    airborne: Tick,
-    landings: u32,
+    /// Once its wear shows ([`crate::health`]): ticks of flight left
+    /// before it fails (its health monitor's prognosis).
+    pub fails_in: Option<Tick>,
+    /// The worn UAVs in the air with their ticks of flight left, by id
+    /// (the ground stations' health roll call, which every UAV hears as
+    /// it hears the bases' roll call).
+    pub worn: Vec<(UavId, Tick)>,
 }
 
 /// What the world records of endurance over a run.
@@ -229,176 +241,24 @@ pub struct EnduranceRecord {
     pub landings: Vec<u32>,
     /// `(uav, tick)` of each energy-out: the tick its tank ran dry.
     pub energy_outs: Vec<(UavId, Tick)>,
+    /// `(uav, tick)` of each worn failure in the air ([`crate::health`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub worn_outs: Vec<(UavId, Tick)>,
+    /// `(uav, tick)` of each worn UAV retired: the tick it landed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub retired: Vec<(UavId, Tick)>,
+    /// Each departure for a base (the tick an airborne UAV first commands
+    /// a landing) with the worst max age from then until the next
+    /// departure (or the run's end): `(uav, tick, worst age)`. A
+    /// departure opens a hand-over (a relief takes its place) or a
+    /// re-plan; the ages until the next one are its doing, so the largest
+    /// of these is the run's worst age after the first departure.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub handovers: Vec<(UavId, Tick, Tick)>,
 }
 
-/// How one airborne tick ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Flight {
-    /// Still in the air.
-    Flying,
-    /// Landed at this base.
-    Landed(u32),
-    /// The tank ran dry in the air.
-    EnergyOut,
-}
-
-/// The tanks and bases of a run.
-#[derive(Clone, Debug)]
-pub struct Power {
-    tanks: Vec<Tank>,
-    bases: Vec<BaseSpec>,
-    /// UAVs on the ground per base.
-    occupied: Vec<u32>,
-    energy_outs: Vec<(UavId, Tick)>,
-    /// Energy-outs not yet handed to the referee.
-    fresh_outs: Vec<UavId>,
-}
-
-impl Power {
-    /// Full tanks; the spares landed at their bases.
-    pub fn new(cfg: &EnergyConfig) -> Self {
-        let mut tanks: Vec<Tank> = cfg
-            .uavs
-            .iter()
-            .map(|&spec| Tank {
-                spec,
-                energy: spec.capacity,
-                landed: None,
-                airborne: 0,
-                landings: 0,
-            })
-            .collect();
-        let mut occupied = vec![0; cfg.bases.len()];
-        let first = cfg.first_spare() as usize;
-        for (k, b) in cfg.spare_bases().into_iter().enumerate() {
-            tanks[first + k].landed = Some(b);
-            occupied[b as usize] += 1;
-        }
-        Self {
-            tanks,
-            bases: cfg.bases.clone(),
-            occupied,
-            energy_outs: vec![],
-            fresh_outs: vec![],
-        }
-    }
-
-    pub fn landed(&self, uav: UavId) -> Option<u32> {
-        self.tanks[uav as usize].landed
-    }
-
-    pub fn energy(&self, uav: UavId) -> f64 {
-        self.tanks[uav as usize].energy
-    }
-
-    pub fn base_pos(&self, b: u32) -> Point {
-        self.bases[b as usize].pos()
-    }
-
-    pub fn observe(&self, uav: UavId) -> EnergyObs {
-        let t = &self.tanks[uav as usize];
-        EnergyObs {
-            energy: t.energy,
-            landed: t.landed,
-            free: self
-                .bases
-                .iter()
-                .zip(&self.occupied)
-                .map(|(b, &o)| b.slots - o)
-                .collect(),
-            ground: self
-                .tanks
-                .iter()
-                .enumerate()
-                .filter(|(_, t)| t.landed.is_some())
-                .map(|(u, t)| (u as UavId, t.energy))
-                .collect(),
-        }
-    }
-
-    /// A landed UAV leaves its slot (its command asked for no landing).
-    pub fn take_off(&mut self, uav: UavId) {
-        if let Some(b) = self.tanks[uav as usize].landed.take() {
-            self.occupied[b as usize] -= 1;
-        }
-    }
-
-    /// Charges a landed UAV for one tick.
-    pub fn charge(&mut self, uav: UavId) {
-        let t = &mut self.tanks[uav as usize];
-        if let Some(b) = t.landed {
-            let rate = t.spec.capacity / self.bases[b as usize].recharge as f64;
-            t.energy = (t.energy + rate).min(t.spec.capacity);
-        }
-    }
-
-    /// One airborne tick of `uav` along `path` (tick `next` begins): uses
-    /// its energy, and lands it when `land_at` (the commanded target, with
-    /// `land` set) is a base with a free slot that the path passes within
-    /// `reach` of.
-    pub fn fly(
-        &mut self,
-        uav: UavId,
-        path: &[TimedPoint],
-        land_at: Option<Point>,
-        reach: f64,
-        next: Tick,
-    ) -> Flight {
-        let t = &mut self.tanks[uav as usize];
-        t.energy -= t.spec.per_tick;
-        t.airborne += 1;
-        let base = land_at.and_then(|p| {
-            (0..self.bases.len()).find(|&b| {
-                let at = self.bases[b].pos();
-                at.dist(p) <= 1e-9
-                    && passes(path, at, reach)
-                    && self.occupied[b] < self.bases[b].slots
-            })
-        });
-        if let Some(b) = base {
-            // Reaching the base on the last drop still counts as landed.
-            t.energy = t.energy.max(0.0);
-            t.landed = Some(b as u32);
-            t.landings += 1;
-            self.occupied[b] += 1;
-            return Flight::Landed(b as u32);
-        }
-        if t.energy <= 0.0 {
-            t.energy = 0.0;
-            self.energy_outs.push((uav, next));
-            self.fresh_outs.push(uav);
-            return Flight::EnergyOut;
-        }
-        Flight::Flying
-    }
-
-    /// The energy-outs since the last call, by id.
-    pub fn take_energy_outs(&mut self) -> Vec<UavId> {
-        let mut v = std::mem::take(&mut self.fresh_outs);
-        v.sort_unstable();
-        v
-    }
-
-    pub fn record(&self) -> EnduranceRecord {
-        EnduranceRecord {
-            airborne: self.tanks.iter().map(|t| t.airborne).collect(),
-            landings: self.tanks.iter().map(|t| t.landings).collect(),
-            energy_outs: self.energy_outs.clone(),
-        }
-    }
-}
-
-/// Whether a tick's flight passes within `reach` of `at`.
-fn passes(path: &[TimedPoint], at: Point, reach: f64) -> bool {
-    match path {
-        [] => false,
-        [p] => p.pos.dist(at) <= reach,
-        _ => path
-            .windows(2)
-            .any(|w| dist_point_segment(at, w[0].pos, w[1].pos) <= reach),
-    }
-}
+mod power;
+pub use power::{Flight, Power};
 
 #[cfg(test)]
-#[path = "energy_tests.rs"]
 mod tests;

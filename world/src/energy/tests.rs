@@ -1,6 +1,8 @@
 use super::*;
 use crate::age_map::AgeMap;
+use crate::failure::FailureKind;
 use crate::geometry::Pose;
+use crate::health::Wear;
 use crate::messages::Command;
 use crate::motion::MotionSpec;
 use crate::sensor::SensingRule;
@@ -25,6 +27,17 @@ fn base(x: f64, slots: u32, recharge: Tick) -> BaseSpec {
 /// A 10 × 1 row of unit cells, one cell per tick, UAVs starting at the
 /// cells `at`, the last `spares` on the ground.
 fn world(at: &[u32], capacity: f64, bases: Vec<BaseSpec>, spares: u32) -> World {
+    worn_world(at, capacity, bases, spares, vec![])
+}
+
+/// [`world`] with each UAV's wear.
+fn worn_world(
+    at: &[u32],
+    capacity: f64,
+    bases: Vec<BaseSpec>,
+    spares: u32,
+    wear: Vec<Option<Wear>>,
+) -> World {
     let grid = Grid::new(10, 1, 1.0);
     let cfg = WorldConfig {
         grid,
@@ -39,6 +52,7 @@ fn world(at: &[u32], capacity: f64, bases: Vec<BaseSpec>, spares: u32) -> World 
             uavs: vec![tank(capacity); at.len()],
             bases,
             spares,
+            wear,
         }),
     };
     let starts: Vec<Pose> = at
@@ -76,8 +90,8 @@ fn a_uav_that_runs_dry_in_the_air_is_an_energy_out() {
     let c = go(&mut w, 0, 3.5, false);
     w.step(&[c]);
     assert!(!w.is_alive(0));
-    assert_eq!(w.take_energy_outs(), vec![0]);
-    assert_eq!(w.take_energy_outs(), Vec::<u32>::new());
+    assert_eq!(w.take_losses(), vec![(0, FailureKind::EnergyOut)]);
+    assert_eq!(w.take_losses(), vec![]);
     assert_eq!(w.endurance().unwrap().energy_outs, vec![(0, 5)]);
 }
 
@@ -205,7 +219,14 @@ fn every_field_is_checked() {
         uavs: vec![tank(5.0); 4],
         bases,
         spares,
+        wear: vec![],
     };
+    // Without spares all start full and come home together: one slot
+    // each.
+    let e = cfg(vec![base(1.0, 3, 5)], 0).check().unwrap_err();
+    assert_eq!((e.field.as_str(), e.value.as_str()), ("uav.count", "4"));
+    assert!(e.allowed.contains("3 slots without spares"), "{e}");
+    assert!(cfg(vec![base(1.0, 4, 5)], 0).check().is_ok());
     assert_eq!(cfg(vec![], 0).check().unwrap_err().field, "bases");
     assert_eq!(
         cfg(vec![base(1.0, 3, 5)], 4).check().unwrap_err().field,
@@ -214,4 +235,84 @@ fn every_field_is_checked() {
     let e = cfg(vec![base(1.0, 1, 5)], 2).check().unwrap_err();
     assert!(e.allowed.contains("1 slots"), "{e}");
     assert!(cfg(vec![base(1.0, 3, 5)], 3).check().is_ok());
+}
+
+fn wears(shows: Tick, fails_after: Tick) -> Option<Wear> {
+    Some(Wear { shows, fails_after })
+}
+
+/// A UAV's wear shows after `shows` ticks of flight: from then on it and
+/// every UAV hear how many ticks it has left, and its worn part fails
+/// `fails_after` ticks later, a loss in the air of kind `worn`.
+#[test]
+fn a_worn_uav_still_flying_when_its_part_fails_is_lost() {
+    let mut w = worn_world(
+        &[3, 5],
+        50.0,
+        vec![base(0.5, 2, 10)],
+        0,
+        vec![wears(2, 3), None],
+    );
+    let mut left = vec![];
+    for _ in 0..5 {
+        let p = w.power().unwrap();
+        left.push((p.observe(0).fails_in, p.observe(1).worn.clone()));
+        assert!(w.is_alive(0));
+        let (a, b) = (go(&mut w, 0, 3.5, false), go(&mut w, 1, 5.5, false));
+        w.step(&[a, b]);
+    }
+    let none = (None, vec![]);
+    assert_eq!(
+        left,
+        vec![
+            none.clone(),
+            none,
+            (Some(3), vec![(0, 3)]),
+            (Some(2), vec![(0, 2)]),
+            (Some(1), vec![(0, 1)])
+        ]
+    );
+    assert!(!w.is_alive(0) && w.is_alive(1));
+    assert_eq!(w.take_losses(), vec![(0, FailureKind::Worn)]);
+    let rec = w.endurance().unwrap();
+    assert_eq!((rec.worn_outs, rec.energy_outs), (vec![(0, 5)], vec![]));
+    assert_eq!(w.power().unwrap().observe(1).worn, vec![]);
+}
+
+/// A worn UAV that lands is retired: it stays on the ground whatever it
+/// commands, frees its slot and leaves the roll call; a UAV whose wear
+/// has not shown lands and takes off as ever.
+#[test]
+fn a_worn_uav_that_lands_is_retired_for_good() {
+    let mut w = worn_world(
+        &[1, 2],
+        50.0,
+        vec![base(0.5, 1, 10)],
+        0,
+        vec![wears(1, 10), wears(40, 1)],
+    );
+    for _ in 0..2 {
+        let c = go(&mut w, 0, 0.5, true);
+        w.step(&[c]);
+    }
+    let p = w.power().unwrap();
+    assert_eq!(p.landed(0), Some(0));
+    assert!(p.retired(0));
+    let o = p.observe(1);
+    assert_eq!((o.free, o.ground, o.worn), (vec![1], vec![], vec![]));
+    assert_eq!(p.observe(0).fails_in, None);
+    for _ in 0..3 {
+        let (a, b) = (go(&mut w, 0, 9.5, false), go(&mut w, 1, 0.5, true));
+        w.step(&[a, b]);
+    }
+    let p = w.power().unwrap();
+    assert_eq!((p.landed(0), p.landed(1)), (Some(0), Some(0)));
+    assert!(!p.retired(1));
+    assert_eq!(w.pose(0).pos, Point::new(0.5, 0.5));
+    assert!(w.tick_message(0).seen.is_empty());
+    let rec = w.endurance().unwrap();
+    assert_eq!((rec.retired, rec.landings), (vec![(0, 1)], vec![1, 1]));
+    let b = go(&mut w, 1, 9.5, false);
+    w.step(&[b]);
+    assert_eq!(w.power().unwrap().landed(1), None);
 }
