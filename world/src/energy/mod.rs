@@ -253,8 +253,39 @@ pub struct EnduranceRecord {
     /// departure opens a hand-over (a relief takes its place) or a
     /// re-plan; the ages until the next one are its doing, so the largest
     /// of these is the run's worst age after the first departure.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    /// Written as one line, `"uav@tick:age uav@tick:age ..."` (a run has
+    /// hundreds, and a summary would spend five lines on each).
+    #[serde(default, skip_serializing_if = "Vec::is_empty", with = "one_line")]
     pub handovers: Vec<(UavId, Tick, Tick)>,
+}
+
+/// `(uav, tick, age)` triples as one string, `"uav@tick:age ..."`.
+mod one_line {
+    use super::{Tick, UavId};
+    use serde::{Deserialize, Deserializer, Serializer, de::Error};
+
+    pub fn serialize<S: Serializer>(v: &[(UavId, Tick, Tick)], s: S) -> Result<S::Ok, S::Error> {
+        let parts: Vec<String> = v.iter().map(|(u, t, a)| format!("{u}@{t}:{a}")).collect();
+        s.serialize_str(&parts.join(" "))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Vec<(UavId, Tick, Tick)>, D::Error> {
+        let text = String::deserialize(d)?;
+        text.split_whitespace()
+            .map(|p| {
+                let bad = || D::Error::custom(format!("hand-over `{p}`: expected uav@tick:age"));
+                let (u, rest) = p.split_once('@').ok_or_else(bad)?;
+                let (t, a) = rest.split_once(':').ok_or_else(bad)?;
+                Ok((
+                    u.parse().map_err(|_| bad())?,
+                    t.parse().map_err(|_| bad())?,
+                    a.parse().map_err(|_| bad())?,
+                ))
+            })
+            .collect()
+    }
 }
 
 mod power;

@@ -316,3 +316,34 @@ fn a_worn_uav_that_lands_is_retired_for_good() {
     w.step(&[b]);
     assert_eq!(w.power().unwrap().landed(1), None);
 }
+
+/// Each departure (an airborne UAV's first tick commanding a landing) is
+/// recorded with the worst max age from its tick to the next departure's
+/// (the last one: to the run's end); commanding a landing on and on, or
+/// on the ground, is no new departure.
+#[test]
+fn each_departure_carries_the_worst_age_until_the_next() {
+    let mut w = world(&[2, 8], 50.0, vec![base(0.5, 2, 10)], 0);
+    for t in 0..12 {
+        let a = go(&mut w, 0, 0.5, t >= 3);
+        let b = go(&mut w, 1, if t >= 7 { 0.5 } else { 8.5 }, t >= 7);
+        w.step(&[a, b]);
+    }
+    let m = &w.series().max_age;
+    let worst = |from: usize, to: usize| *m[from - 1..to - 1].iter().max().unwrap();
+    let rec = w.endurance().unwrap();
+    assert_eq!(
+        rec.handovers,
+        vec![(0, 3, worst(3, 7)), (1, 7, worst(7, 13))]
+    );
+    assert!(worst(7, 13) > worst(3, 7), "ages grow once both leave");
+    // One line in JSON, and back.
+    let json = serde_json::to_string(&rec).unwrap();
+    let line = format!("\"handovers\":\"0@3:{} 1@7:{}\"", worst(3, 7), worst(7, 13));
+    assert!(json.contains(&line), "{json}");
+    let back: EnduranceRecord = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, rec);
+    let bad = json.replace("0@3:", "0-3:");
+    let e = serde_json::from_str::<EnduranceRecord>(&bad).unwrap_err();
+    assert!(e.to_string().contains("hand-over `0-3:"), "{e}");
+}
