@@ -9,6 +9,7 @@
 //! [`Referee`]: surveil_world::failure::Referee
 
 use super::{LatencyStats, RunError, Timing, TrialOutcome, TrialSetup};
+use crate::runtime::transport::busy::{BUSY_LIMIT, busy_until};
 use crate::runtime::transport::{AgentLink, TransportError, WorldLink};
 use std::time::{Duration, Instant};
 use surveil_agents::{Agent, AgentConfig};
@@ -27,10 +28,12 @@ pub const READY_TIMEOUT: Duration = Duration::from_secs(30);
 const GONE_POLL: Duration = Duration::from_millis(2);
 
 /// How long an agent waits for its next tick before giving up: the
-/// world's start-up bound plus two deadlines (a tick can take at most one
-/// deadline plus the world's own step).
+/// world's start-up bound plus the longest wait for a busy peer
+/// ([`BUSY_LIMIT`], or the deadline if longer) and one deadline more for
+/// the world's own step.
 pub fn agent_idle_bound(setup: &TrialSetup) -> Duration {
-    READY_TIMEOUT + Duration::from_millis(2 * setup.deadline_ms.max(1))
+    let deadline = Duration::from_millis(setup.deadline_ms.max(1));
+    READY_TIMEOUT + deadline.max(BUSY_LIMIT) + deadline
 }
 
 fn decode_as<T: serde::de::DeserializeOwned>(what: &'static str, b: &[u8]) -> Result<T, RunError> {
@@ -71,7 +74,7 @@ pub fn drive_world<L: WorldLink>(
         }
         link.wake_agents()?;
         answers.clear();
-        let complete = collect(link, t, referee.awaited(), sent + deadline, &mut answers)?;
+        let complete = collect(link, t, referee.awaited(), (sent, deadline), &mut answers)?;
         if complete {
             latency.push(sent.elapsed().as_secs_f64() * 1e6);
         }
@@ -117,14 +120,19 @@ fn warn_late(late: &[(UavId, surveil_world::Tick)], deadline_ms: u64) {
 
 /// Collects `Answer(t)`s into `out` until every UAV of `pending` answered,
 /// the deadline passed, or every UAV still missing is known gone. Returns
-/// whether all answered.
+/// whether all answered. A deadline that passes while a missing agent is
+/// computing ([`WorldLink::agent_busy`]) is moved on by one more
+/// `deadline`, up to [`BUSY_LIMIT`] in all: the load of the machine
+/// must not decide who is declared failed.
 fn collect<L: WorldLink>(
     link: &mut L,
     t: surveil_world::Tick,
     mut pending: Vec<UavId>,
-    until: Instant,
+    (sent, deadline): (Instant, Duration),
     out: &mut Vec<Answer>,
 ) -> Result<bool, RunError> {
+    let mut until = sent + deadline;
+    let last = busy_until(sent, deadline);
     while !pending.is_empty() {
         let slice = until.min(Instant::now() + GONE_POLL);
         match link.recv_command(slice)? {
@@ -136,8 +144,15 @@ fn collect<L: WorldLink>(
                 }
             }
             None => {
-                if Instant::now() >= until || pending.iter().all(|&u| link.agent_gone(u)) {
+                let now = Instant::now();
+                if pending.iter().all(|&u| link.agent_gone(u)) {
                     return Ok(false);
+                }
+                if now >= until {
+                    if now >= last || !pending.iter().any(|&u| link.agent_busy(u)) {
+                        return Ok(false);
+                    }
+                    until = (now + deadline).min(last);
                 }
             }
         }

@@ -192,10 +192,12 @@ pub struct TraceRequest {
     pub belief_maps: Vec<UavId>,
 }
 
-/// 1000 ms: a healthy agent answers in well under a millisecond, so a
-/// miss means a failure, not a slow tick, even on a loaded 2-core machine
-/// running 30 agent processes; the cost is one second of waiting per
-/// planned failure, paid once since a declared UAV is not awaited again.
+/// 1000 ms: a healthy agent answers most ticks in well under a
+/// millisecond, so a miss means a failure, not a slow tick, even on a
+/// loaded 2-core machine running 30 agent processes; the cost is one
+/// second of waiting per planned failure, paid once since a declared UAV
+/// is not awaited again. A tick that plans takes longer: an agent still
+/// computing at the deadline is waited for (`transport::busy`).
 pub const DEFAULT_DEADLINE_MS: u64 = 1000;
 
 /// The shortest deadline accepted: below 100 ms a loaded machine misses

@@ -14,12 +14,37 @@ pub fn surveil_bin() -> &'static Path {
     Path::new(env!("CARGO_BIN_EXE_surveil"))
 }
 
-/// A fresh, empty scratch folder for one test.
-pub fn scratch(tag: &str) -> PathBuf {
+/// A fresh, empty scratch folder for one test, removed when the test
+/// ends well (a failed test's folder stays, to be looked at).
+pub fn scratch(tag: &str) -> Scratch {
     let d = std::env::temp_dir().join(format!("surveil-it-{}-{tag}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("scratch dir");
-    d
+    Scratch(d)
+}
+
+/// See [`scratch`]: a folder, used as a `Path`.
+pub struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
 }
 
 /// A 3-UAV scenario on a 10 × 10 grid, `ticks` long, with extra TOML

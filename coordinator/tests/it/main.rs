@@ -11,6 +11,7 @@
 //! command line, bad input, sweeps, the runtime's signals and leftovers,
 //! traces and the browser pages, and the zenoh commands.
 
+mod busy_agents;
 mod common;
 mod detection;
 mod determinism;

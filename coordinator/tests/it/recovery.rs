@@ -79,9 +79,13 @@ fn assert_modes_agree(sc: &Scenario, tag: &str) {
         let s = sc.trial(&v, sc.seed, 0);
         let reference = deterministic(&inline::run_trial(&s));
         let t = threads::run_trial(&s).unwrap();
+        // A missed deadline is the machine's doing, not a mode's: said
+        // as such before the bytes are compared.
+        assert_eq!(t.events.deadline_misses, 0, "{}: threads missed", v.name);
         assert_eq!(deterministic(&t), reference, "{}: threads", v.name);
         let prefix = test_prefix(tag);
         let p = processes::run_trial(&s, &options(&prefix)).unwrap();
+        assert_eq!(p.events.deadline_misses, 0, "{}: processes missed", v.name);
         assert_eq!(deterministic(&p), reference, "{}: processes", v.name);
     }
 }

@@ -27,6 +27,7 @@ mod child;
 
 use super::lockstep::READY_TIMEOUT;
 use super::{RunError, TrialOutcome, TrialSetup};
+use crate::runtime::transport::busy::BUSY_LIMIT;
 use crate::runtime::transport::iceoryx::{self, IoxRun, IoxServices, cleanup};
 pub use child::{CHILD_EXIT_ENV, ChildArgs, ChildRole, child_main, hand_to_coordinator};
 use std::path::{Path, PathBuf};
@@ -337,7 +338,8 @@ pub(super) fn finish(
 /// An agent that ends before the world is ready fails the run at once
 /// (the world would wait [`READY_TIMEOUT`] for it). Bounded by the
 /// longest a correct run can take: start-up plus every tick at its full
-/// deadline, plus a margin.
+/// deadline, plus a margin and the longest wait for a busy agent
+/// ([`BUSY_LIMIT`]; a plan is a rare tick).
 pub(super) fn wait_world(
     setup: &TrialSetup,
     kids: &mut Children,
@@ -346,6 +348,7 @@ pub(super) fn wait_world(
     let ticks = setup.world.ticks.max(0) as u64;
     let bound = READY_TIMEOUT
         + Duration::from_millis(ticks.saturating_mul(setup.deadline_ms + 100))
+        + BUSY_LIMIT
         + Duration::from_secs(30);
     let until = Instant::now() + bound;
     let mut ready = false;

@@ -8,12 +8,15 @@
 //! A crash drops the world's tick sender of that agent: the agent's next
 //! receive sees the channel closed and its thread ends, as a crashed
 //! computer would, without a goodbye. An agent endpoint marks itself gone
-//! when dropped, which is how the world learns a thread has ended.
+//! when dropped, which is how the world learns a thread has ended, and
+//! names its thread's `stat` file at its first receive, which is how the
+//! world tells a busy agent from a stalled one ([`super::busy`]).
 
 use super::{AgentLink, TransportError, WorldLink};
 use crossbeam_channel::{Receiver, RecvTimeoutError, Sender, TryRecvError, unbounded};
-use std::sync::Arc;
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 use surveil_world::messages::UavId;
 
@@ -22,6 +25,7 @@ pub struct ChannelWorld {
     ticks: Vec<Option<Sender<Vec<u8>>>>,
     commands: Receiver<Vec<u8>>,
     alive: Vec<Arc<AtomicBool>>,
+    stats: Vec<Arc<OnceLock<Option<PathBuf>>>>,
 }
 
 /// One agent's end. `Send`: move it into the agent's thread.
@@ -33,6 +37,8 @@ pub struct ChannelAgent {
     peers_out: Vec<Sender<Vec<u8>>>,
     commands: Sender<Vec<u8>>,
     alive: Arc<AtomicBool>,
+    /// The `stat` file of the thread that receives this agent's ticks.
+    stat: Arc<OnceLock<Option<PathBuf>>>,
 }
 
 /// Creates the links of a run with `n` agents.
@@ -43,6 +49,7 @@ pub fn link(n: usize) -> (ChannelWorld, Vec<ChannelAgent>) {
     let peer_txs: Vec<Sender<Vec<u8>>> = peers.iter().map(|(s, _)| s.clone()).collect();
     let mut tick_txs = vec![];
     let mut alive = vec![];
+    let mut stats = vec![];
     let agents = peers
         .into_iter()
         .enumerate()
@@ -51,6 +58,8 @@ pub fn link(n: usize) -> (ChannelWorld, Vec<ChannelAgent>) {
             tick_txs.push(Some(tx));
             let flag = Arc::new(AtomicBool::new(true));
             alive.push(flag.clone());
+            let stat = Arc::new(OnceLock::new());
+            stats.push(stat.clone());
             ChannelAgent {
                 uav: i as UavId,
                 ticks: rx,
@@ -58,6 +67,7 @@ pub fn link(n: usize) -> (ChannelWorld, Vec<ChannelAgent>) {
                 peers_out: peer_txs.clone(),
                 commands: cmd_tx.clone(),
                 alive: flag,
+                stat,
             }
         })
         .collect();
@@ -65,6 +75,7 @@ pub fn link(n: usize) -> (ChannelWorld, Vec<ChannelAgent>) {
         ticks: tick_txs,
         commands: cmd_rx,
         alive,
+        stats,
     };
     (world, agents)
 }
@@ -127,10 +138,17 @@ impl WorldLink for ChannelWorld {
             .get(uav as usize)
             .is_some_and(|a| !a.load(Ordering::Acquire))
     }
+
+    fn agent_busy(&mut self, uav: UavId) -> bool {
+        let stat = self.stats.get(uav as usize).and_then(|s| s.get());
+        stat.and_then(Option::as_deref)
+            .is_some_and(super::busy::running)
+    }
 }
 
 impl AgentLink for ChannelAgent {
     fn recv_tick(&mut self, until: Instant) -> Result<Option<Vec<u8>>, TransportError> {
+        self.stat.get_or_init(super::busy::of_this_thread);
         let wait = until.saturating_duration_since(Instant::now());
         match self.ticks.recv_timeout(wait) {
             Ok(m) => Ok(Some(m)),

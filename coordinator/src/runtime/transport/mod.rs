@@ -17,6 +17,7 @@
 //! The conformance tests in `tests.rs` are written once and run for each
 //! backend.
 
+pub mod busy;
 pub mod channel;
 pub mod iceoryx;
 #[cfg(test)]
@@ -71,6 +72,12 @@ pub trait WorldLink {
     /// Whether the agent's endpoint is known to be gone (it can never
     /// answer again). `false` when in doubt.
     fn agent_gone(&mut self, uav: UavId) -> bool;
+    /// Whether the agent is computing right now (running or waiting for
+    /// a CPU), so that a deadline it missed is the machine's load, not a
+    /// failure (see [`busy`]). `false` when in doubt, the default.
+    fn agent_busy(&mut self, _uav: UavId) -> bool {
+        false
+    }
 }
 
 /// One agent's end of a run's links.

@@ -68,7 +68,19 @@ fn iceoryx_make(run: IoxRun) -> Made<IoxWorld, IoxAgent> {
                 as AgentMaker<IoxAgent>
         })
         .collect();
-    (world, makers, Box::new(services))
+    (world, makers, Box::new(RunFiles(Some(services), run)))
+}
+
+/// A conformance run's services, and once they are gone every file the
+/// run left under its prefix (iceoryx2's node counter stays after the
+/// last node; a processes-mode run removes it the same way).
+struct RunFiles(Option<IoxServices>, IoxRun);
+
+impl Drop for RunFiles {
+    fn drop(&mut self) {
+        drop(self.0.take());
+        super::iceoryx::cleanup::remove_run_files(&self.1.prefix, &self.1.run_id);
+    }
 }
 
 /// Runs `agent(uav, link)` on one thread per agent and `world(link)` here.

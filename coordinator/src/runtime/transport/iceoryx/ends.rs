@@ -2,6 +2,7 @@
 //! process, [`IoxAgent`] in each agent process.
 
 use super::*;
+use crate::runtime::transport::busy;
 
 /// The world's end: publishes ticks, collects commands, relays peer
 /// updates, kills agents.
@@ -181,6 +182,13 @@ impl WorldLink for IoxWorld {
         };
         topic.try_cleanup_dead_nodes();
         topic.dynamic_config().number_of_publishers() == 0
+    }
+
+    /// Busy when the agent's process is running or runnable; an agent
+    /// run as a thread (no pid) never is.
+    fn agent_busy(&mut self, uav: UavId) -> bool {
+        let pid = self.pids.get(uav as usize).copied().flatten();
+        pid.is_some_and(|p| busy::running(&busy::of_process(p)))
     }
 }
 
