@@ -52,6 +52,8 @@ fn cases() -> Vec<(&'static str, String, Vec<&'static str>)> {
         ("side force nan", side_force("nan"), vec!["motion.f_ymax", "NaN"]),
         ("cyclic with a turn radius", side_force("5.0").replace("policy = \"target\"", "policy = \"cyclic\""), vec!["motion.model", "turn radius", "kinematic"]),
         ("cyclic variant with a turn radius", policy("[[variants]]\npolicy = { policy = \"cyclic\" }\nmotion = { model = \"side-force\", mass = 1.0, f_ymax = 5.0 }\n"), vec!["variants[0].motion.model", "turn radius"]),
+        ("sd with a turn radius", side_force("5.0").replace("policy = \"target\"", "policy = \"sd\""), vec!["motion.model", "turn radius", "first_sweep = false"]),
+        ("sd tour variant with a turn radius", policy("[[variants]]\npolicy = { policy = \"sd\", inside = \"tour\", first_sweep = false }\nmotion = { model = \"side-force\", mass = 1.0, f_ymax = 5.0 }\n"), vec!["variants[0].motion.model", "inside = \"tour\""]),
         ("speed tiny", GOOD.replace("speed = 0.2", "speed = 1e-300"), vec!["uav.speed", "1e-300"]),
         ("speed negative", GOOD.replace("speed = 0.2", "speed = -3"), vec!["uav.speed", "-3"]),
         ("ga population 0", sd("population = 0"), vec!["policy.ga.population", "= 0"]),

@@ -115,11 +115,62 @@ impl PolicyDef for SdSpec {
         self.search = mode;
     }
 
+    /// The first pass and the tour fly from cell centre to cell centre and
+    /// move on only once on a centre, which only a vehicle that turns on
+    /// the spot (`turn_radius` `None`) reaches: with a turn radius the UAV
+    /// circles one cell after every re-plan (3 UAVs of the Fig. 15 point
+    /// mass, one crashed: worst age 16.9 × the bound, 1.41 × with
+    /// `first_sweep = false`). So both need `model = "kinematic"`; the
+    /// paper's SD (target policy inside, `first_sweep = false`) flies any
+    /// model.
+    fn check_motion(&self, turn_radius: Option<f64>) -> Checked {
+        use surveil_world::check::{FieldError, num};
+        let Some(r) = turn_radius else {
+            return Ok(());
+        };
+        let why = match (self.inside, self.first_sweep) {
+            (inside::Inside::Tour, _) => {
+                "policy \"sd\" with inside = \"tour\" needs model = \"kinematic\": its tour moves on only at cell centres"
+            }
+            (_, true) => {
+                "policy \"sd\" sweeps a rectangle taken in a re-plan from cell centre to cell centre, which needs model = \"kinematic\"; set first_sweep = false to fly it with a turn radius"
+            }
+            _ => return Ok(()),
+        };
+        Err(FieldError::new("model", format!("a turn radius of {}", num(r)), why))
+    }
+
     fn build(&self, args: BuildArgs) -> Box<dyn Policy> {
         Box::new(
             SdPolicy::new(args.uav, args.seed, args.trial, self.clone())
                 .with_fleet(args.fleet)
                 .with_priorities(args.priorities),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's SD flies any vehicle; the first pass and the tour need
+    /// one that turns on the spot.
+    #[test]
+    fn a_turn_radius_is_refused_only_where_sd_flies_cell_centres() {
+        let paper = SdSpec {
+            first_sweep: false,
+            ..SdSpec::default()
+        };
+        assert!(paper.check_motion(Some(3.0)).is_ok());
+        assert!(SdSpec::default().check_motion(None).is_ok());
+        let e = SdSpec::default().check_motion(Some(3.0)).unwrap_err();
+        assert!(e.to_string().contains("first_sweep = false"), "{e}");
+        let tour = SdSpec {
+            inside: inside::Inside::Tour,
+            ..paper
+        };
+        let e = tour.check_motion(Some(3.0)).unwrap_err();
+        assert!(e.to_string().contains("inside = \"tour\""), "{e}");
+        assert!(tour.check_motion(None).is_ok());
     }
 }
