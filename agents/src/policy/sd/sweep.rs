@@ -15,12 +15,14 @@
 //! ([`super::inside`]), entered at the tour cell and in the direction that
 //! minimise `max_c (a_c + t_c)`: `t_c` is the flight to the entry plus the
 //! tour steps to `c` at one cell per step. Once every cell has
-//! been seen in the tour's order, and the in-rectangle policy goes on from
+//! been seen, in the tour's order, the in-rectangle policy goes on from
 //! there (its ages are then a tour's gradient, the oldest cells next to
 //! the UAV). With `inside = "tour"` the laps simply go on from that entry.
 //!
-//! Not on the first plan (ages are uniform at the start: the nearest entry
-//! is as good), not in a hand-over (the previous owner's cycle is kept, see
+//! Not on the first plan, so that SD from a trial's start stays the
+//! paper's (a pass there too would help: tried on Table 1's 3 UAVs, SD's
+//! worst age went from 238.3 to 221.0, since the reactive policy then
+//! follows the tour's gradient), not in a hand-over (the previous owner's cycle is kept, see
 //! [`super::restart::Restart::inherit`]), not when the UAV gets back the
 //! rectangle its ages were last settled for (a false suspicion taken back:
 //! its own cycle is still there), and only once the new rectangle has been

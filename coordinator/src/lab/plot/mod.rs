@@ -220,10 +220,14 @@ fn render(stem: &Path, fig: &impl Figure) -> Result<(), PlotError> {
     )
     .map_err(|e| render_error(&png, e))
     .and_then(|()| {
-        std::fs::rename(&partial, &png).map_err(|e| PlotError::Render {
-            path: png.clone(),
-            message: e.to_string(),
-        })
+        // On disk before it takes the name, as `write_atomic` does.
+        std::fs::File::open(&partial)
+            .and_then(|f| f.sync_all())
+            .and_then(|()| std::fs::rename(&partial, &png))
+            .map_err(|e| PlotError::Render {
+                path: png.clone(),
+                message: e.to_string(),
+            })
     });
     if drawn.is_err() {
         std::fs::remove_file(&partial).ok();
