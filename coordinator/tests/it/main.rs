@@ -11,6 +11,7 @@
 //! command line, bad input, sweeps, the runtime's signals and leftovers,
 //! traces and the browser pages, and the zenoh commands.
 
+mod busy_agents;
 mod common;
 mod detection;
 mod determinism;
@@ -19,6 +20,7 @@ mod endurance_input;
 mod every_nan;
 mod fleet_priorities;
 mod fuzz_regressions;
+mod health;
 mod modes;
 mod mrp_default;
 mod path_memory;
