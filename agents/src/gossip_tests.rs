@@ -387,7 +387,11 @@ fn gaps_from_the_ticks_kept_are_those_the_slots_hold() {
                     true => ring.missing_by_slots(due, first, last),
                     false => 0,
                 };
-                assert_eq!(got, want, "case {case}, due {due}, fresh {fresh}, top {}", ring.top);
+                assert_eq!(
+                    got, want,
+                    "case {case}, due {due}, fresh {fresh}, top {}",
+                    ring.top
+                );
             }
         }
     }

@@ -52,7 +52,11 @@ impl Ring {
     /// Tick `t` was just written into its slot.
     pub(super) fn mark(&mut self, t: Tick) {
         if self.top == Tick::MIN || t > self.top {
-            let shift = if self.top == Tick::MIN { 64 } else { t - self.top };
+            let shift = if self.top == Tick::MIN {
+                64
+            } else {
+                t - self.top
+            };
             self.have = if shift >= 64 { 0 } else { self.have << shift };
             self.top = t;
             self.have |= 1;
