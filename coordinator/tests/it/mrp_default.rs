@@ -1,9 +1,10 @@
 //! `policy = "mrp"` with no weights on a setting no experiment ships
 //! (12 × 8 cells, 4 UAVs, tick rule): within 3× the bound and better
-//! than the target policy on every UAV, which the analytic pair and a
-//! shared pair without its spread are not (the spread rule breaks the tie
-//! between UAVs that fly one pair: with it off, the default pair gives
-//! 214.3 against the target policy's 113.3, with it 63.0).
+//! than the target policy on every UAV, which the analytic pair
+//! (`w0 = −1/V`, `w1 = +1/V`) and the default pair without its spread are
+//! not: the spread rule breaks the tie between UAVs that fly one pair
+//! (on these 3 trials the default gives 63.0, the target policy 113.3,
+//! the analytic pair 164.0, the default pair unspread 214.3).
 
 use std::path::Path;
 use surveil_coordinator::lab::experiment::{RunOptions, run_scenario};
@@ -30,6 +31,12 @@ policy = { policy = "mrp" }
 [[variants]]
 name = "target"
 policy = { policy = "target" }
+[[variants]]
+name = "analytic"
+policy = { policy = "mrp", w0 = -25.0, w1 = 25.0 }
+[[variants]]
+name = "unspread"
+policy = { policy = "mrp", spread = { w0 = 0.0, w1 = 0.0 } }
 "#;
 
 #[test]
@@ -40,8 +47,8 @@ fn default_mrp_beats_the_target_policy_within_three_bounds() {
         ..RunOptions::default()
     };
     let r = run_scenario(&sc, "mrp-default", &opts).unwrap();
-    let [mrp, target] = &r.summary.variants[..] else {
-        panic!("two variants")
+    let [mrp, target, analytic, unspread] = &r.summary.variants[..] else {
+        panic!("four variants")
     };
     assert!(mrp.ratio <= 3.0, "mrp {} x the bound", mrp.ratio);
     assert!(
@@ -50,4 +57,14 @@ fn default_mrp_beats_the_target_policy_within_three_bounds() {
         mrp.worst_age_mean,
         target.worst_age_mean
     );
+    for other in [analytic, unspread] {
+        assert!(
+            other.ratio > 3.0 && other.worst_age_mean > target.worst_age_mean,
+            "{} {} x the bound, {} against target {}",
+            other.name,
+            other.ratio,
+            other.worst_age_mean,
+            target.worst_age_mean
+        );
+    }
 }
