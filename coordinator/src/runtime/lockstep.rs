@@ -9,7 +9,7 @@
 //! [`Referee`]: surveil_world::failure::Referee
 
 use super::{LatencyStats, RunError, Timing, TrialOutcome, TrialSetup};
-use crate::runtime::transport::busy::{BUSY_LIMIT, busy_until};
+use crate::runtime::transport::busy::longest_wait;
 use crate::runtime::transport::{AgentLink, TransportError, WorldLink};
 use std::time::{Duration, Instant};
 use surveil_agents::{Agent, AgentConfig};
@@ -29,11 +29,11 @@ const GONE_POLL: Duration = Duration::from_millis(2);
 
 /// How long an agent waits for its next tick before giving up: the
 /// world's start-up bound plus the longest wait for a busy peer
-/// ([`BUSY_LIMIT`], or the deadline if longer) and one deadline more for
+/// ([`BUSY_LIMIT`](crate::runtime::transport::busy::BUSY_LIMIT), or the deadline if longer) and one deadline more for
 /// the world's own step.
 pub fn agent_idle_bound(setup: &TrialSetup) -> Duration {
     let deadline = Duration::from_millis(setup.deadline_ms.max(1));
-    READY_TIMEOUT + deadline.max(BUSY_LIMIT) + deadline
+    READY_TIMEOUT + longest_wait(deadline) + deadline
 }
 
 fn decode_as<T: serde::de::DeserializeOwned>(what: &'static str, b: &[u8]) -> Result<T, RunError> {
@@ -122,7 +122,7 @@ fn warn_late(late: &[(UavId, surveil_world::Tick)], deadline_ms: u64) {
 /// the deadline passed, or every UAV still missing is known gone. Returns
 /// whether all answered. A deadline that passes while a missing agent is
 /// computing ([`WorldLink::agent_busy`]) is moved on by one more
-/// `deadline`, up to [`BUSY_LIMIT`] in all: the load of the machine
+/// `deadline`, up to [`BUSY_LIMIT`](crate::runtime::transport::busy::BUSY_LIMIT) in all: the load of the machine
 /// must not decide who is declared failed.
 fn collect<L: WorldLink>(
     link: &mut L,
@@ -132,7 +132,7 @@ fn collect<L: WorldLink>(
     out: &mut Vec<Answer>,
 ) -> Result<bool, RunError> {
     let mut until = sent + deadline;
-    let last = busy_until(sent, deadline);
+    let last = sent + longest_wait(deadline);
     while !pending.is_empty() {
         let slice = until.min(Instant::now() + GONE_POLL);
         match link.recv_command(slice)? {

@@ -34,9 +34,9 @@ use std::time::Duration;
 /// runnable for ever.
 pub const BUSY_LIMIT: Duration = Duration::from_secs(60);
 
-/// The latest a tick sent at `sent` waits for a busy agent.
-pub fn busy_until(sent: std::time::Instant, deadline: Duration) -> std::time::Instant {
-    sent + deadline.max(BUSY_LIMIT)
+/// The longest a tick waits for a busy agent, from its start.
+pub fn longest_wait(deadline: Duration) -> Duration {
+    deadline.max(BUSY_LIMIT)
 }
 
 /// The scheduler state of the process or thread whose `stat` file is at
